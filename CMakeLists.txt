@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(softfinger VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Soft-finger contact model (elliptical limit surface) for Bullet")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SOFTFINGER_DOUBLE "Build against Bullet's double-precision libraries (bullet-float64)" OFF)
+option(SOFTFINGER_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Warnings on and clean for everything we compile (DEVELOPERS.md: -Wall -Wextra).
+add_library(softfinger_warnings INTERFACE)
+target_compile_options(softfinger_warnings INTERFACE -Wall -Wextra -Wpedantic)
+install(TARGETS softfinger_warnings EXPORT softfingerTargets)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(models)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugin/CMakeLists.txt)
+  add_subdirectory(plugin)
+endif()
+add_subdirectory(sim)
+
+if(SOFTFINGER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Installable package: find_package(softfinger) gives softfinger::models (and ::plugin, ::sim).
+install(EXPORT softfingerTargets NAMESPACE softfinger:: FILE softfingerTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softfinger)
+# The package config is small enough to live here rather than in a cmake/ folder.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake.in [=[
+@PACKAGE_INIT@
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 NO_MODULE)
+set(SOFTFINGER_DOUBLE @SOFTFINGER_DOUBLE@)
+if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")
+  include("${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")
+endif()
+include("${CMAKE_CURRENT_LIST_DIR}/softfingerTargets.cmake")
+check_required_components(softfinger)
+]=])
+configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softfinger)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/softfingerConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softfinger)

@@ -1,0 +1,17 @@
+# softfinger::models: contact mechanics (pressure profiles, contact size, limit surfaces).
+# No Bullet here (DEVELOPERS.md: dependencies point sim -> plugin -> models).
+add_library(softfinger_models
+  src/fingertip_shape.cpp
+  src/pressure_profile.cpp
+  src/contact_size.cpp
+  src/tanh_sinh.cpp
+  src/limit_surface.cpp)
+add_library(softfinger::models ALIAS softfinger_models)
+set_target_properties(softfinger_models PROPERTIES EXPORT_NAME models OUTPUT_NAME softfinger_models)
+target_include_directories(softfinger_models PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(softfinger_models PUBLIC Eigen3::Eigen PRIVATE softfinger_warnings)
+
+install(TARGETS softfinger_models EXPORT softfingerTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

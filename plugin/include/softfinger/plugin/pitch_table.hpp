@@ -1,0 +1,47 @@
+#pragma once
+// The characteristic pitch lambda(k, beta) = m_z,max / (a mu N) of a rectangular patch
+// (hemicylinder, MODEL.md section 5, paper Eq. 18), tabulated once so that the solver never
+// integrates inside an iteration (STYLE.md point 5).
+//
+// Table. Nodes u_i = ln(beta_i) evenly spaced over [ln beta_min, ln beta_max] with
+// kNodesPerDecade per decade; values v_i = ln(lambda(k, beta_i)) from
+// models::rectangle_pitch (converged quadrature, 1e-10). Between nodes: 4-point Lagrange
+// interpolation of v in u (cubic; error ~ h^4 v''''/24 with h = ln(10)/kNodesPerDecade). ln/ln
+// is used because lambda ~ beta/2 for long patches, which is linear in log-log and so
+// interpolated almost exactly.
+//
+// Accuracy: relative error below 1e-6 over [beta_min, beta_max], checked against the
+// integration at off-node points by tests/plugin/pitch_table_test.cpp (the issue asks 1e-4).
+// Outside the range: beta < beta_min returns lambda(beta_min) (the strip limit: lambda changes by
+// less than 1e-4 relative below beta_min, also tested); beta > beta_max continues with the
+// long-patch asymptote lambda(beta_max) + (beta - beta_max) / 2 (m_z -> mu N l / 2).
+#include <array>
+
+namespace softfinger::plugin {
+
+class PitchTable {
+ public:
+  static constexpr double kBetaMin = 1e-3;
+  static constexpr double kBetaMax = 1e3;
+  static constexpr int kNodesPerDecade = 32;
+  static constexpr int kNodes = 6 * kNodesPerDecade + 1;  // 6 decades
+
+  // Builds the table for shape factor k (0 < k <= inf) with about kNodes integrations.
+  // Throws std::invalid_argument naming k otherwise.
+  explicit PitchTable(double k);
+
+  // The table of k, built on first use and kept for the life of the program (thread-safe).
+  static const PitchTable& shared(double k);
+
+  double k() const { return k_; }
+  // lambda(k, beta) for beta >= 0 (dimensionless). No allocation, no integration.
+  double operator()(double beta) const;
+
+ private:
+  double k_;
+  double u0_;  // ln(kBetaMin)
+  double h_;   // node spacing in ln(beta)
+  std::array<double, kNodes> log_pitch_;
+};
+
+}  // namespace softfinger::plugin

@@ -1,0 +1,71 @@
+#include "softfinger/plugin/patch_block.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "softfinger/plugin/ellipsoid_projection.hpp"
+
+namespace softfinger::plugin {
+
+Eigen::Matrix<double, 3, 6> patch_jacobian(const PatchFrame& f, const Eigen::Vector3d& arm) {
+  Eigen::Matrix<double, 3, 6> J;
+  J.block<1, 3>(0, 0) = f.tangent1.transpose();
+  J.block<1, 3>(0, 3) = arm.cross(f.tangent1).transpose();
+  J.block<1, 3>(1, 0) = f.tangent2.transpose();
+  J.block<1, 3>(1, 3) = arm.cross(f.tangent2).transpose();
+  J.block<1, 3>(2, 0).setZero();
+  J.block<1, 3>(2, 3) = f.normal.transpose();
+  return J;
+}
+
+namespace {
+Eigen::Matrix3d body_term(const PatchFrame& f, const BodyAtPatch& b) {
+  const Eigen::Matrix<double, 3, 6> J = patch_jacobian(f, b.arm);
+  Eigen::Matrix<double, 6, 6> W = Eigen::Matrix<double, 6, 6>::Zero();
+  W.block<3, 3>(0, 0) = b.inverse_mass.asDiagonal();
+  W.block<3, 3>(3, 3) = b.inverse_inertia;
+  return J * W * J.transpose();
+}
+}  // namespace
+
+Eigen::Matrix3d patch_effective_mass(const PatchFrame& f, const BodyAtPatch& object,
+                                     const BodyAtPatch& fingertip) {
+  const Eigen::Matrix3d K = body_term(f, object) + body_term(f, fingertip);
+  return 0.5 * (K + K.transpose());
+}
+
+void PatchBlock::prepare(const Eigen::Matrix3d& K) {
+  const double largest = K.diagonal().maxCoeff();
+  active = largest > 0.0 && std::isfinite(largest);
+  if (!active) {
+    effective_mass = K;
+    inverse_effective_mass.setZero();
+    return;
+  }
+  Eigen::Matrix3d regularised = K;
+  regularised.diagonal().array() += 1e-9 * largest;
+  effective_mass = regularised;  // the projection metric must be positive definite too
+  inverse_effective_mass = regularised.inverse();
+}
+
+Eigen::Vector3d PatchBlock::warm_start(const Eigen::Vector3d& previous, double F, double M) {
+  impulse.setZero();
+  clamped = false;
+  if (!active || !(F > 0.0) || !(M > 0.0)) return impulse;
+  // Radial clamp, not the K-metric projection: there is no twist to be normal to yet.
+  const double level = limit_ellipsoid_level(previous, F, M);
+  impulse = level > 1.0 ? Eigen::Vector3d(previous / std::sqrt(level)) : previous;
+  return impulse;
+}
+
+Eigen::Vector3d PatchBlock::solve(const Eigen::Vector3d& twist, double F, double M) {
+  if (!active) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d trial = impulse - inverse_effective_mass * twist;
+  const EllipsoidProjection projected = project_onto_limit_ellipsoid(effective_mass, trial, F, M);
+  const Eigen::Vector3d delta = projected.impulse - impulse;
+  impulse = projected.impulse;
+  clamped = projected.clamped;
+  return delta;
+}
+
+}  // namespace softfinger::plugin

@@ -1,0 +1,419 @@
+#include "softfinger/plugin/soft_finger_solver.hpp"
+
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "softfinger/models/limit_surface.hpp"
+#include "softfinger/plugin/ellipsoid_projection.hpp"
+#include "softfinger/plugin/pitch_table.hpp"
+
+namespace softfinger::plugin {
+namespace {
+
+// ---- The contact callback (one global pointer in Bullet: chain, never overwrite) -------------
+
+std::unordered_map<const btCollisionObject*, int>& registry() {
+  static std::unordered_map<const btCollisionObject*, int> fingertips;  // body -> registrations
+  return fingertips;
+}
+int g_solver_count = 0;
+ContactAddedCallback g_previous_callback = nullptr;
+
+bool soft_finger_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* wrap0, int part0,
+                               int index0, const btCollisionObjectWrapper* wrap1, int part1,
+                               int index1) {
+  bool modified = false;
+  if (g_previous_callback != nullptr)
+    modified = g_previous_callback(cp, wrap0, part0, index0, wrap1, part1, index1);
+  if (is_registered_fingertip(wrap0->getCollisionObject()) ||
+      is_registered_fingertip(wrap1->getCollisionObject())) {
+    // Bullet's point friction off: the patch block owns all friction of this contact. A replaced
+    // point keeps impulses but not these values, so this runs every time (BULLET.md).
+    cp.m_combinedFriction = 0;
+    cp.m_combinedRollingFriction = 0;
+    cp.m_combinedSpinningFriction = 0;
+    modified = true;
+  }
+  return modified;
+}
+
+Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
+btVector3 to_bullet(const Eigen::Vector3d& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+Eigen::Matrix3d to_eigen(const btMatrix3x3& m) {
+  Eigen::Matrix3d out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = double(m[r][c]);
+  return out;
+}
+
+// The body as the block sees it: the impulse-to-velocity map Bullet applies (inverse mass times
+// linear factor; angular factor on both sides of the world inverse inertia), arm to the centre.
+BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centre) {
+  BodyAtPatch out;
+  if (body.m_originalBody == nullptr) return out;  // static: shares Bullet's fixed body
+  out.inverse_mass = to_eigen(body.m_invMass).cwiseProduct(to_eigen(body.m_linearFactor));
+  const Eigen::Vector3d af = to_eigen(body.m_angularFactor);
+  out.inverse_inertia =
+      af.asDiagonal() * to_eigen(body.m_originalBody->getInvInertiaTensorWorld()) * af.asDiagonal();
+  out.arm = centre - to_eigen(body.m_originalBody->getCenterOfMassPosition());
+  return out;
+}
+
+// Velocity the solver currently has for a body, with the step's external force and torque
+// (Bullet adds them when it writes the velocities back; leaving them out makes loads creep).
+void body_velocity(const btSolverBody& body, Eigen::Vector3d& linear, Eigen::Vector3d& angular) {
+  if (body.m_originalBody == nullptr) {
+    linear.setZero();
+    angular.setZero();
+    return;
+  }
+  linear = to_eigen(body.m_linearVelocity + body.m_externalForceImpulse + body.m_deltaLinearVelocity);
+  angular =
+      to_eigen(body.m_angularVelocity + body.m_externalTorqueImpulse + body.m_deltaAngularVelocity);
+}
+
+}  // namespace
+
+bool is_registered_fingertip(const btCollisionObject* body) {
+  const auto& r = registry();
+  return !r.empty() && r.find(body) != r.end();
+}
+
+SoftFingerSolver::SoftFingerSolver() {
+  if (g_solver_count++ == 0) {
+    g_previous_callback = gContactAddedCallback == &soft_finger_contact_added ? nullptr : gContactAddedCallback;
+    gContactAddedCallback = &soft_finger_contact_added;
+  }
+}
+
+SoftFingerSolver::~SoftFingerSolver() {
+  while (!fingertips_.empty()) unregister_fingertip(*fingertips_.back().body);
+  if (--g_solver_count == 0 && gContactAddedCallback == &soft_finger_contact_added) {
+    gContactAddedCallback = g_previous_callback;
+    g_previous_callback = nullptr;
+  }
+}
+
+int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescription& description) {
+  const models::ContactSizeLaw law = contact_size_law(description);  // validates, throws
+  Fingertip tip;
+  tip.body = &body;
+  tip.description = description;
+  tip.c = law.c;
+  tip.gamma = law.gamma;
+  tip.cylinder = description.shape == models::FingertipShape::hemicylinder;
+  const auto axis = unit_axis(description);
+  tip.axis_local = btVector3(btScalar(axis[0]), btScalar(axis[1]), btScalar(axis[2]));
+  if (tip.cylinder)
+    tip.pitch_table = &PitchTable::shared(description.k);
+  else
+    tip.disc_pitch = models::disc_pitch(description.k);
+
+  const auto found = index_of_.find(&body);
+  if (found != index_of_.end()) {  // replace the description, keep the registration
+    tip.had_custom_callback_flag = fingertips_[found->second].had_custom_callback_flag;
+    fingertips_[found->second] = tip;
+    return found->second;
+  }
+  tip.had_custom_callback_flag =
+      (body.getCollisionFlags() & btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK) != 0;
+  body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+  ++registry()[&body];
+  fingertips_.push_back(tip);
+  index_of_[&body] = fingertip_count() - 1;
+  return fingertip_count() - 1;
+}
+
+bool SoftFingerSolver::unregister_fingertip(btRigidBody& body) {
+  const auto found = index_of_.find(&body);
+  if (found == index_of_.end()) return false;
+  const int index = found->second;
+  if (!fingertips_[index].had_custom_callback_flag)
+    body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+  auto& r = registry();
+  if (auto it = r.find(&body); it != r.end() && --it->second == 0) r.erase(it);
+  fingertips_.erase(fingertips_.begin() + index);
+  index_of_.clear();
+  for (int i = 0; i < fingertip_count(); ++i) index_of_[fingertips_[i].body] = i;
+  return true;
+}
+
+const FingertipDescription* SoftFingerSolver::fingertip_description(const btCollisionObject& body) const {
+  const int index = fingertip_index(&body);
+  return index < 0 ? nullptr : &fingertips_[index].description;
+}
+
+int SoftFingerSolver::fingertip_index(const btCollisionObject* body) const {
+  if (index_of_.empty()) return -1;
+  const auto found = index_of_.find(body);
+  return found == index_of_.end() ? -1 : found->second;
+}
+
+void SoftFingerSolver::prepareSolve(int numBodies, int numManifolds) {
+  btSequentialImpulseConstraintSolver::prepareSolve(numBodies, numManifolds);
+  reports_.clear();
+  warm_previous_.swap(warm_next_);
+  warm_next_.clear();
+}
+
+SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btCollisionObject* tip,
+                                                     const btCollisionObject* object,
+                                                     int solver_body_tip, int solver_body_object) {
+  for (Patch& p : patches_)
+    if (p.fingertip_object == tip && p.object == object && p.row_count < kMaxPatchPoints) return p;
+  Patch& p = patches_.emplace_back();
+  const Fingertip& f = fingertips_[fingertip];
+  p.fingertip = fingertip;
+  p.fingertip_object = tip;
+  p.object = object;
+  p.solver_body_fingertip = solver_body_tip;
+  p.solver_body_object = solver_body_object;
+  p.mu = f.description.mu;
+  p.c = f.c;
+  p.gamma = f.gamma;
+  p.pitch_table = f.cylinder ? f.pitch_table : nullptr;
+  p.disc_pitch = f.disc_pitch;
+  return p;
+}
+
+void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int numManifolds,
+                                       const btContactSolverInfo& info) {
+  patches_.clear();
+  for (int m = 0; m < numManifolds; ++m) {
+    btPersistentManifold* manifold = manifolds[m];
+    const btCollisionObject* body0 = manifold->getBody0();
+    const btCollisionObject* body1 = manifold->getBody1();
+    const int tip0 = fingertip_index(body0);
+    const int tip1 = fingertip_index(body1);
+    if (tip0 < 0 && tip1 < 0) {
+      convertContact(manifold, info);  // Bullet's usual friction
+      continue;
+    }
+    // The patch belongs to the fingertip registered first (tip-on-tip contacts).
+    const bool tip_is_body0 = tip0 >= 0 && (tip1 < 0 || tip0 < tip1);
+    // Friction off again here: the callback only runs when a point is added or replaced, and
+    // another library may have replaced the callback after us.
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      btManifoldPoint& cp = manifold->getContactPoint(j);
+      cp.m_combinedFriction = 0;
+      cp.m_combinedRollingFriction = 0;
+      cp.m_combinedSpinningFriction = 0;
+      static const double cfm = getenv("SF_CFM") ? atof(getenv("SF_CFM")) : 0.0;
+      if (cfm > 0) { cp.m_contactCFM = btScalar(cfm); cp.m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_CFM; }
+    }
+    const int first_row = m_tmpSolverContactConstraintPool.size();
+    convertContact(manifold, info);  // normal rows (and friction rows bounded by 0)
+    const int end_row = m_tmpSolverContactConstraintPool.size();
+    if (end_row == first_row) continue;  // no point within the processing threshold, or static pair
+
+    const btSolverConstraint& first = m_tmpSolverContactConstraintPool[first_row];
+    const int sb_tip = tip_is_body0 ? first.m_solverBodyIdA : first.m_solverBodyIdB;
+    const int sb_object = tip_is_body0 ? first.m_solverBodyIdB : first.m_solverBodyIdA;
+    const btCollisionObject* tip = tip_is_body0 ? body0 : body1;
+    const btCollisionObject* object = tip_is_body0 ? body1 : body0;
+    const btScalar sign = tip_is_body0 ? btScalar(1) : btScalar(-1);  // normal: object -> tip
+    for (int row = first_row; row < end_row; ++row) {
+      Patch& patch = patch_for(tip_is_body0 ? tip0 : tip1, tip, object, sb_tip, sb_object);
+      const auto* cp =
+          static_cast<const btManifoldPoint*>(m_tmpSolverContactConstraintPool[row].m_originalContactPoint);
+      patch.rows[patch.row_count] = row;
+      patch.points[patch.row_count] = (cp->getPositionWorldOnA() + cp->getPositionWorldOnB()) * btScalar(0.5);
+      patch.distances[patch.row_count] = double(cp->getDistance());
+      patch.normal_sum += sign * cp->m_normalWorldOnB;
+      ++patch.row_count;
+    }
+  }
+  for (Patch& patch : patches_) prepare_patch(patch, info);
+}
+
+void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& info) {
+  const Fingertip& tip = fingertips_[patch.fingertip];
+  // Frame: mean normal, t1 along the cylinder axis (or Bullet's plane space), centre in the
+  // middle of the points' extent along t1 and t2. Bullet's manifold points are the corners of
+  // the contact region, not a sample of it: three points of a line contact (two at one end)
+  // have their centroid a third of the way along, their extent's middle is the line's middle.
+  // Only points in contact shape the patch: Bullet keeps points that are still a fraction of a
+  // millimetre apart (within the breaking threshold), which belong to the fingertip's surface
+  // next to the contact, not to it. In contact: within 2 % of R of the deepest point.
+  double deepest = patch.distances[0];
+  for (int i = 1; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
+  const double in_contact = deepest + 0.02 * tip.description.radius;
+  btVector3 centroid(0, 0, 0);
+  int touching = 0;
+  for (int i = 0; i < patch.row_count; ++i)
+    if (patch.distances[i] <= in_contact) centroid += patch.points[i], ++touching;
+  centroid /= btScalar(touching);
+  btVector3 n = patch.normal_sum;
+  if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
+  n.normalize();
+  btVector3 t1, t2;
+  bool have_axis = false;
+  if (tip.cylinder) {
+    const btVector3 axis = tip.body->getWorldTransform().getBasis() * tip.axis_local;
+    t1 = axis - n * axis.dot(n);
+    have_axis = t1.length2() > btScalar(1e-8);
+    if (have_axis) t1.normalize();
+  }
+  if (!have_axis) btPlaneSpace1(n, t1, t2);
+  t2 = n.cross(t1);
+  double lo1 = 0.0, hi1 = 0.0, lo2 = 0.0, hi2 = 0.0;
+  for (int i = 0; i < patch.row_count; ++i) {
+    if (patch.distances[i] > in_contact) continue;
+    const btVector3 d = patch.points[i] - centroid;
+    lo1 = std::min(lo1, double(d.dot(t1)));
+    hi1 = std::max(hi1, double(d.dot(t1)));
+    lo2 = std::min(lo2, double(d.dot(t2)));
+    hi2 = std::max(hi2, double(d.dot(t2)));
+  }
+  const btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
+  patch.frame.centre = to_eigen(centre);
+  patch.frame.normal = to_eigen(n);
+  patch.frame.tangent1 = to_eigen(t1);
+  patch.frame.tangent2 = to_eigen(t2);
+  assert(std::abs(patch.frame.tangent1.cross(patch.frame.tangent2).dot(patch.frame.normal) - 1.0) < 1e-4);
+
+  // l: half the extent of the points along the axis, at most half the cylinder (MODEL.md 6).
+  patch.half_length = tip.cylinder ? std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length) : 0.0;
+
+  const btSolverBody& object = m_tmpSolverBodyPool[patch.solver_body_object];
+  const btSolverBody& fingertip = m_tmpSolverBodyPool[patch.solver_body_fingertip];
+  patch.object_mass = body_at_patch(object, patch.frame.centre);
+  patch.fingertip_mass = body_at_patch(fingertip, patch.frame.centre);
+  patch.block.prepare(patch_effective_mass(patch.frame, patch.object_mass, patch.fingertip_mass));
+
+  // Warm start from the same pair's impulse of the previous step, in the new frame.
+  patch.block.impulse.setZero();
+  if (!(info.m_solverMode & SOLVER_USE_WARMSTARTING)) return;
+  for (const WarmStart& w : warm_previous_) {
+    if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
+    const Eigen::Vector3d linear = to_eigen(w.linear), angular = to_eigen(w.angular);
+    const Eigen::Vector3d previous(linear.dot(patch.frame.tangent1), linear.dot(patch.frame.tangent2),
+                                   angular.dot(patch.frame.normal));
+    const Limits l = limits(patch, info.m_timeStep);
+    static const double factor = getenv("SF_WS") ? atof(getenv("SF_WS")) : 1.0;
+    apply(patch, patch.block.warm_start(factor * previous, l.force_limit, l.moment_limit));
+    break;
+  }
+}
+
+SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt) const {
+  Limits l{};
+  for (int i = 0; i < patch.row_count; ++i)
+    l.normal_impulse += double(m_tmpSolverContactConstraintPool[patch.rows[i]].m_appliedImpulse);
+  if (!(l.normal_impulse > 0.0)) {
+    l.normal_impulse = 0.0;
+    l.beta = patch.pitch_table ? 0.0 : 1.0;
+    l.pitch = patch.pitch_table ? (*patch.pitch_table)(0.0) : patch.disc_pitch;
+    return l;
+  }
+  const double normal_force = l.normal_impulse / dt;  // impulse -> force (MODEL.md 6)
+  l.half_width = patch.c * std::pow(normal_force, patch.gamma);
+  if (patch.pitch_table) {
+    l.beta = patch.half_length / l.half_width;
+    l.pitch = (*patch.pitch_table)(l.beta);
+  } else {
+    l.beta = 1.0;
+    l.pitch = patch.disc_pitch;
+  }
+  l.force_limit = patch.mu * l.normal_impulse;
+  l.moment_limit = l.pitch * l.half_width * patch.mu * l.normal_impulse;
+  return l;
+}
+
+Eigen::Vector3d SoftFingerSolver::twist(const Patch& patch) const {
+  Eigen::Vector3d vo, wo, vt, wt;
+  body_velocity(m_tmpSolverBodyPool[patch.solver_body_object], vo, wo);
+  body_velocity(m_tmpSolverBodyPool[patch.solver_body_fingertip], vt, wt);
+  const PatchFrame& f = patch.frame;
+  // Velocity of each body at the patch centre, then object relative to fingertip.
+  const Eigen::Vector3d v = (vo + wo.cross(patch.object_mass.arm)) - (vt + wt.cross(patch.fingertip_mass.arm));
+  return {v.dot(f.tangent1), v.dot(f.tangent2), (wo - wt).dot(f.normal)};
+}
+
+void SoftFingerSolver::apply(const Patch& patch, const Eigen::Vector3d& delta) {
+  const PatchFrame& f = patch.frame;
+  const Eigen::Vector3d force = delta.x() * f.tangent1 + delta.y() * f.tangent2;  // on the object
+  const auto push = [&](int solver_body, const BodyAtPatch& mass, double sign) {
+    btSolverBody& body = m_tmpSolverBodyPool[solver_body];
+    if (body.m_originalBody == nullptr) return;  // static bodies stay put
+    const Eigen::Vector3d linear = sign * force;
+    const Eigen::Vector3d angular = sign * (mass.arm.cross(force) + delta.z() * f.normal);
+    body.internalGetDeltaLinearVelocity() += to_bullet(mass.inverse_mass.cwiseProduct(linear));
+    body.internalGetDeltaAngularVelocity() += to_bullet(mass.inverse_inertia * angular);
+  };
+  push(patch.solver_body_object, patch.object_mass, 1.0);
+  push(patch.solver_body_fingertip, patch.fingertip_mass, -1.0);
+}
+
+btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
+                                                btPersistentManifold** manifolds, int numManifolds,
+                                                btTypedConstraint** constraints, int numConstraints,
+                                                const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
+  double residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
+      iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+  static const int skip_env = getenv("SF_SKIP") ? atoi(getenv("SF_SKIP")) : 0;
+  const int skip = skip_env < 0 ? info.m_numIterations / 2 : skip_env;
+  if (iteration < skip) return btScalar(residual);
+  static const int pre = getenv("SF_PRE") ? atoi(getenv("SF_PRE")) : 0;
+  for (int k = 0; k < pre; ++k)
+    for (Patch& patch : patches_)
+      for (int i = 0; i < patch.row_count; ++i) {
+        btSolverConstraint& row = m_tmpSolverContactConstraintPool[patch.rows[i]];
+        resolveSingleConstraintRowLowerLimit(m_tmpSolverBodyPool[row.m_solverBodyIdA], m_tmpSolverBodyPool[row.m_solverBodyIdB], row);
+      }
+  for (Patch& patch : patches_) {
+    if (!patch.block.active) continue;
+    const Limits l = limits(patch, info.m_timeStep);
+    const Eigen::Vector3d delta = patch.block.solve(twist(patch), l.force_limit, l.moment_limit);
+    apply(patch, delta);
+    // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
+    residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
+  }
+  return btScalar(residual);
+}
+
+btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
+                                                         const btContactSolverInfo& info) {
+  const double dt = info.m_timeStep;
+  for (const Patch& patch : patches_) {
+    const Limits l = limits(patch, dt);
+    const Eigen::Vector3d p = patch.block.impulse;
+    const Eigen::Vector3d w = twist(patch);
+    const PatchFrame& f = patch.frame;
+    PatchReport r;
+    r.fingertip = patch.fingertip_object;
+    r.object = patch.object;
+    r.fingertip_index = patch.fingertip;
+    r.point_count = patch.row_count;
+    r.centre = to_bullet(f.centre);
+    r.normal = to_bullet(f.normal);
+    r.tangent1 = to_bullet(f.tangent1);
+    r.normal_force = l.normal_impulse / dt;
+    r.half_width = l.half_width;
+    r.half_length = patch.half_length;
+    r.beta = l.beta;
+    r.pitch = l.pitch;
+    r.force_limit = l.force_limit / dt;
+    r.moment_limit = l.moment_limit / dt;
+    r.friction_force = to_bullet((p.x() * f.tangent1 + p.y() * f.tangent2) / dt);
+    r.friction_moment = p.z() / dt;
+    if (l.force_limit > 0.0 && l.moment_limit > 0.0)
+      r.utilisation = std::sqrt(limit_ellipsoid_level(p, l.force_limit, l.moment_limit));
+    r.regime = patch.block.clamped ? PatchRegime::slip : PatchRegime::stick;
+    r.slip_velocity = to_bullet(w.x() * f.tangent1 + w.y() * f.tangent2);
+    r.slip_spin = w.z();
+    reports_.push_back(r);
+    warm_next_.push_back({patch.fingertip_object, patch.object,
+                          to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal)});
+  }
+  patches_.clear();
+  return btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, info);
+}
+
+}  // namespace softfinger::plugin

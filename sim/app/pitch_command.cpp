@@ -1,0 +1,50 @@
+// `softfinger pitch --shape S --k K [--beta B] [--format text|json]`: the normalised
+// characteristic pitch lambda = m_z,max / (a mu N) (MODEL.md section 5).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "command_registry.hpp"
+#include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/model_reports.hpp"
+
+namespace {
+
+struct PitchOptions {
+  std::string shape;
+  double k = 0.0;
+  std::optional<double> beta;
+  std::string format = "text";
+};
+
+void run_pitch(const PitchOptions& options) {
+  using namespace softfinger;
+  const auto patch = sim::PatchSpec::from_options(sim::parse_shape_option(options.shape, "--shape"),
+                                                  options.k, options.beta);
+  const sim::PitchReport report = sim::pitch_report(patch);
+  if (options.format == "json") {
+    std::cout << sim::to_json(report).dump(2) << '\n';
+  } else {
+    std::cout << sim::to_text(report);
+  }
+}
+
+void setup_pitch(CLI::App& parent) {
+  auto* command =
+      parent.add_subcommand("pitch", "Normalised characteristic pitch lambda = m_z,max / (a mu N)");
+  auto options = std::make_shared<PitchOptions>();
+  command->add_option("--shape", options->shape, "hemicylinder or hemisphere")->required();
+  command->add_option("--k", options->k, "Pressure shape factor, 0 < k <= inf")->required();
+  command->add_option("--beta", options->beta,
+                      "Aspect ratio l / a of the rectangular patch (hemicylinder; default 1)");
+  command->add_option("--format", options->format, "Output format")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  softfinger::app::on_run(*command, [options] { run_pitch(*options); });
+}
+
+const softfinger::app::CommandRegistration registration{"pitch", setup_pitch};
+
+}  // namespace

@@ -1,0 +1,146 @@
+#pragma once
+// The canonical pinch scene (issue 3): a free box squeezed along x between two fingertips, then
+// loaded along z (tangential) and about x (the patch normal) in the direction theta of the
+// normalised limit-surface plane,
+//
+//     force  = s * 2 mu N cos(theta)          (along z, on the box)
+//     torque = s * 2 m_z,max sin(theta)       (about x), m_z,max = lambda a mu N,
+//
+// with s the load fraction. The soft-finger model (MODEL.md section 6) predicts slip at s = 1
+// for every theta. No URDF: the bodies are built here.
+//
+// Geometry (SI). Box: edge 40 mm, centre at the origin, free in all six directions, gravity off.
+// Fingertips at -x and +x, each pushed onto the box with a constant force N and free to move only
+// along x (linear factor (1, 0, 0), angular factor 0). Hemisphere: a sphere of radius R.
+// Hemicylinder: a cylinder of radius R and length L with its axis along world y (so the patch
+// is a line across the load direction z), description axis (0, 1, 0).
+//
+// Slip onset (the measurement). After the grip settles, s ramps quickly to `ramp_start` and then
+// slowly at `ramp_rate` per second. Slip is the first step at which the box moves relative to
+// the fingertips faster than `slip_speed` (m/s, along z) or `slip_spin` (rad/s, about x); the
+// fingertips cannot move along z or turn, so the box's own velocity is the relative one. Below
+// onset the box is held (no creep: tested), so the thresholds only have to exceed the solver's
+// noise; their lag (the time the box needs to reach them once s > 1) is about
+// sqrt(2 threshold / (ramp_rate * acceleration per unit s)), well under 0.5 % of s for the
+// defaults and the scenes of the tests.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <btBulletDynamicsCommon.h>
+
+#include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/plugin/soft_finger_solver.hpp"
+
+namespace softfinger::sim {
+
+enum class PinchFriction { soft, native };
+
+struct PinchSceneOptions {
+  plugin::FingertipDescription fingertip;  // both fingertips; axis is set by the scene
+  double grip_force = 5.0;      // N, per fingertip, > 0
+  double box_mass = 0.1;        // kg, > 0
+  double box_edge = 0.04;       // m
+  double fingertip_mass = 0.05; // kg
+  double load_angle_deg = 45.0; // theta, [0, 90]
+  PinchFriction friction = PinchFriction::soft;
+  double time_step = 1.0 / 1000.0;  // s
+  int solver_iterations = 10;
+};
+
+// The model's prediction for the scene (what s = 1 means).
+struct PinchCapacity {
+  double c = 0.0, gamma = 0.0;  // a = c N^gamma
+  double half_width = 0.0;      // a at the grip force (m)
+  double half_length = 0.0;     // l = L/2 (hemicylinder), 0 for a hemisphere
+  double beta = 1.0;            // l / a, 1 for a hemisphere
+  double pitch = 0.0;           // lambda
+  double force = 0.0;           // 2 mu N (N), the pair
+  double torque = 0.0;          // 2 lambda a mu N (N m), the pair
+};
+PinchCapacity pinch_capacity(const PinchSceneOptions& options);
+
+// The Bullet world of the scene. Not copyable (Bullet objects point at each other).
+class PinchScene {
+ public:
+  explicit PinchScene(const PinchSceneOptions& options);  // validates, throws invalid_argument
+  ~PinchScene();
+  PinchScene(const PinchScene&) = delete;
+  PinchScene& operator=(const PinchScene&) = delete;
+
+  // One step with the grip force and the load at fraction s.
+  void step(double load_fraction);
+  // The same with grip force N (N) instead of the scene's.
+  void step(double load_fraction, double grip_force);
+  // Steps with no load while the grip force rises smoothly to its value (first half) and is held.
+  void settle(double seconds);
+
+  const PinchSceneOptions& options() const { return options_; }
+  const PinchCapacity& capacity() const { return capacity_; }
+  btDiscreteDynamicsWorld& world() { return *world_; }
+  btRigidBody& box() { return *box_; }
+  btRigidBody& fingertip(int side) { return *fingertips_[side]; }
+  // nullptr for PinchFriction::native.
+  plugin::SoftFingerSolver* soft_solver() { return soft_solver_; }
+  long steps() const { return steps_; }
+
+  // Box motion relative to its pose at `reference`: slide along z (m) and rotation angle (rad).
+  struct Pose {
+    btVector3 position;
+    btQuaternion orientation;
+  };
+  Pose box_pose() const;
+  static double slide_between(const Pose& from, const Pose& to);
+  static double spin_between(const Pose& from, const Pose& to);
+
+ private:
+  PinchSceneOptions options_;
+  PinchCapacity capacity_;
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btConstraintSolver> solver_;
+  plugin::SoftFingerSolver* soft_solver_ = nullptr;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btDefaultMotionState>> motion_states_;
+  std::unique_ptr<btRigidBody> box_;
+  std::unique_ptr<btRigidBody> fingertips_[2];
+  long steps_ = 0;
+  void set_friction_enabled(bool enabled);
+};
+
+// The measurement protocol of `softfinger pinch`.
+struct PinchProtocol {
+  double settle_s = 0.2;        // grip only
+  double ramp_start = 0.9;      // s reached at the end of the fast ramp
+  double fast_ramp_s = 0.2;     // duration of the fast ramp 0 -> ramp_start
+  double ramp_rate = 0.05;      // 1/s, slow ramp after ramp_start
+  double max_load_fraction = 1.5;  // give up (no slip) above this
+  double slip_speed = 1e-4;     // m/s
+  double slip_spin = 1e-3;      // rad/s
+  double sliding_s = 0.05;      // after onset: load held, box slides, normality measured
+  bool measure_creep = true;
+  double creep_load_fraction = 0.9;
+  double creep_duration_s = 1.0;
+};
+
+struct PinchCreep {
+  double load_fraction = 0.0;
+  double duration_s = 0.0;
+  double slide_m = 0.0;
+  double spin_rad = 0.0;
+};
+
+struct PinchResult {
+  PinchSceneOptions scene;
+  PinchCapacity capacity;
+  std::optional<double> slip_load_fraction;  // empty: no slip up to max_load_fraction
+  PinchCreep creep;                          // zeros if not measured
+  std::optional<double> normality_angle_deg; // empty without slip
+  long steps = 0;
+};
+
+PinchResult run_pinch(const PinchSceneOptions& scene, const PinchProtocol& protocol = {});
+
+}  // namespace softfinger::sim

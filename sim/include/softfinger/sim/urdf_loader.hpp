@@ -1,0 +1,140 @@
+#pragma once
+// URDF to Bullet: builds rigid bodies and constraints from a URDF file (urdfdom's model) and reads
+// the softfinger extension elements of the same file (TinyXML2).
+//
+// What becomes what (SI units throughout: m, kg, kg m^2, rad, N, N m):
+//   <link>       one btRigidBody. Its Bullet frame is the link's centre of mass with the principal
+//                axes of <inertial>; <collision> boxes, cylinders (axis = z of the collision
+//                frame) and spheres become its shape (a compound when there are several or they
+//                are off the centre of mass). Meshes are rejected.
+//   <joint>      fixed -> btFixedConstraint; revolute, continuous, prismatic ->
+//                btGeneric6DofSpring2Constraint whose frame x axis is the joint axis, with the
+//                <limit> lower/upper as limits (continuous: none). floating and planar are
+//                rejected, and so is non-zero <dynamics> (not modelled, so not silently
+//                dropped). <calibration> and <safety_controller> do not affect physics.
+//   <mimic>      between two prismatic joints on the same kinematic parent: one more constraint
+//                row, q = multiplier * q_leader + offset (sim/src/prismatic_coupling.hpp); the
+//                gripper's fingers use it as a real gripper uses its rack and pinion. Other
+//                mimics are rejected.
+//   fixed base   with UrdfLoadOptions::fixed_base the root link is a kinematic body at base_pose;
+//                links hanging from it through fixed or kinematic joints are kinematic too.
+//
+// Extension elements, children of <robot>; other URDF tools ignore them (check_urdf passes):
+//   <softfinger:fingertip link="tip" shape="hemicylinder|hemisphere" radius="0.01"
+//        length="0.02" axis="0 0 1"   (hemicylinder only; axis in the link frame)
+//        mu="0.8" k="2"               (k may be "inf")
+//        modulus="1e6" poisson="0.5"  (Hertz contact size)  or  c="0.004" gamma="0.2569" (fit)/>
+//     Every parameter is required (no silent defaults); the link's single collision must be the
+//     matching cylinder (same radius, length and axis) or sphere (same radius).
+//   <softfinger:drive joint="name" mode="kinematic|effort|passive"/>
+//     kinematic: the simulation sets the joint position (set_joint_position); the child link is
+//                a kinematic body, so the parent must be kinematic too (fixed base).
+//     effort:    a motor whose force (prismatic, N) or torque (revolute, N m) is a setpoint
+//                (set_joint_effort); it drives at <limit velocity> towards the sign of the
+//                setpoint and is bounded by the setpoint, so whenever the joint is blocked (a
+//                finger pressing on an object) it pushes with exactly the setpoint.
+//     passive:   the default; limits only.
+//
+// Errors: std::invalid_argument "<file>: <what> '<name>': <what is wrong>", for example
+//   "urdf/bad.urdf: fingertip 'left_fingertip': missing attribute 'mu'".
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <LinearMath/btTransform.h>
+
+#include "softfinger/plugin/fingertip.hpp"
+
+class btDiscreteDynamicsWorld;
+class btRigidBody;
+class btTypedConstraint;
+namespace softfinger::plugin {
+class SoftFingerSolver;
+}
+
+namespace softfinger::sim {
+
+struct UrdfLoadOptions {
+  // World pose of the root link's frame.
+  btTransform base_pose = btTransform::getIdentity();
+  // true: the root link is kinematic (bolted to the world, or moved by the simulation); needed by
+  // kinematic drives. false: every link is dynamic (an object to grasp).
+  bool fixed_base = false;
+  // Replaces the <inertial> origin (centre of mass, m, in the link frame) of the named links and
+  // keeps their inertia tensor about the centre of mass. How urdf/bar.urdf's offset is set.
+  std::map<std::string, std::array<double, 3>> centre_of_mass;
+  // Bullet friction coefficient of every body except fingertips, which get their mu. Bullet
+  // multiplies the two bodies' coefficients, so 1 makes a fingertip contact use the fingertip's mu.
+  double friction = 1.0;
+  // false: links of this model never collide with each other.
+  bool self_collision = false;
+};
+
+enum class JointType { fixed, revolute, continuous, prismatic };
+enum class JointDrive { passive, kinematic, effort };
+
+// A fingertip body and its soft-finger description, ready for registration with the plugin.
+struct LoadedFingertip {
+  std::string link;
+  btRigidBody* body = nullptr;
+  // description.axis is in the body's (centre-of-mass) frame; description.name is the link name.
+  plugin::FingertipDescription description;
+};
+
+// A model added to a Bullet world. Owns its shapes, bodies and constraints and removes them from
+// the world when destroyed, so the world must outlive it. Movable, not copyable.
+class UrdfModel {
+ public:
+  // Reads `path`, validates it and adds the model to `world`. Throws std::invalid_argument naming
+  // the file and the link, joint or fingertip that is wrong.
+  static UrdfModel load(const std::string& path, btDiscreteDynamicsWorld& world,
+                        const UrdfLoadOptions& options = {});
+
+  UrdfModel(UrdfModel&&) noexcept;
+  UrdfModel& operator=(UrdfModel&&) noexcept;
+  ~UrdfModel();
+
+  const std::string& name() const;    // <robot name>
+  const std::string& source() const;  // the file it came from
+
+  std::vector<std::string> link_names() const;   // sorted
+  std::vector<std::string> joint_names() const;  // sorted
+  // Throw std::invalid_argument "<file>: unknown link '<name>'" (or joint) for a name not in it.
+  btRigidBody& body(std::string_view link) const;
+  btTransform link_world_transform(std::string_view link) const;  // the URDF link frame
+  JointType joint_type(std::string_view joint) const;
+  JointDrive joint_drive(std::string_view joint) const;
+  // {lower, upper} from <limit> (m or rad); continuous joints: {-inf, inf}.
+  std::array<double, 2> joint_limits(std::string_view joint) const;
+  double joint_effort_limit(std::string_view joint) const;  // <limit effort>, N or N m
+  // The constraint of a joint with a dynamic child, nullptr for kinematic and fixed-to-kinematic
+  // joints.
+  btTypedConstraint* constraint(std::string_view joint) const;
+
+  // Joint position (m or rad): set for kinematic joints, measured from the bodies otherwise.
+  double joint_position(std::string_view joint) const;
+  // Kinematic joints only; within the joint's limits. Moves the kinematic links at once; Bullet
+  // derives their velocity from the jump at its next step, so ramp the value once per step for a
+  // smooth motion (and step with one substep per call for exact velocities).
+  void set_joint_position(std::string_view joint, double position);
+  // Effort joints only; |effort| <= <limit effort>. 0 switches the motor off (joint free).
+  void set_joint_effort(std::string_view joint, double effort);
+  double joint_effort(std::string_view joint) const;
+
+  const std::vector<LoadedFingertip>& fingertips() const;
+  // The fingertip of a link; throws naming the link if it is not a fingertip.
+  const LoadedFingertip& fingertip(std::string_view link) const;
+  // Registers every fingertip of the model with the solver (the world's constraint solver).
+  void register_fingertips(plugin::SoftFingerSolver& solver) const;
+
+  struct Impl;
+
+ private:
+  explicit UrdfModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace softfinger::sim

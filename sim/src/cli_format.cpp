@@ -1,0 +1,94 @@
+#include "softfinger/sim/cli_format.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace softfinger::sim {
+
+nlohmann::json json_number(double value) {
+  // A runtime_error (exit code 1): a computation failed for inputs that passed every check.
+  if (std::isnan(value)) throw std::runtime_error("a computed value is NaN; nothing written");
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  return value;
+}
+
+double number_from_json(const nlohmann::json& value) {
+  if (value.is_number()) return value.get<double>();
+  if (value == "inf") return INFINITY;
+  if (value == "-inf") return -INFINITY;
+  throw std::invalid_argument("number_from_json: not a number or \"inf\": " + value.dump());
+}
+
+std::string exact_number(double value) {
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+std::string fixed_number(double value, int decimals) {
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+models::FingertipShape parse_shape_option(std::string_view name, std::string_view option) {
+  try {
+    return models::parse_fingertip_shape(name);
+  } catch (const std::invalid_argument& e) {
+    // The models' message names its own parameter ("shape: ..."); say which option it was.
+    const std::string message = e.what();
+    const std::size_t colon = message.find(": ");
+    const std::string reason = colon == std::string::npos ? message : message.substr(colon + 2);
+    throw std::invalid_argument(std::string(option) + ": " + reason);
+  }
+}
+
+models::CorAxis parse_axis_option(std::string_view name, std::string_view option) {
+  if (name == "x") return models::CorAxis::x;
+  if (name == "y") return models::CorAxis::y;
+  throw std::invalid_argument(std::string(option) + ": unknown COR axis '" + std::string(name) +
+                              "' (expected x or y)");
+}
+
+std::string_view to_string(models::CorAxis axis) { return axis == models::CorAxis::x ? "x" : "y"; }
+
+void require_cor_distance(double d, std::string_view option) {
+  if (d >= 0.0) return;  // includes +inf (pure translation); NaN and negatives fall through
+  throw std::invalid_argument(std::string(option) + ": COR distance must be >= 0 or inf (got " +
+                              exact_number(d) + ")");
+}
+
+std::string format_text_table(std::string_view title, const std::vector<std::string>& header,
+                              const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> widths(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) widths[c] = header[c].size();
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size() && c < widths.size(); ++c) {
+      widths[c] = std::max(widths[c], row[c].size());
+    }
+  }
+  std::ostringstream out;
+  const auto write_row = [&](const std::vector<std::string>& row) {
+    for (std::size_t c = 0; c < widths.size(); ++c) {
+      const std::string cell = c < row.size() ? row[c] : std::string();
+      if (c > 0) out << "  ";
+      out << std::string(widths[c] - std::min(widths[c], cell.size()), ' ') << cell;
+    }
+    out << '\n';
+  };
+  out << title << '\n';
+  write_row(header);
+  std::size_t total = 0;
+  for (std::size_t w : widths) total += w;
+  out << std::string(total + 2 * (widths.empty() ? 0 : widths.size() - 1), '-') << '\n';
+  for (const auto& row : rows) write_row(row);
+  return out.str();
+}
+
+}  // namespace softfinger::sim

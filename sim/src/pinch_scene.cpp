@@ -1,0 +1,307 @@
+#include "softfinger/sim/pinch_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "softfinger/models/fingertip_shape.hpp"
+#include "softfinger/models/limit_surface.hpp"
+#include "softfinger/plugin/pitch_table.hpp"
+
+namespace softfinger::sim {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+// Collision margin of every shape: small against the 10 mm fingertip (Bullet's 40 mm default
+// would swallow it) and large enough for stable convex-convex contact.
+constexpr btScalar kMargin = btScalar(0.0005);
+
+void validate(const PinchSceneOptions& o) {
+  plugin::validate(o.fingertip);
+  models::require_positive(o.grip_force, "grip_force");
+  models::require_positive(o.box_mass, "mass");
+  models::require_positive(o.box_edge, "box_edge");
+  models::require_positive(o.fingertip_mass, "fingertip_mass");
+  models::require_positive(o.time_step, "dt");
+  if (!(o.load_angle_deg >= 0.0 && o.load_angle_deg <= 90.0))
+    throw std::invalid_argument("load_angle_deg: must be in [0, 90] (got " +
+                                std::to_string(o.load_angle_deg) + ")");
+  if (o.solver_iterations < 1)
+    throw std::invalid_argument("solver_iterations: must be >= 1 (got " +
+                                std::to_string(o.solver_iterations) + ")");
+}
+
+// The hemicylinder as Bullet sees it: a prism of kCylinderFacets flat faces around the y axis,
+// with its vertices on the circle of radius R and an edge (not a face) towards -x and +x. Bullet's
+// cylinder shape touches a face at one rim point per query (one manifold point at an end of the
+// line); the prism is polyhedral, so Bullet clips it against the face and gets both ends of the
+// line of contact at once (l = L/2 exactly). An edge rather than a face, because a face would
+// give the line a width (its two sides) and let the normal rows resist a rotation about the
+// line, which a line contact cannot do.
+constexpr int kCylinderFacets = 16;
+std::unique_ptr<btCollisionShape> cylinder_hull(btScalar radius, btScalar length) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (int i = 0; i < kCylinderFacets; ++i) {
+    const double angle = 2.0 * std::numbers::pi * i / kCylinderFacets;  // i = 0 and n/2 on x
+    const btScalar x = btScalar(double(radius) * std::cos(angle));
+    const btScalar z = btScalar(double(radius) * std::sin(angle));
+    hull->addPoint(btVector3(x, -length / 2, z), false);
+    hull->addPoint(btVector3(x, length / 2, z), false);
+  }
+  hull->recalcLocalAabb();
+  hull->setMargin(kMargin);
+  hull->initializePolyhedralFeatures();
+  return hull;
+}
+
+plugin::FingertipDescription scene_fingertip(const PinchSceneOptions& o) {
+  plugin::FingertipDescription f = o.fingertip;
+  f.axis = {0.0, 1.0, 0.0};
+  return f;
+}
+
+}  // namespace
+
+PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
+  const plugin::FingertipDescription f = scene_fingertip(o);
+  const models::ContactSizeLaw law = plugin::contact_size_law(f);
+  PinchCapacity cap;
+  cap.c = law.c;
+  cap.gamma = law.gamma;
+  cap.half_width = law.c * std::pow(o.grip_force, law.gamma);
+  if (f.shape == models::FingertipShape::hemicylinder) {
+    cap.half_length = 0.5 * f.length;
+    cap.beta = cap.half_length / cap.half_width;
+    cap.pitch = plugin::PitchTable::shared(f.k)(cap.beta);
+  } else {
+    cap.beta = 1.0;
+    cap.pitch = models::disc_pitch(f.k);
+  }
+  cap.force = 2.0 * f.mu * o.grip_force;
+  cap.torque = 2.0 * cap.pitch * cap.half_width * f.mu * o.grip_force;
+  return cap;
+}
+
+PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
+  validate(options_);
+  capacity_ = pinch_capacity(options_);
+  const plugin::FingertipDescription tip = scene_fingertip(options_);
+
+  collision_configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_configuration_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  if (options_.friction == PinchFriction::soft) {
+    auto solver = std::make_unique<plugin::SoftFingerSolver>();
+    soft_solver_ = solver.get();
+    solver_ = std::move(solver);
+  } else {
+    solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  }
+  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                     solver_.get(), collision_configuration_.get());
+  world_->setGravity(btVector3(0, 0, 0));
+  world_->getSolverInfo().m_numIterations = options_.solver_iterations;
+
+  const btScalar half = btScalar(0.5 * options_.box_edge);
+  auto box_shape = std::make_unique<btBoxShape>(btVector3(half, half, half));
+  box_shape->setMargin(kMargin);
+  box_shape->initializePolyhedralFeatures();
+  btVector3 box_inertia;
+  box_shape->calculateLocalInertia(btScalar(options_.box_mass), box_inertia);
+  motion_states_.push_back(std::make_unique<btDefaultMotionState>(btTransform::getIdentity()));
+  box_ = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
+      btScalar(options_.box_mass), motion_states_.back().get(), box_shape.get(), box_inertia));
+  box_->setActivationState(DISABLE_DEACTIVATION);
+  box_->setDamping(0, 0);
+  shapes_.push_back(std::move(box_shape));
+  world_->addRigidBody(box_.get());
+
+  const btScalar R = btScalar(tip.radius);
+  std::unique_ptr<btCollisionShape> tip_shape;
+  if (tip.shape == models::FingertipShape::hemicylinder) {
+    tip_shape = cylinder_hull(R, btScalar(tip.length));
+  } else {
+    tip_shape = std::make_unique<btSphereShape>(R);
+  }
+  btVector3 tip_inertia;
+  tip_shape->calculateLocalInertia(btScalar(options_.fingertip_mass), tip_inertia);
+  for (int side = 0; side < 2; ++side) {
+    const btScalar x = (side == 0 ? -1 : 1) * (half + R);  // touching the face
+    motion_states_.push_back(std::make_unique<btDefaultMotionState>(
+        btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0))));
+    auto body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
+        btScalar(options_.fingertip_mass), motion_states_.back().get(), tip_shape.get(), tip_inertia));
+    body->setLinearFactor(btVector3(1, 0, 0));
+    body->setAngularFactor(btVector3(0, 0, 0));
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setDamping(0, 0);
+    if (soft_solver_ != nullptr) {
+      soft_solver_->register_fingertip(*body, tip);
+    } else {
+      // Bullet's own friction: combined friction = product, combined spinning friction =
+      // spinning(tip) * friction(box) (btManifoldResult), so the box gets 1 and the tip mu and
+      // lambda a mu. Bullet creates spinning rows only with rolling friction > 0; we give the
+      // rolling friction the same value.
+      const btScalar torsion = btScalar(capacity_.pitch * capacity_.half_width * tip.mu);
+      body->setFriction(btScalar(tip.mu));
+      body->setSpinningFriction(torsion);
+      body->setRollingFriction(torsion);
+    }
+    world_->addRigidBody(body.get());
+    fingertips_[side] = std::move(body);
+  }
+  box_->setFriction(1);
+  shapes_.push_back(std::move(tip_shape));
+}
+
+PinchScene::~PinchScene() {
+  for (auto& tip : fingertips_) world_->removeRigidBody(tip.get());
+  world_->removeRigidBody(box_.get());
+  // The soft solver must unregister while the bodies exist: world_ first, then solver_.
+  world_.reset();
+  solver_.reset();
+}
+
+void PinchScene::step(double s) { step(s, options_.grip_force); }
+
+void PinchScene::step(double s, double N) {
+  fingertips_[0]->applyCentralForce(btVector3(btScalar(N), 0, 0));
+  fingertips_[1]->applyCentralForce(btVector3(btScalar(-N), 0, 0));
+  const double theta = options_.load_angle_deg * kDegree;
+  box_->applyCentralForce(btVector3(0, 0, btScalar(s * capacity_.force * std::cos(theta))));
+  box_->applyTorque(btVector3(btScalar(s * capacity_.torque * std::sin(theta)), 0, 0));
+  const btScalar dt = btScalar(options_.time_step);
+  world_->stepSimulation(dt, 0, dt);
+  ++steps_;
+}
+
+void PinchScene::settle(double seconds) {
+  // The grip rises smoothly over the first half with the box's rotation locked, then is held
+  // with the box free. A pinch is statically indeterminate: gripping a free box at once lets the
+  // first, one-sided contact points tilt it, and friction then locks that tilt in (internal
+  // friction that costs capacity). Locking the rotation while the grip builds up keeps the box
+  // square to the fingertips, as a hand placing it would.
+  const long n = std::lround(seconds / options_.time_step);
+  const long rise = n / 2;
+  box_->setAngularFactor(btVector3(0, 0, 0));
+  for (long i = 0; i < n; ++i) {
+    if (i == rise) box_->setAngularFactor(btVector3(1, 1, 1));
+    const double ramp = i < rise ? 0.5 - 0.5 * std::cos(std::numbers::pi * double(i + 1) / double(rise)) : 1.0;
+    step(0.0, ramp * options_.grip_force);
+  }
+}
+
+void PinchScene::set_friction_enabled(bool enabled) {
+  plugin::FingertipDescription tip = scene_fingertip(options_);
+  if (!enabled) tip.mu = 0.0;
+  for (auto& body : fingertips_) {
+    if (soft_solver_ != nullptr)
+      soft_solver_->register_fingertip(*body, tip);  // replaces the description
+    else
+      body->setFriction(btScalar(tip.mu));
+  }
+}
+
+PinchScene::Pose PinchScene::box_pose() const {
+  return {box_->getWorldTransform().getOrigin(), box_->getWorldTransform().getRotation()};
+}
+
+double PinchScene::slide_between(const Pose& from, const Pose& to) {
+  return std::abs(double(to.position.z() - from.position.z()));
+}
+
+double PinchScene::spin_between(const Pose& from, const Pose& to) {
+  const btQuaternion relative = to.orientation * from.orientation.inverse();
+  return std::abs(double(relative.getAngleShortestPath()));
+}
+
+namespace {
+
+// Angle between the box's slip twist (v, rho omega) and the normalised friction (or load)
+// direction, in degrees (issue 3, "Sliding direction").
+double normality_angle(PinchScene& scene) {
+  const PinchCapacity& cap = scene.capacity();
+  const double vz = scene.box().getLinearVelocity().z();
+  const double wx = scene.box().getAngularVelocity().x();
+  double fz = 0.0, mx = 0.0, rho = cap.pitch * cap.half_width;
+  if (plugin::SoftFingerSolver* solver = scene.soft_solver()) {
+    double force_limit = 0.0, moment_limit = 0.0, friction_z = 0.0, friction_x = 0.0;
+    for (const plugin::PatchReport& r : solver->patch_reports()) {
+      if (r.object != &scene.box()) continue;
+      force_limit += r.force_limit;
+      moment_limit += r.moment_limit;
+      friction_z += r.friction_force.z();
+      friction_x += r.friction_moment * r.normal.x();
+    }
+    if (force_limit > 0.0 && moment_limit > 0.0) {
+      // Friction opposes the slip: compare the twist with minus the friction.
+      fz = -friction_z / force_limit;
+      mx = -friction_x / moment_limit;
+      rho = moment_limit / force_limit;  // lambda a of the patches themselves
+    }
+  } else {
+    const double theta = scene.options().load_angle_deg * kDegree;
+    fz = std::cos(theta);
+    mx = std::sin(theta);
+  }
+  const double tz = vz, tx = rho * wx;
+  const double dot = tz * fz + tx * mx;
+  const double norms = std::hypot(tz, tx) * std::hypot(fz, mx);
+  if (!(norms > 0.0)) return 180.0;
+  return std::acos(std::clamp(dot / norms, -1.0, 1.0)) / kDegree;
+}
+
+bool slipping(PinchScene& scene, const PinchProtocol& p) {
+  return std::abs(double(scene.box().getLinearVelocity().z())) > p.slip_speed ||
+         std::abs(double(scene.box().getAngularVelocity().x())) > p.slip_spin;
+}
+
+}  // namespace
+
+PinchResult run_pinch(const PinchSceneOptions& options, const PinchProtocol& p) {
+  PinchResult result;
+  result.scene = options;
+  {
+    PinchScene scene(options);
+    result.capacity = scene.capacity();
+    const double dt = options.time_step;
+    scene.settle(p.settle_s);
+    const long fast_steps = std::lround(p.fast_ramp_s / dt);
+    for (long i = 1; i <= fast_steps; ++i) scene.step(p.ramp_start * double(i) / double(fast_steps));
+    double s = p.ramp_start;
+    while (s <= p.max_load_fraction) {
+      s += p.ramp_rate * dt;
+      scene.step(s);
+      if (slipping(scene, p)) {
+        result.slip_load_fraction = s;
+        break;
+      }
+    }
+    if (result.slip_load_fraction) {
+      const long sliding_steps = std::lround(p.sliding_s / dt);
+      for (long i = 0; i < sliding_steps; ++i) scene.step(s);
+      result.normality_angle_deg = normality_angle(scene);
+    }
+    result.steps += scene.steps();
+  }
+  if (p.measure_creep) {
+    PinchScene scene(options);
+    const double dt = options.time_step;
+    scene.settle(p.settle_s);
+    const long fast_steps = std::lround(p.fast_ramp_s / dt);
+    for (long i = 1; i <= fast_steps; ++i)
+      scene.step(p.creep_load_fraction * double(i) / double(fast_steps));
+    const PinchScene::Pose start = scene.box_pose();
+    const long hold_steps = std::lround(p.creep_duration_s / dt);
+    for (long i = 0; i < hold_steps; ++i) scene.step(p.creep_load_fraction);
+    const PinchScene::Pose end = scene.box_pose();
+    result.creep = {p.creep_load_fraction, p.creep_duration_s, PinchScene::slide_between(start, end),
+                    PinchScene::spin_between(start, end)};
+    result.steps += scene.steps();
+  }
+  return result;
+}
+
+}  // namespace softfinger::sim

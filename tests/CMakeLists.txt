@@ -1,0 +1,43 @@
+# GoogleTest suites and Google Benchmark programs, one folder per library (tests/models,
+# tests/plugin, tests/sim), a test file per source file:
+#   <name>_test.cpp  -> a GoogleTest executable run by ctest
+#   <name>_bench.cpp -> a Google Benchmark executable, built but run by hand (performance is
+#                       measured, never asserted on time)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# softfinger_add_area_tests(<area> <library target>)
+function(softfinger_add_area_tests area library)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
+  foreach(source IN LISTS tests)
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${area}_${name} ${source})
+    target_link_libraries(${area}_${name} PRIVATE ${library} GTest::gtest GTest::gmock
+                                                  GTest::gtest_main softfinger_warnings)
+    target_include_directories(${area}_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${area}_${name} PRIVATE
+      SOFTFINGER_EXE="$<TARGET_FILE:softfinger>"
+      SOFTFINGER_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
+      SOFTFINGER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    if(area STREQUAL "sim")  # the CLI contract tests run the real binary
+      add_dependencies(${area}_${name} softfinger)
+    endif()
+    gtest_discover_tests(${area}_${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${area})
+  endforeach()
+  file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_bench.cpp)
+  foreach(source IN LISTS benches)
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${library} benchmark::benchmark benchmark::benchmark_main
+                                          softfinger_warnings)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endforeach()
+endfunction()
+
+softfinger_add_area_tests(models softfinger::models)
+if(TARGET softfinger_plugin)
+  softfinger_add_area_tests(plugin softfinger::plugin)
+endif()
+softfinger_add_area_tests(sim softfinger::sim)

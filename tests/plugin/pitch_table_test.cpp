@@ -1,0 +1,67 @@
+// lambda(k, beta) from the table against the converged integration (models/limit_surface).
+#include "softfinger/plugin/pitch_table.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "softfinger/models/limit_surface.hpp"
+
+namespace softfinger::plugin {
+namespace {
+
+// Worst relative error at points between the nodes (where interpolation is worst), over the
+// whole tabulated range, for the default k and the profiles of MODEL.md (1, 4, uniform).
+double worst_error(double k, int samples) {
+  const PitchTable& table = PitchTable::shared(k);
+  double worst = 0.0;
+  const double u0 = std::log(PitchTable::kBetaMin), u1 = std::log(PitchTable::kBetaMax);
+  for (int i = 0; i < samples; ++i) {
+    // Irrational stride: samples fall at every position between nodes.
+    const double u = u0 + (u1 - u0) * std::fmod(0.5 + i * 0.6180339887498949, 1.0);
+    const double beta = std::exp(u);
+    const double exact = models::rectangle_pitch(k, beta);
+    worst = std::max(worst, std::abs(table(beta) / exact - 1.0));
+  }
+  return worst;
+}
+
+TEST(PitchTable, AccurateOverRangeForDefaultProfile) {
+  const double worst = worst_error(2.0, 300);
+  std::printf("k = 2: worst relative error %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);  // the accuracy the header states; the issue requires 1e-4
+}
+
+TEST(PitchTable, AccurateForOtherProfiles) {
+  for (double k : {1.0, 4.0, std::numeric_limits<double>::infinity()}) {
+    const double worst = worst_error(k, 120);
+    std::printf("k = %g: worst relative error %.3g\n", k, worst);
+    EXPECT_LT(worst, 1e-6) << "k = " << k;
+  }
+}
+
+TEST(PitchTable, ExactAtNodesWithinIntegrationTolerance) {
+  const PitchTable& table = PitchTable::shared(2.0);
+  EXPECT_NEAR(table(1.0) / models::rectangle_pitch(2.0, 1.0), 1.0, 1e-9);  // beta = 1 is a node
+}
+
+TEST(PitchTable, BelowRangeIsTheStripLimit) {
+  // Clamping at beta_min: lambda(1e-5) differs from lambda(beta_min) by less than 1e-4 relative.
+  const double strip = models::rectangle_pitch(2.0, 1e-5);
+  EXPECT_NEAR(PitchTable::shared(2.0)(0.0) / strip, 1.0, 1e-4);
+  EXPECT_NEAR(PitchTable::shared(2.0)(1e-5) / strip, 1.0, 1e-4);
+}
+
+TEST(PitchTable, AboveRangeFollowsLongPatchAsymptote) {
+  const double beta = 3e3;
+  EXPECT_NEAR(PitchTable::shared(2.0)(beta) / models::rectangle_pitch(2.0, beta), 1.0, 1e-4);
+}
+
+TEST(PitchTable, RefusesBadShapeFactor) {
+  EXPECT_THROW(PitchTable(0.0), std::invalid_argument);
+  EXPECT_THROW(PitchTable(-1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace softfinger::plugin

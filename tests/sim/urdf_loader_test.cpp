@@ -1,0 +1,520 @@
+// URDF loader (sim/src/urdf_loader.cpp, urdf_extension.cpp) and the gripper handle: every model in
+// urdf/ loads into Bullet with the structure its file describes, joints move about the right axes
+// within their limits, effort drives apply their setpoint, and bad files give messages naming the
+// file, the link or joint and the problem. Bad files live in tests/data/urdf/ (STYLE.md point 8).
+#include <btBulletDynamicsCommon.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "softfinger/plugin/soft_finger_solver.hpp"
+#include "softfinger/sim/gripper_handle.hpp"
+#include "softfinger/sim/urdf_loader.hpp"
+
+namespace softfinger::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kUrdfDir = SOFTFINGER_URDF_DIR;
+const std::string kBadDir = std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf";
+constexpr double kGravity = 9.81;
+constexpr double kDt = 1.0 / 1000.0;  // s; one substep per call so kinematic velocities are exact
+
+// A plain Bullet world (Bullet's own solver unless a test swaps in the plugin's).
+struct World {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+
+  explicit World(int solver_iterations = 10) {  // 10: Bullet's default
+    world.setGravity(btVector3(0, 0, btScalar(-kGravity)));
+    world.getSolverInfo().m_numIterations = solver_iterations;
+  }
+  void step(int steps) {
+    for (int i = 0; i < steps; ++i) world.stepSimulation(btScalar(kDt), 0, btScalar(kDt));
+  }
+};
+
+UrdfLoadOptions fixed_at(const btVector3& origin) {
+  UrdfLoadOptions options;
+  options.fixed_base = true;
+  options.base_pose = btTransform(btQuaternion::getIdentity(), origin);
+  return options;
+}
+
+// The message of the std::invalid_argument that loading `path` throws ("" and a failure if none).
+std::string load_error(const std::string& path,
+                       const UrdfLoadOptions& options = fixed_at({0, 0, 0})) {
+  World w;
+  try {
+    UrdfModel::load(path, w.world, options);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(w.world.getNumCollisionObjects(), 0) << "a failed load must leave the world empty";
+    return e.what();
+  }
+  ADD_FAILURE() << path << " loaded but should not have";
+  return "";
+}
+
+// Total contact force (normal and friction, N, world) between two bodies in the last step.
+btVector3 contact_force(btDiscreteDynamicsWorld& world, const btCollisionObject* a,
+                        const btCollisionObject* b) {
+  btVector3 impulse(0, 0, 0);
+  btDispatcher* dispatcher = world.getDispatcher();
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    const bool pair =
+        (m->getBody0() == a && m->getBody1() == b) || (m->getBody0() == b && m->getBody1() == a);
+    if (!pair) continue;
+    // Bullet's normal points towards body 0 and the impulses act on body 0 along it; report the
+    // force on `b`.
+    const btScalar sign = m->getBody0() == b ? 1 : -1;
+    for (int j = 0; j < m->getNumContacts(); ++j) {
+      const btManifoldPoint& p = m->getContactPoint(j);
+      impulse += sign * (p.m_normalWorldOnB * p.getAppliedImpulse() +
+                         p.m_lateralFrictionDir1 * p.m_appliedImpulseLateral1 +
+                         p.m_lateralFrictionDir2 * p.m_appliedImpulseLateral2);
+    }
+  }
+  return impulse / btScalar(kDt);
+}
+
+// ---- every file in urdf/ -----------------------------------------------------------------------
+
+TEST(UrdfLoader, EveryModelInUrdfDirLoads) {
+  std::set<std::string> loaded;
+  for (const auto& entry : std::filesystem::directory_iterator(kUrdfDir)) {
+    if (entry.path().extension() != ".urdf") continue;
+    const std::string file = entry.path().filename().string();
+    World w;
+    // Grippers have kinematic wrists and need a fixed base; objects are free bodies.
+    UrdfLoadOptions options;
+    options.fixed_base = file.rfind("gripper_", 0) == 0;
+    const UrdfModel model = UrdfModel::load(entry.path().string(), w.world, options);
+    EXPECT_EQ(w.world.getNumCollisionObjects(), int(model.link_names().size())) << file;
+    w.step(10);
+    for (const auto& link : model.link_names()) {
+      const btVector3 p = model.body(link).getWorldTransform().getOrigin();
+      EXPECT_TRUE(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()))
+          << file << " " << link;
+    }
+    loaded.insert(file);
+  }
+  // The five models, so that an empty or renamed urdf/ cannot pass.
+  for (const char* file : {"gripper_hemicylinder.urdf", "gripper_hemisphere.urdf", "box.urdf",
+                           "cylinder.urdf", "bar.urdf"})
+    EXPECT_EQ(loaded.count(file), 1u) << file;
+}
+
+TEST(UrdfLoader, GripperStructureAndFingertipParameters) {
+  for (const char* file : {"gripper_hemicylinder.urdf", "gripper_hemisphere.urdf"}) {
+    World w;
+    const UrdfModel gripper =
+        UrdfModel::load(kUrdfDir + "/" + file, w.world, fixed_at({0, 0, 0.3}));
+    EXPECT_EQ(gripper.joint_drive("lift"), JointDrive::kinematic);
+    EXPECT_EQ(gripper.joint_drive("wrist_pitch"), JointDrive::kinematic);
+    EXPECT_EQ(gripper.joint_drive("left_finger"), JointDrive::effort);
+    EXPECT_EQ(gripper.joint_type("left_tip_joint"), JointType::fixed);
+    // Kinematic wrist (no constraint), dynamic fingers held by constraints.
+    EXPECT_TRUE(gripper.body("palm").isKinematicObject());
+    EXPECT_TRUE(gripper.body("lift_link").isKinematicObject());
+    EXPECT_FALSE(gripper.body("left_finger_link").isStaticOrKinematicObject());
+    EXPECT_EQ(gripper.constraint("wrist_roll"), nullptr);
+    ASSERT_NE(gripper.constraint("left_finger"), nullptr);
+    ASSERT_NE(gripper.constraint("right_tip_joint"), nullptr);
+    // The finger's mass and principal inertia as written in the file (0.0432 kg aluminium box).
+    const btRigidBody& finger = gripper.body("left_finger_link");
+    EXPECT_NEAR(1.0 / finger.getInvMass(), 0.0432, 1e-7);  // float storage of the mass
+    EXPECT_NEAR(1.0 / finger.getInvInertiaDiagLocal().x(), 2.3400e-5, 1e-10);
+
+    ASSERT_EQ(gripper.fingertips().size(), 2u);
+    const bool cylinder = std::string(file) == "gripper_hemicylinder.urdf";
+    for (const auto& tip : gripper.fingertips()) {
+      const plugin::FingertipDescription& d = tip.description;
+      EXPECT_EQ(tip.body, &gripper.body(tip.link));
+      EXPECT_EQ(d.name, tip.link);
+      EXPECT_EQ(d.shape, cylinder ? models::FingertipShape::hemicylinder
+                                  : models::FingertipShape::hemisphere);
+      EXPECT_DOUBLE_EQ(d.radius, 0.01);
+      EXPECT_DOUBLE_EQ(d.mu, 0.8);
+      EXPECT_DOUBLE_EQ(d.k, 2.0);
+      EXPECT_EQ(d.contact_size.kind, plugin::ContactSizeSpec::Kind::hertz);
+      EXPECT_DOUBLE_EQ(d.contact_size.modulus, 1.0e6);
+      EXPECT_DOUBLE_EQ(d.contact_size.poisson, 0.5);
+      EXPECT_NEAR(tip.body->getFriction(), 0.8, 1e-7);  // Bullet's fallback friction is mu
+      if (cylinder) {
+        EXPECT_DOUBLE_EQ(d.length, 0.02);
+        // The approach axis: world z with the wrist at rest, whatever the finger's rotation.
+        const btVector3 axis_world =
+            tip.body->getWorldTransform().getBasis() *
+            btVector3(btScalar(d.axis[0]), btScalar(d.axis[1]), btScalar(d.axis[2]));
+        EXPECT_NEAR(axis_world.z(), 1.0, 1e-6);
+      }
+    }
+  }
+}
+
+TEST(UrdfLoader, OpenGripperPlacesFingertipsAt70mmEitherSideOfTheGripPoint) {
+  World w;
+  const btVector3 base(0.1f, -0.2f, 0.3f);
+  const UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemicylinder.urdf", w.world, fixed_at(base));
+  // float positions: 1e-6 m is a few ulps at 0.3 m.
+  const btVector3 left = gripper.link_world_transform("left_fingertip").getOrigin() - base;
+  const btVector3 right = gripper.link_world_transform("right_fingertip").getOrigin() - base;
+  EXPECT_NEAR(left.x(), 0.0, 1e-6);
+  EXPECT_NEAR(left.y(), 0.07, 1e-6);
+  EXPECT_NEAR(left.z(), 0.0, 1e-6);
+  EXPECT_NEAR(right.y(), -0.07, 1e-6);
+  EXPECT_NEAR(gripper.joint_position("left_finger"), 0.0, 1e-6);
+}
+
+TEST(UrdfLoader, CentreOfMassOverrideMovesTheBarsCentreOfMass) {
+  for (const double offset : {0.05, 0.08, -0.03}) {
+    World w;
+    UrdfLoadOptions options;
+    if (offset != 0.05) options.centre_of_mass["bar"] = {offset, 0.0, 0.0};  // 0.05: the file's own
+    const UrdfModel bar = UrdfModel::load(kUrdfDir + "/bar.urdf", w.world, options);
+    const btVector3 com = bar.body("bar").getCenterOfMassPosition();
+    EXPECT_NEAR(com.x(), offset, 1e-7) << offset;
+    // The link frame (the grip point) stays at the origin and the geometry with it: the collision
+    // box (a compound child offset by -com) is still centred there, 300 mm long.
+    EXPECT_NEAR(bar.link_world_transform("bar").getOrigin().length(), 0.0, 1e-7);
+    btVector3 low, high;
+    bar.body("bar").getAabb(low, high);
+    EXPECT_NEAR((low.x() + high.x()) / 2, 0.0, 1e-6);
+    EXPECT_GE(high.x() - low.x(), 0.30 - 1e-6);
+    EXPECT_LE(high.x() - low.x(), 0.30 + 0.01);  // plus Bullet's collision margins (mm)
+  }
+}
+
+// ---- joints ------------------------------------------------------------------------------------
+
+// Pendulum of tests/data/urdf/pendulum.urdf: bob m = 0.5 kg at L = 0.2 m along +y from a hinge
+// about x; I about the hinge = 8e-5 + m L^2.
+constexpr double kBobMass = 0.5;
+constexpr double kArm = 0.2;
+constexpr double kPivotInertia = 8e-5 + kBobMass * kArm * kArm;
+
+TEST(UrdfLoader, PassiveRevoluteJointFallsOntoItsLowerLimitAboutItsAxis) {
+  // 100 solver iterations: resting on its limit, the bob leaves Bullet's unconverged solve a
+  // steady error that shrinks as 1/iterations (5 mrad and 0.4 mm stretch at 10, 0.4 mrad and
+  // 0.04 mm at 100); the tolerances below are about twice that, far below the 1 rad or 0.1 m a
+  // wrong axis, sign or frame would give.
+  World w(100);
+  const UrdfModel pendulum =
+      UrdfModel::load(kBadDir + "/pendulum.urdf", w.world, fixed_at({0, 0, 1}));
+  w.step(3000);
+  EXPECT_NEAR(pendulum.joint_position("hinge"), -0.5, 1e-3);
+  // Rotation about +x by -0.5 takes the bob from (0, L, 0) to (0, L cos 0.5, -L sin 0.5).
+  const btVector3 bob = pendulum.body("bob").getCenterOfMassPosition() - btVector3(0, 0, 1);
+  EXPECT_NEAR(bob.x(), 0.0, 1e-6);  // nothing acts along x: float rounding only
+  EXPECT_NEAR(bob.y(), kArm * std::cos(0.5), 2e-4);
+  EXPECT_NEAR(bob.z(), -kArm * std::sin(0.5), 2e-4);
+}
+
+// Angular velocity after 40 ms from rest: (tau - m g L) / I * t while cos(theta) stays near 1.
+double pendulum_spin_after_40ms(double torque) {
+  World w;
+  UrdfModel pendulum = UrdfModel::load(kBadDir + "/pendulum.urdf", w.world, fixed_at({0, 0, 1}));
+  pendulum.set_joint_effort("hinge", torque);
+  w.step(40);
+  return pendulum.body("bob").getAngularVelocity().x();
+}
+
+TEST(UrdfLoader, EffortDrivenRevoluteJointAppliesItsTorqueSetpoint) {
+  const double weight_torque = kBobMass * kGravity * kArm;  // 0.981 N m at theta = 0
+  for (const double factor : {1.5, 0.5, 0.0}) {
+    const double torque = factor * weight_torque;
+    const double expected = (torque - weight_torque) / kPivotInertia * 0.040;
+    // 2 %: in 40 ms theta reaches about 0.04 rad, cos(theta) = 0.9992 changes the gravity torque by
+    // 0.08 % of m g L, i.e. up to 0.2 % of the net torque at factor 0.5 and 1.5; the rest is the
+    // hinge's locked rows (ERP) and the symplectic Euler step, both well under 1 %.
+    EXPECT_NEAR(pendulum_spin_after_40ms(torque), expected, 0.02 * std::abs(expected)) << factor;
+  }
+}
+
+TEST(UrdfLoader, EffortDrivenFingersCloseToTheirLimitAndOpenAgain) {
+  World w;
+  UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemisphere.urdf", w.world, fixed_at({0, 0, 0.5}));
+  GripperHandle handle(gripper);
+  handle.set_grip_force(5.0);
+  w.step(2000);  // 0.058 m at the motor's 0.05 m/s takes 1.16 s
+  // On the upper limit within its ERP-level error (sub-millimetre at 5 N).
+  EXPECT_NEAR(handle.finger_position(FingerSide::left), 0.058, 5e-4);
+  EXPECT_NEAR(handle.finger_position(FingerSide::right), 0.058, 5e-4);
+  // Closed: the fingertip surfaces 4 mm apart along the grip axis (world y).
+  const double gap = gripper.link_world_transform("left_fingertip").getOrigin().y() -
+                     gripper.link_world_transform("right_fingertip").getOrigin().y() - 2 * 0.01;
+  EXPECT_NEAR(gap, 0.004, 1e-3);
+  handle.open(5.0);
+  w.step(2000);
+  EXPECT_NEAR(handle.finger_position(FingerSide::left), 0.0, 5e-4);
+  EXPECT_NEAR(handle.finger_position(FingerSide::right), 0.0, 5e-4);
+}
+
+// ---- the grip force is the setpoint ------------------------------------------------------------
+
+// Fingertips close on a box bolted to the world; the force each fingertip puts on the box along
+// the grip axis (world y, pointing from the fingertip into the box), averaged over 1 s after 1 s
+// of closing (35 mm at 0.05 m/s) and settling. {left, right}.
+std::array<double, 2> mean_grip_force(const std::string& gripper_file, double setpoint) {
+  World w;
+  const btVector3 grip_point(0, 0, 0.3f);
+  UrdfModel gripper = UrdfModel::load(kUrdfDir + "/" + gripper_file, w.world, fixed_at(grip_point));
+  UrdfModel box = UrdfModel::load(kUrdfDir + "/box.urdf", w.world, fixed_at(grip_point));
+  GripperHandle handle(gripper);
+  handle.set_grip_force(setpoint);
+  w.step(1000);
+  std::array<double, 2> sum = {0.0, 0.0};
+  const int samples = 1000;
+  for (int i = 0; i < samples; ++i) {
+    w.step(1);
+    sum[0] -= contact_force(w.world, handle.fingertip(FingerSide::left).body, &box.body("box")).y();
+    sum[1] +=
+        contact_force(w.world, handle.fingertip(FingerSide::right).body, &box.body("box")).y();
+  }
+  return {sum[0] / samples, sum[1] / samples};
+}
+
+TEST(GripperHandle, FingertipPressesWithTheGripForceSetpointOnAFixedObject) {
+  for (const char* file : {"gripper_hemicylinder.urdf", "gripper_hemisphere.urdf"}) {
+    for (const double setpoint : {0.5, 5.0, 20.0}) {
+      const auto [left, right] = mean_grip_force(file, setpoint);
+      // Along the grip axis only the motor (exactly setpoint * dt per step while the finger is
+      // blocked: btGeneric6DofSpring2 clamps its row there) and the contact act on finger and
+      // fingertip, so the mean contact force is the setpoint up to the finger's momentum change
+      // over the window divided by it: the residual vibration (< 3e-4 m/s on 0.05 kg) bounds
+      // that by 3e-5 N; float sums of 1000 impulses add ~1e-6 relative.
+      const double tolerance = 5e-5 + 1e-5 * setpoint;
+      EXPECT_NEAR(left, setpoint, tolerance) << file << " " << setpoint << " N";
+      EXPECT_NEAR(right, setpoint, tolerance) << file << " " << setpoint << " N";
+    }
+  }
+}
+
+// ---- the coupled fingers (right_finger mimics left_finger) ------------------------------------
+
+// A free box between the fingers, no gravity (only the fingers act on it), closed on with 5 N;
+// returns the box's y (m) after `kick` (m/s along y) and 0.5 s more.
+double box_offset_after_grasp(double start_y, double kick) {
+  World w;
+  w.world.setGravity(btVector3(0, 0, 0));
+  const btVector3 grip_point(0, 0, 0.3f);
+  UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemisphere.urdf", w.world, fixed_at(grip_point));
+  UrdfLoadOptions free_box;
+  free_box.base_pose.setOrigin(grip_point + btVector3(0, btScalar(start_y), 0));
+  UrdfModel box = UrdfModel::load(kUrdfDir + "/box.urdf", w.world, free_box);
+  GripperHandle handle(gripper);
+  handle.set_grip_force(5.0);
+  w.step(1000);
+  box.body("box").setLinearVelocity(btVector3(0, btScalar(kick), 0));
+  w.step(500);
+  EXPECT_NEAR(handle.finger_position(FingerSide::left), handle.finger_position(FingerSide::right),
+              1e-4);  // the coupling row's ERP-level error
+  return box.body("box").getCenterOfMassPosition().y() - grip_point.y();
+}
+
+TEST(GripperHandle, CoupledFingersCentreAnOffCentreObject) {
+  // Starts 5 mm towards the left finger, which touches it first; the fingers keep equal
+  // openings, so the grasp ends centred. 0.2 mm: the two contacts' penetrations differ by the
+  // coupling's residual error, well under a millimetre.
+  EXPECT_NEAR(box_offset_after_grasp(0.005, 0.0), 0.0, 2e-4);
+}
+
+TEST(GripperHandle, CoupledFingersStopAGraspDriftingAlongTheGripAxis) {
+  // With two independent force-controlled fingers a kicked grasp keeps moving (0.02 m/s for
+  // 0.5 s is 10 mm); the coupling stops it within the impact, leaving well under 1 mm.
+  EXPECT_NEAR(box_offset_after_grasp(0.0, 0.02), 0.0, 1e-3);
+}
+
+// ---- the kinematic wrist -----------------------------------------------------------------------
+
+TEST(GripperHandle, WristFollowsLiftRollAndPitchAndTheFingersFollowTheWrist) {
+  World w;
+  const btVector3 base(0, 0, 0.3f);
+  UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemicylinder.urdf", w.world, fixed_at(base));
+  GripperHandle handle(gripper);
+  // Passive fingers would slide along their joints as the wrist accelerates: hold them open.
+  handle.open(1.0);
+  const double lift = 0.1, roll = 0.3, pitch = -0.4;
+  // Ramp over 0.5 s so that the fingers follow without a jolt.
+  const int ramp = 500;
+  for (int i = 1; i <= ramp; ++i) {
+    const double s = double(i) / ramp;
+    handle.set_lift(s * lift);
+    handle.set_wrist_angles(s * roll, s * pitch);
+    w.step(1);
+  }
+  w.step(500);
+  EXPECT_DOUBLE_EQ(handle.lift(), lift);
+  EXPECT_DOUBLE_EQ(handle.wrist_angles()[0], roll);
+  EXPECT_DOUBLE_EQ(handle.wrist_angles()[1], pitch);
+  // Palm frame = base * Tz(lift) * Rz(roll) * Ry(pitch) (lift, roll, pitch in that order).
+  const btTransform expected_palm =
+      btTransform(btQuaternion::getIdentity(), base + btVector3(0, 0, btScalar(lift))) *
+      btTransform(btQuaternion(btVector3(0, 0, 1), btScalar(roll))) *
+      btTransform(btQuaternion(btVector3(0, 1, 0), btScalar(pitch)));
+  const btTransform palm = gripper.link_world_transform("palm");
+  EXPECT_NEAR((palm.getOrigin() - expected_palm.getOrigin()).length(), 0.0, 1e-6);
+  EXPECT_NEAR(palm.getRotation().angleShortestPath(expected_palm.getRotation()), 0.0, 1e-5);
+  // The open fingertips sit 70 mm either side on the rotated grip axis (palm y); the constraint
+  // chain under gravity sags by the locked rows' ERP error, far below 0.5 mm.
+  const btVector3 left = gripper.link_world_transform("left_fingertip").getOrigin();
+  EXPECT_NEAR((left - expected_palm * btVector3(0, 0.07f, 0)).length(), 0.0, 5e-4);
+}
+
+// ---- registration with the plugin --------------------------------------------------------------
+
+TEST(UrdfLoader, RegisterFingertipsHandsBothFingertipsToTheSolver) {
+  World w;
+  plugin::SoftFingerSolver solver;
+  w.world.setConstraintSolver(&solver);
+  const UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemicylinder.urdf", w.world, fixed_at({0, 0, 0.3}));
+  gripper.register_fingertips(solver);
+  EXPECT_EQ(solver.fingertip_count(), 2);
+  const plugin::FingertipDescription* left =
+      solver.fingertip_description(gripper.body("left_fingertip"));
+  ASSERT_NE(left, nullptr);
+  EXPECT_EQ(left->name, "left_fingertip");
+  EXPECT_EQ(solver.fingertip_description(gripper.body("palm")), nullptr);
+  w.world.setConstraintSolver(&w.solver);
+}
+
+TEST(UrdfLoader, MeasuredFitAndInfiniteShapeFactorAreRead) {
+  World w;
+  const UrdfModel model = UrdfModel::load(kBadDir + "/fingertip_fit.urdf", w.world);
+  const plugin::FingertipDescription& d = model.fingertip("tip").description;
+  EXPECT_EQ(d.contact_size.kind, plugin::ContactSizeSpec::Kind::fit);
+  EXPECT_DOUBLE_EQ(d.contact_size.c, 0.0039);
+  EXPECT_DOUBLE_EQ(d.contact_size.gamma, 0.2569);
+  EXPECT_TRUE(std::isinf(d.k));
+  EXPECT_DOUBLE_EQ(d.mu, 0.6);
+}
+
+// ---- bad input ---------------------------------------------------------------------------------
+
+struct BadFile {
+  const char* file;
+  std::vector<const char*> expected;  // substrings of the message, besides the file's path
+};
+
+class BadUrdf : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadUrdf, GivesAMessageNamingFileAndProblem) {
+  const std::string path = kBadDir + "/" + GetParam().file;
+  const std::string message = load_error(path);
+  EXPECT_THAT(message, HasSubstr(path));
+  for (const char* part : GetParam().expected) EXPECT_THAT(message, HasSubstr(part));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    TestsDataUrdf, BadUrdf,
+    ::testing::Values(
+        BadFile{"malformed.urdf", {"malformed XML at line"}},
+        BadFile{"joint_unknown_link.urdf", {"not a valid URDF", "no_such_link", "hinge"}},
+        BadFile{"fingertip_without_parameters.urdf",
+                {"fingertip 'tip'", "missing attribute 'radius'"}},
+        BadFile{"fingertip_unknown_link.urdf",
+                {"fingertip 'no_such_link'", "unknown link 'no_such_link'"}},
+        BadFile{"fingertip_radius_mismatch.urdf",
+                {"fingertip 'tip'", "radius 0.012 differs", "0.01"}},
+        BadFile{"fingertip_negative_mu.urdf", {"fingertip 'tip'", "mu", "must be >= 0"}},
+        BadFile{"fingertip_two_contact_laws.urdf", {"fingertip 'tip'", "not both"}},
+        BadFile{"fingertip_misspelt_attribute.urdf",
+                {"fingertip 'tip'", "unknown attribute 'radus'"}},
+        BadFile{"fingertip_wrong_geometry.urdf", {"fingertip 'tip'", "not a cylinder"}},
+        BadFile{"fingertip_axis_mismatch.urdf", {"fingertip 'tip'", "axis"}},
+        BadFile{"fingertip_bad_number.urdf",
+                {"fingertip 'tip'", "attribute 'k'", "not a number", "two"}},
+        BadFile{"fingertip_unknown_shape.urdf", {"fingertip 'tip'", "attribute 'shape'", "cone"}},
+        BadFile{"drive_unknown_joint.urdf", {"drive 'no_such_joint'", "unknown joint"}},
+        BadFile{"unknown_extension_element.urdf",
+                {"softfinger:fingertips", "unknown softfinger element"}},
+        BadFile{"mesh_collision.urdf", {"link 'tip'", "mesh is not supported"}},
+        BadFile{"floating_joint.urdf", {"joint 'float'", "floating is not supported"}},
+        BadFile{"missing_inertial.urdf", {"link 'body'", "needs <inertial>"}}),
+    [](const ::testing::TestParamInfo<BadFile>& info) {
+      std::string name = info.param.file;
+      name = name.substr(0, name.find('.'));
+      for (char& c : name)
+        if (c == '_') c = 'X';
+      return name;
+    });
+
+TEST(UrdfLoader, MissingFileIsNamed) {
+  const std::string path = kBadDir + "/no_such_file.urdf";
+  EXPECT_THAT(load_error(path), HasSubstr(path + ": cannot open"));
+}
+
+TEST(UrdfLoader, KinematicWristWithoutFixedBaseIsRefused) {
+  UrdfLoadOptions free;
+  free.fixed_base = false;
+  const std::string message = load_error(kUrdfDir + "/gripper_hemisphere.urdf", free);
+  EXPECT_THAT(message, HasSubstr("joint 'lift'"));
+  EXPECT_THAT(message, HasSubstr("fixed base"));
+}
+
+TEST(UrdfLoader, CentreOfMassOverrideOfAnUnknownLinkIsNamed) {
+  UrdfLoadOptions options;
+  options.centre_of_mass["handle"] = {0.1, 0, 0};
+  EXPECT_THAT(load_error(kUrdfDir + "/bar.urdf", options), HasSubstr("unknown link 'handle'"));
+}
+
+TEST(UrdfLoader, UnknownNamesAndOutOfRangeSetpointsAreRefusedByName) {
+  World w;
+  UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemicylinder.urdf", w.world, fixed_at({0, 0, 0.3}));
+  GripperHandle handle(gripper);
+  auto message = [](auto&& call) {
+    try {
+      call();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_THAT(message([&] { gripper.body("thumb"); }), HasSubstr("unknown link 'thumb'"));
+  EXPECT_THAT(message([&] { gripper.joint_position("elbow"); }),
+              HasSubstr("unknown joint 'elbow'"));
+  EXPECT_THAT(message([&] { gripper.fingertip("palm"); }),
+              HasSubstr("link 'palm': is not a fingertip"));
+  EXPECT_THAT(message([&] { handle.set_grip_force(-1.0); }), HasSubstr("grip force"));
+  EXPECT_THAT(message([&] { handle.set_grip_force(25.0); }),
+              HasSubstr("joint 'left_finger': effort 25"));
+  EXPECT_THAT(message([&] { handle.set_grip_force(std::nan("")); }), HasSubstr("grip force"));
+  EXPECT_THAT(message([&] { handle.set_wrist_angles(0.0, 2.0); }),
+              HasSubstr("joint 'wrist_pitch': position 2"));
+  EXPECT_THAT(message([&] { handle.set_lift(std::nan("")); }), HasSubstr("joint 'lift'"));
+  EXPECT_THAT(message([&] { gripper.set_joint_position("left_finger", 0.01); }),
+              HasSubstr("joint 'left_finger': set_joint_position needs a kinematic drive"));
+  // A refused call changes nothing.
+  EXPECT_DOUBLE_EQ(handle.wrist_angles()[0], 0.0);
+  EXPECT_DOUBLE_EQ(handle.grip_force(), 0.0);
+}
+
+TEST(GripperHandle, RefusesAModelThatIsNotAGripper) {
+  World w;
+  UrdfModel box = UrdfModel::load(kUrdfDir + "/box.urdf", w.world);
+  try {
+    GripperHandle handle(box);
+    ADD_FAILURE() << "a box is not a gripper";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("box.urdf: gripper: needs joint 'lift'"));
+  }
+}
+
+}  // namespace
+}  // namespace softfinger::sim
