@@ -41,3 +41,14 @@ if(TARGET softfinger_plugin)
   softfinger_add_area_tests(plugin softfinger::plugin)
 endif()
 softfinger_add_area_tests(sim softfinger::sim)
+
+# The installed package works for a downstream project: install into a scratch prefix,
+# configure, build and run tests/data/consumer against it.
+add_test(NAME install.find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install.find_package_consumer PROPERTIES
+  LABELS install PASS_REGULAR_EXPRESSION "consumer printed 0\\.589049")

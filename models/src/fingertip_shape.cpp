@@ -28,6 +28,17 @@ namespace {
 void require_shape_factor(double k, std::string_view what) {
   // k = +inf is the uniform profile and allowed; NaN compares false and is refused here.
   if (!(k > 0.0)) refuse(what, "shape factor must be > 0 (inf for uniform pressure)", k);
+  // Below kMinShapeFactor the pressure sits within 1e-16 a of the centre line (C_k overflows a
+  // double below k ~ 0.012): no double-precision integration resolves it, so say so.
+  if (k < kMinShapeFactor)
+    refuse(what, "shape factors below 0.1 put the pressure on the centre line, beyond double "
+                 "precision",
+           k);
+}
+
+void require_aspect_ratio(double beta, std::string_view what) {
+  if (!(beta >= kMinAspectRatio && beta <= kMaxAspectRatio))
+    refuse(what, "aspect ratio l/a must be in [1e-3, 1e3]", beta);
 }
 
 void require_positive(double value, std::string_view what) {

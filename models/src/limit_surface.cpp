@@ -302,7 +302,7 @@ LimitSurface::LimitSurface(FingertipShape shape, double k, double beta,
 
 LimitSurface LimitSurface::rectangle(double k, double beta, QuadratureOptions options) {
   require_shape_factor(k);
-  require_positive(beta, "beta");
+  require_aspect_ratio(beta);
   require_options(options);
   return LimitSurface(FingertipShape::hemicylinder, k, beta, options);
 }

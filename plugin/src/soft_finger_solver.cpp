@@ -21,6 +21,11 @@ std::unordered_map<const btCollisionObject*, int>& registry() {
   return fingertips;
 }
 int g_solver_count = 0;
+// Largest tilt of a cylinder's axis out of the contact plane (rad) for which its whole length is
+// taken to be in contact. A soft fingertip compressed by delta lifts off its far end once
+// L tilt > delta; delta ~ a^2 / R is of order 0.1 mm here, over L = 20 mm: about 0.3 degrees,
+// and 1 degree leaves room for the solver's own jitter.
+constexpr double kFlatTilt = 1.0 * 3.14159265358979323846 / 180.0;
 ContactAddedCallback g_previous_callback = nullptr;
 
 bool soft_finger_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* wrap0, int part0,
@@ -204,8 +209,6 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
       cp.m_combinedFriction = 0;
       cp.m_combinedRollingFriction = 0;
       cp.m_combinedSpinningFriction = 0;
-      static const double cfm = getenv("SF_CFM") ? atof(getenv("SF_CFM")) : 0.0;
-      if (cfm > 0) { cp.m_contactCFM = btScalar(cfm); cp.m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_CFM; }
     }
     const int first_row = m_tmpSolverContactConstraintPool.size();
     convertContact(manifold, info);  // normal rows (and friction rows bounded by 0)
@@ -240,10 +243,10 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   // have their centroid a third of the way along, their extent's middle is the line's middle.
   // Only points in contact shape the patch: Bullet keeps points that are still a fraction of a
   // millimetre apart (within the breaking threshold), which belong to the fingertip's surface
-  // next to the contact, not to it. In contact: within 2 % of R of the deepest point.
+  // next to the contact, not to it. In contact: within 1 % of R of the deepest point.
   double deepest = patch.distances[0];
   for (int i = 1; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
-  const double in_contact = deepest + 0.02 * tip.description.radius;
+  const double in_contact = deepest + 0.01 * tip.description.radius;
   btVector3 centroid(0, 0, 0);
   int touching = 0;
   for (int i = 0; i < patch.row_count; ++i)
@@ -278,8 +281,18 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   patch.frame.tangent2 = to_eigen(t2);
   assert(std::abs(patch.frame.tangent1.cross(patch.frame.tangent2).dot(patch.frame.normal) - 1.0) < 1e-4);
 
-  // l: half the extent of the points along the axis, at most half the cylinder (MODEL.md 6).
-  patch.half_length = tip.cylinder ? std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length) : 0.0;
+  // l, half the length of the cylinder in contact (MODEL.md section 6). A cylinder lying flat on
+  // the surface (axis within kFlatTilt of the tangent plane) touches along its whole length, so
+  // l = L/2, however few points Bullet reports (a capsule on a face gets one). Tilted, it
+  // touches near one end only, and the points' extent along the axis is what we know: l is half
+  // of it (0 for a single point: the strip limit of the pitch table).
+  patch.half_length = 0.0;
+  if (tip.cylinder) {
+    const btVector3 axis = tip.body->getWorldTransform().getBasis() * tip.axis_local;
+    const bool flat = std::abs(double(axis.dot(n))) <= std::sin(kFlatTilt);
+    patch.half_length = flat ? 0.5 * tip.description.length
+                             : std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
+  }
 
   const btSolverBody& object = m_tmpSolverBodyPool[patch.solver_body_object];
   const btSolverBody& fingertip = m_tmpSolverBodyPool[patch.solver_body_fingertip];
@@ -296,8 +309,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     const Eigen::Vector3d previous(linear.dot(patch.frame.tangent1), linear.dot(patch.frame.tangent2),
                                    angular.dot(patch.frame.normal));
     const Limits l = limits(patch, info.m_timeStep);
-    static const double factor = getenv("SF_WS") ? atof(getenv("SF_WS")) : 1.0;
-    apply(patch, patch.block.warm_start(factor * previous, l.force_limit, l.moment_limit));
+    apply(patch, patch.block.warm_start(previous, l.force_limit, l.moment_limit));
     break;
   }
 }
@@ -357,16 +369,6 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
                                                 const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   double residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
       iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
-  static const int skip_env = getenv("SF_SKIP") ? atoi(getenv("SF_SKIP")) : 0;
-  const int skip = skip_env < 0 ? info.m_numIterations / 2 : skip_env;
-  if (iteration < skip) return btScalar(residual);
-  static const int pre = getenv("SF_PRE") ? atoi(getenv("SF_PRE")) : 0;
-  for (int k = 0; k < pre; ++k)
-    for (Patch& patch : patches_)
-      for (int i = 0; i < patch.row_count; ++i) {
-        btSolverConstraint& row = m_tmpSolverContactConstraintPool[patch.rows[i]];
-        resolveSingleConstraintRowLowerLimit(m_tmpSolverBodyPool[row.m_solverBodyIdA], m_tmpSolverBodyPool[row.m_solverBodyIdB], row);
-      }
   for (Patch& patch : patches_) {
     if (!patch.block.active) continue;
     const Limits l = limits(patch, info.m_timeStep);

@@ -13,7 +13,7 @@ nlohmann::json json_number(double value) {
   // A runtime_error (exit code 1): a computation failed for inputs that passed every check.
   if (std::isnan(value)) throw std::runtime_error("a computed value is NaN; nothing written");
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return value;
+  return value == 0.0 ? 0.0 : value;  // -0 (a zero magnitude from the integration) as 0
 }
 
 double number_from_json(const nlohmann::json& value) {
@@ -26,14 +26,14 @@ double number_from_json(const nlohmann::json& value) {
 std::string exact_number(double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  std::snprintf(buffer, sizeof buffer, "%.17g", value == 0.0 ? 0.0 : value);  // no "-0"
   return buffer;
 }
 
 std::string fixed_number(double value, int decimals) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value == 0.0 ? 0.0 : value);
   return buffer;
 }
 

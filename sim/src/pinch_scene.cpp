@@ -33,29 +33,6 @@ void validate(const PinchSceneOptions& o) {
                                 std::to_string(o.solver_iterations) + ")");
 }
 
-// The hemicylinder as Bullet sees it: a prism of kCylinderFacets flat faces around the y axis,
-// with its vertices on the circle of radius R and an edge (not a face) towards -x and +x. Bullet's
-// cylinder shape touches a face at one rim point per query (one manifold point at an end of the
-// line); the prism is polyhedral, so Bullet clips it against the face and gets both ends of the
-// line of contact at once (l = L/2 exactly). An edge rather than a face, because a face would
-// give the line a width (its two sides) and let the normal rows resist a rotation about the
-// line, which a line contact cannot do.
-constexpr int kCylinderFacets = 16;
-std::unique_ptr<btCollisionShape> cylinder_hull(btScalar radius, btScalar length) {
-  auto hull = std::make_unique<btConvexHullShape>();
-  for (int i = 0; i < kCylinderFacets; ++i) {
-    const double angle = 2.0 * std::numbers::pi * i / kCylinderFacets;  // i = 0 and n/2 on x
-    const btScalar x = btScalar(double(radius) * std::cos(angle));
-    const btScalar z = btScalar(double(radius) * std::sin(angle));
-    hull->addPoint(btVector3(x, -length / 2, z), false);
-    hull->addPoint(btVector3(x, length / 2, z), false);
-  }
-  hull->recalcLocalAabb();
-  hull->setMargin(kMargin);
-  hull->initializePolyhedralFeatures();
-  return hull;
-}
-
 plugin::FingertipDescription scene_fingertip(const PinchSceneOptions& o) {
   plugin::FingertipDescription f = o.fingertip;
   f.axis = {0.0, 1.0, 0.0};
@@ -107,7 +84,6 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   const btScalar half = btScalar(0.5 * options_.box_edge);
   auto box_shape = std::make_unique<btBoxShape>(btVector3(half, half, half));
   box_shape->setMargin(kMargin);
-  box_shape->initializePolyhedralFeatures();
   btVector3 box_inertia;
   box_shape->calculateLocalInertia(btScalar(options_.box_mass), box_inertia);
   motion_states_.push_back(std::make_unique<btDefaultMotionState>(btTransform::getIdentity()));
@@ -121,7 +97,10 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   const btScalar R = btScalar(tip.radius);
   std::unique_ptr<btCollisionShape> tip_shape;
   if (tip.shape == models::FingertipShape::hemicylinder) {
-    tip_shape = cylinder_hull(R, btScalar(tip.length));
+    // A capsule: its cylindrical part of radius R and length L (axis y) touches the face along a
+    // line; Bullet reports one point with the face's own normal, the plugin takes l = L/2 from
+    // the description (the axis lies in the contact plane). The rounded ends never touch here.
+    tip_shape = std::make_unique<btCapsuleShape>(R, btScalar(tip.length));
   } else {
     tip_shape = std::make_unique<btSphereShape>(R);
   }
@@ -268,16 +247,19 @@ PinchResult run_pinch(const PinchSceneOptions& options, const PinchProtocol& p) 
     result.capacity = scene.capacity();
     const double dt = options.time_step;
     scene.settle(p.settle_s);
+    // Fast ramp to ramp_start, then slow: slip is watched for all along (Bullet's own friction
+    // lets go well below s = 1).
     const long fast_steps = std::lround(p.fast_ramp_s / dt);
-    for (long i = 1; i <= fast_steps; ++i) scene.step(p.ramp_start * double(i) / double(fast_steps));
-    double s = p.ramp_start;
-    while (s <= p.max_load_fraction) {
+    double s = 0.0;
+    for (long i = 1; i <= fast_steps && !result.slip_load_fraction; ++i) {
+      s = p.ramp_start * double(i) / double(fast_steps);
+      scene.step(s);
+      if (slipping(scene, p)) result.slip_load_fraction = s;
+    }
+    while (!result.slip_load_fraction && s <= p.max_load_fraction) {
       s += p.ramp_rate * dt;
       scene.step(s);
-      if (slipping(scene, p)) {
-        result.slip_load_fraction = s;
-        break;
-      }
+      if (slipping(scene, p)) result.slip_load_fraction = s;
     }
     if (result.slip_load_fraction) {
       const long sliding_steps = std::lround(p.sliding_s / dt);

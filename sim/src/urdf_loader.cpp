@@ -808,6 +808,21 @@ void UrdfModel::set_joint_effort(std::string_view joint, double effort) {
 
 double UrdfModel::joint_effort(std::string_view joint) const { return impl_->joint(joint).effort; }
 
+void UrdfModel::set_mimic_enabled(std::string_view joint, bool enabled) {
+  JointRecord& record = impl_->joint(joint);
+  if (!record.coupling) impl_->fail_joint(record.name, "has no <mimic>");
+  record.coupling->setEnabled(enabled);
+}
+
+bool UrdfModel::has_mimic(std::string_view joint) const {
+  return impl_->joint(joint).coupling != nullptr;
+}
+
+bool UrdfModel::mimic_enabled(std::string_view joint) const {
+  const JointRecord& record = impl_->joint(joint);
+  return record.coupling && record.coupling->isEnabled();
+}
+
 const std::vector<LoadedFingertip>& UrdfModel::fingertips() const { return impl_->fingertips; }
 
 const LoadedFingertip& UrdfModel::fingertip(std::string_view link) const {

@@ -95,7 +95,7 @@ TEST(CharacteristicPitch, DiscMatchesItsClosedForm) {
   // 3 pi / 16 at k = 2 (Hertz), 2/3 uniform; the integration is asked for 1e-12.
   EXPECT_NEAR(disc_pitch_closed_form(2.0), 3.0 * kPi / 16.0, 1e-15);
   EXPECT_NEAR(disc_pitch_closed_form(kInf), 2.0 / 3.0, 1e-15);
-  for (double k : {0.3, 0.5, 1.0, 2.0, 3.0, 4.0, 7.5, 50.0, 1e4, kInf}) {
+  for (double k : {0.1, 0.3, 0.5, 1.0, 2.0, 3.0, 4.0, 7.5, 50.0, 1e4, kInf}) {
     const double integrated = disc_pitch(k, {1e-12, 8});
     EXPECT_LT(relative_error(integrated, disc_pitch_closed_form(k)), 1e-11) << "k = " << k;
   }
@@ -136,6 +136,22 @@ TEST(CharacteristicPitch, GrowsWithTheAspectRatio) {
     const double lambda = rectangle_pitch(2.0, beta);
     EXPECT_GT(lambda, previous) << "beta = " << beta;
     previous = lambda;
+  }
+}
+
+TEST(SupportedRange, ExtremesOfKAndBetaStayNormalisedAndConverge) {
+  // At the ends of the supported ranges pure translation still gives f_t = mu N (the profile
+  // integrates to N: 1e-11, the worst measured is 2e-12 at k = 0.1) and every summary converges.
+  for (double k : {kMinShapeFactor, 2.0, kInf}) {
+    for (double beta : {kMinAspectRatio, 1.0, kMaxAspectRatio}) {
+      const LimitSurface surface = LimitSurface::rectangle(k, beta);
+      EXPECT_NEAR(surface.point(CorAxis::x, kInf).ft, 1.0, 1e-11) << k << " " << beta;
+      EXPECT_NEAR(surface.point(CorAxis::y, kInf).ft, 1.0, 1e-11) << k << " " << beta;
+      EXPECT_NO_THROW(surface.summary(CorAxis::x));
+      EXPECT_NO_THROW(surface.summary(CorAxis::y));
+    }
+    EXPECT_NEAR(LimitSurface::disc(k).point(CorAxis::x, kInf).ft, 1.0, 1e-11);
+    EXPECT_NO_THROW(LimitSurface::disc(k).summary(CorAxis::x));
   }
 }
 
@@ -397,6 +413,10 @@ TEST(LimitSurfaceInput, RefusesBadParametersByName) {
   EXPECT_THAT(message_of([] { LimitSurface::disc(-2.0); }), HasSubstr("k:"));
   EXPECT_THAT(message_of([] { LimitSurface::rectangle(2.0, 0.0); }), HasSubstr("beta:"));
   EXPECT_THAT(message_of([] { LimitSurface::rectangle(2.0, -1.0); }), HasSubstr("beta:"));
+  // Outside the supported ranges (fingertip_shape.hpp) a clear refusal, not a failed integral.
+  EXPECT_THAT(message_of([] { LimitSurface::rectangle(0.05, 1.0); }), HasSubstr("k:"));
+  EXPECT_THAT(message_of([] { LimitSurface::rectangle(2.0, 1e4); }), HasSubstr("beta:"));
+  EXPECT_THAT(message_of([] { LimitSurface::rectangle(2.0, 1e-300); }), HasSubstr("beta:"));
   EXPECT_THAT(message_of([] { LimitSurface::rectangle(2.0, 1.0, {0.0, 8}); }),
               HasSubstr("tolerance"));
   const LimitSurface surface = LimitSurface::rectangle(2.0, 1.0);

@@ -66,7 +66,7 @@ TEST_P(Normalisation, DiscIntegratesToTheNormalForce) {
 // 1e-9: the Simpson reference is asked for 1e-13 but converges slowly next to the edge, where
 // the profile has an infinite slope; 1e-9 is what it reliably delivers there.
 INSTANTIATE_TEST_SUITE_P(ShapeFactors, Normalisation,
-                         ::testing::Values(0.5, 1.0, 1.8, 2.0, 3.0, 4.0, 50.0, kInf));
+                         ::testing::Values(0.1, 0.5, 1.0, 1.8, 2.0, 3.0, 4.0, 50.0, kInf));
 
 TEST(PressureShape, IsAccurateNextToTheEdge) {
   // With t = 1 - |s| given exactly, w = (1 - (1-t)^k)^(1/k) ~ (k t)^(1/k) for small t.
@@ -81,7 +81,7 @@ TEST(PressureShape, IsAccurateNextToTheEdge) {
 
 TEST(PressureProfile, RefusesBadShapeFactorsWithAMessage) {
   using ::testing::HasSubstr;
-  for (double k : {0.0, -1.0, std::nan("")}) {
+  for (double k : {0.0, -1.0, 0.05, std::nan("")}) {
     try {
       rectangle_pressure_coefficient(k);
       FAIL() << "k = " << k << " accepted";

@@ -264,15 +264,23 @@ TEST(UrdfLoader, EffortDrivenFingersCloseToTheirLimitAndOpenAgain) {
 
 // ---- the grip force is the setpoint ------------------------------------------------------------
 
-// Fingertips close on a box bolted to the world; the force each fingertip puts on the box along
-// the grip axis (world y, pointing from the fingertip into the box), averaged over 1 s after 1 s
-// of closing (35 mm at 0.05 m/s) and settling. {left, right}.
-std::array<double, 2> mean_grip_force(const std::string& gripper_file, double setpoint) {
+// Fingertips close on a box (bolted to the world, or free in a world without gravity); the force
+// each fingertip puts on the box along the grip axis (world y, from the fingertip into the box),
+// averaged over 1 s after 1 s of closing (35 mm at 0.05 m/s) and settling. {left, right}.
+std::array<double, 2> mean_grip_force(const std::string& gripper_file, double setpoint,
+                                      bool fixed_box, bool coupled) {
   World w;
+  if (!fixed_box) w.world.setGravity(btVector3(0, 0, 0));
   const btVector3 grip_point(0, 0, 0.3f);
   UrdfModel gripper = UrdfModel::load(kUrdfDir + "/" + gripper_file, w.world, fixed_at(grip_point));
-  UrdfModel box = UrdfModel::load(kUrdfDir + "/box.urdf", w.world, fixed_at(grip_point));
+  UrdfLoadOptions box_options = fixed_at(grip_point);
+  box_options.fixed_base = fixed_box;
+  UrdfModel box = UrdfModel::load(kUrdfDir + "/box.urdf", w.world, box_options);
+  // A free box may translate but not turn: Bullet's own point contacts have no torsion about the
+  // grip axis, so an impact would set it spinning (the very defect the plugin exists for).
+  box.body("box").setAngularFactor(0);
   GripperHandle handle(gripper);
+  handle.set_finger_coupling(coupled);
   handle.set_grip_force(setpoint);
   w.step(1000);
   std::array<double, 2> sum = {0.0, 0.0};
@@ -280,24 +288,41 @@ std::array<double, 2> mean_grip_force(const std::string& gripper_file, double se
   for (int i = 0; i < samples; ++i) {
     w.step(1);
     sum[0] -= contact_force(w.world, handle.fingertip(FingerSide::left).body, &box.body("box")).y();
-    sum[1] +=
-        contact_force(w.world, handle.fingertip(FingerSide::right).body, &box.body("box")).y();
+    sum[1] += contact_force(w.world, handle.fingertip(FingerSide::right).body, &box.body("box")).y();
   }
   return {sum[0] / samples, sum[1] / samples};
 }
 
-TEST(GripperHandle, FingertipPressesWithTheGripForceSetpointOnAFixedObject) {
+// Along the grip axis only the motor (exactly setpoint * dt per step while the finger is blocked:
+// btGeneric6DofSpring2 clamps its row there), the contact and, when on, the coupling act on a
+// finger with its fingertip. So the mean contact force is set by impulse balance, up to the
+// finger's momentum change over the window divided by it: the residual vibration (< 3e-4 m/s on
+// 0.05 kg) bounds that by 3e-5 N; float sums of 1000 impulses add ~1e-6 relative.
+double grip_tolerance(double setpoint) { return 5e-5 + 1e-5 * setpoint; }
+
+TEST(GripperHandle, EachFingertipPressesWithTheGripForceOnAFixedObject) {
   for (const char* file : {"gripper_hemicylinder.urdf", "gripper_hemisphere.urdf"}) {
     for (const double setpoint : {0.5, 5.0, 20.0}) {
-      const auto [left, right] = mean_grip_force(file, setpoint);
-      // Along the grip axis only the motor (exactly setpoint * dt per step while the finger is
-      // blocked: btGeneric6DofSpring2 clamps its row there) and the contact act on finger and
-      // fingertip, so the mean contact force is the setpoint up to the finger's momentum change
-      // over the window divided by it: the residual vibration (< 3e-4 m/s on 0.05 kg) bounds
-      // that by 3e-5 N; float sums of 1000 impulses add ~1e-6 relative.
-      const double tolerance = 5e-5 + 1e-5 * setpoint;
-      EXPECT_NEAR(left, setpoint, tolerance) << file << " " << setpoint << " N";
-      EXPECT_NEAR(right, setpoint, tolerance) << file << " " << setpoint << " N";
+      // Uncoupled: each finger balances its own motor.
+      const auto [left, right] = mean_grip_force(file, setpoint, /*fixed_box=*/true, false);
+      EXPECT_NEAR(left, setpoint, grip_tolerance(setpoint)) << file << " " << setpoint << " N";
+      EXPECT_NEAR(right, setpoint, grip_tolerance(setpoint)) << file << " " << setpoint << " N";
+      // Coupled: the coupling pushes both fingers the same way along the grip axis (reacted by
+      // the palm), so only the two fingers' mean is determined.
+      const auto [left_c, right_c] = mean_grip_force(file, setpoint, true, /*coupled=*/true);
+      EXPECT_NEAR((left_c + right_c) / 2, setpoint, grip_tolerance(setpoint)) << file << " coupled";
+    }
+  }
+}
+
+TEST(GripperHandle, EachFingertipPressesWithTheGripForceOnAFreeObjectWhenCoupled) {
+  for (const char* file : {"gripper_hemicylinder.urdf", "gripper_hemisphere.urdf"}) {
+    for (const double setpoint : {0.5, 5.0, 20.0}) {
+      // The free box balances the two contacts (N_left = N_right); each finger balances motor,
+      // contact and coupling, so the coupling carries nothing and each contact is the setpoint.
+      const auto [left, right] = mean_grip_force(file, setpoint, /*fixed_box=*/false, true);
+      EXPECT_NEAR(left, setpoint, grip_tolerance(setpoint)) << file << " " << setpoint << " N";
+      EXPECT_NEAR(right, setpoint, grip_tolerance(setpoint)) << file << " " << setpoint << " N";
     }
   }
 }

@@ -17,7 +17,13 @@ FingertipShape parse_fingertip_shape(std::string_view name);
 
 // Checks used at every public boundary; each throws std::invalid_argument
 // "<what>: <reason> (got <value>)" so the CLI can print the same line.
-void require_shape_factor(double k, std::string_view what = "k");      // 0 < k <= inf, not NaN
+// Supported ranges. k: 0.1 <= k <= inf (smaller k concentrates the pressure on the centre line
+// beyond double precision); beta = l/a of the rectangle: [1e-3, 1e3].
+inline constexpr double kMinShapeFactor = 0.1;
+inline constexpr double kMinAspectRatio = 1e-3;
+inline constexpr double kMaxAspectRatio = 1e3;
+void require_shape_factor(double k, std::string_view what = "k");      // in [0.1, inf], not NaN
+void require_aspect_ratio(double beta, std::string_view what = "beta");  // in [1e-3, 1e3]
 void require_positive(double value, std::string_view what);             // > 0, finite
 void require_non_negative(double value, std::string_view what);         // >= 0, finite
 

@@ -67,7 +67,8 @@ struct CurveSummary {
 // One contact patch: a rectangle (hemicylinder) of aspect ratio beta or a disc (hemisphere).
 class LimitSurface {
  public:
-  // Throws std::invalid_argument naming k or beta when they are out of range.
+  // Throws std::invalid_argument naming k or beta when they are out of range (k in [0.1, inf],
+  // beta in [1e-3, 1e3]: see fingertip_shape.hpp).
   static LimitSurface rectangle(double k, double beta, QuadratureOptions options = {});
   static LimitSurface disc(double k, QuadratureOptions options = {});
   static LimitSurface for_shape(FingertipShape shape, double k, double beta,

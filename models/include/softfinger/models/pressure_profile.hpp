@@ -7,7 +7,7 @@
 //   disc      (hemisphere):   p(r)   = C'_k N / (pi a^2) (1 - (r/a)^k)^(1/k),   r <= a
 //                             C'_k = 3 k Gamma(3/k) / (2 Gamma(1/k) Gamma(2/k))
 //
-// k is the shape factor, 0 < k <= infinity (std::numeric_limits<double>::infinity() is the
+// k is the shape factor, 0.1 <= k <= infinity (std::numeric_limits<double>::infinity() is the
 // uniform profile: C_k = pi/2, C'_k = 1). Both integrate to N for every k.
 #include "softfinger/models/fingertip_shape.hpp"
 

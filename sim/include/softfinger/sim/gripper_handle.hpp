@@ -8,6 +8,7 @@
 //   effort joints     left_finger, right_finger (prismatic; +position closes; <limit effort> is
 //                     the largest grip force)
 //   fingertips        left_fingertip, right_fingertip (softfinger:fingertip elements)
+//   optionally        <mimic joint="left_finger"/> on right_finger (urdf/ grippers have it)
 // and be loaded with UrdfLoadOptions::fixed_base.
 //
 // The grip force is an exact setpoint: each finger's motor pushes towards closing with a force
@@ -50,6 +51,12 @@ class GripperHandle {
   void set_lift(double z);
   std::array<double, 2> wrist_angles() const;  // {roll, pitch}, rad
   double lift() const;                         // m
+
+  // Whether right_finger follows left_finger (its <mimic>; on after loading, and a no-op for a
+  // gripper URDF without the mimic). On keeps a grasp of a free object centred with each fingertip
+  // at exactly the grip force; off lets each finger press on a fixed object with exactly the grip
+  // force (coupled, the two share twice the grip force there in an undetermined split).
+  void set_finger_coupling(bool coupled);
 
   double finger_position(FingerSide side) const;  // m, 0 fully open
   const LoadedFingertip& fingertip(FingerSide side) const;

@@ -12,11 +12,17 @@
 // Geometry (SI). Box: edge 40 mm, centre at the origin, free in all six directions, gravity off.
 // Fingertips at -x and +x, each pushed onto the box with a constant force N and free to move only
 // along x (linear factor (1, 0, 0), angular factor 0). Hemisphere: a sphere of radius R.
-// Hemicylinder: a cylinder of radius R and length L with its axis along world y (so the patch
-// is a line across the load direction z), description axis (0, 1, 0).
+// Hemicylinder: a capsule of radius R whose cylindrical part (length L, axis along world y) lies
+// on the face: a line contact across the load direction z. Bullet reports one point with the
+// face's normal for either shape; the plugin takes l = L/2 because the axis lies in the contact
+// plane (soft_finger_solver.hpp). (A polyhedral prism gives Bullet's clipping two to four points
+// but normals tilted by GJK by ~0.5 degrees and a line that friction can lock unevenly loaded:
+// 1 to 2 % of capacity lost, so the capsule it is.)
+// While the grip builds up (settle), the box's rotation is locked: the pinch is statically
+// indeterminate and a tilt caught at first contact would be held by friction.
 //
 // Slip onset (the measurement). After the grip settles, s ramps quickly to `ramp_start` and then
-// slowly at `ramp_rate` per second. Slip is the first step at which the box moves relative to
+// slowly at `ramp_rate` per second (slip is watched for from s = 0). Slip is the first step at which the box moves relative to
 // the fingertips faster than `slip_speed` (m/s, along z) or `slip_spin` (rad/s, about x); the
 // fingertips cannot move along z or turn, so the box's own velocity is the relative one. Below
 // onset the box is held (no creep: tested), so the thresholds only have to exceed the solver's

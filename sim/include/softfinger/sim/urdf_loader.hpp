@@ -123,6 +123,13 @@ class UrdfModel {
   // Effort joints only; |effort| <= <limit effort>. 0 switches the motor off (joint free).
   void set_joint_effort(std::string_view joint, double effort);
   double joint_effort(std::string_view joint) const;
+  // A <mimic> coupling (named by the joint that has the <mimic>) on or off; on after loading.
+  // Off, the follower moves on its own (e.g. each finger presses on a fixed object with exactly
+  // its own setpoint; with the coupling on, the two fingers on a fixed object share 2 x setpoint
+  // in a split that statics cannot decide, as for a real coupled gripper).
+  void set_mimic_enabled(std::string_view joint, bool enabled);
+  bool mimic_enabled(std::string_view joint) const;
+  bool has_mimic(std::string_view joint) const;
 
   const std::vector<LoadedFingertip>& fingertips() const;
   // The fingertip of a link; throws naming the link if it is not a fingertip.
