@@ -95,7 +95,8 @@ std::array<double, 2> GripperHandle::wrist_angles() const {
 double GripperHandle::lift() const { return gripper_->joint_position(kLiftJoint); }
 
 void GripperHandle::set_finger_coupling(bool coupled) {
-  if (gripper_->has_mimic(kRightFingerJoint)) gripper_->set_mimic_enabled(kRightFingerJoint, coupled);
+  if (gripper_->has_mimic(kRightFingerJoint))
+    gripper_->set_mimic_enabled(kRightFingerJoint, coupled);
 }
 
 double GripperHandle::finger_position(FingerSide side) const {

@@ -161,7 +161,7 @@ struct JointRecord {
   btTransform frame_in_child = btTransform::getIdentity();
   std::unique_ptr<btTypedConstraint> constraint;
   std::unique_ptr<detail::PrismaticCoupling> coupling;  // a mimic's, owned by the follower
-  btGeneric6DofSpring2Constraint* six_dof = nullptr;  // revolute, continuous, prismatic
+  btGeneric6DofSpring2Constraint* six_dof = nullptr;    // revolute, continuous, prismatic
 
   int motor_index() const { return type == JointType::prismatic ? 0 : 3; }
 };
@@ -228,6 +228,7 @@ struct UrdfModel::Impl {
   void apply_drives(const detail::UrdfExtension& extension, const UrdfLoadOptions& options);
   void update_link_poses(bool kinematic_only);
   void create_bodies(const UrdfLoadOptions& options);
+  void check_centre_of_mass_inside(const LinkRecord& link, const btCollisionShape& shape) const;
   btCollisionShape* create_shape(const LinkRecord& link);
   void create_constraints();
   void check_mimic(const JointRecord& follower) const;
@@ -509,10 +510,26 @@ btCollisionShape* UrdfModel::Impl::create_shape(const LinkRecord& link) {
   return keep(std::move(compound));
 }
 
+// An overridden centre of mass must lie within the link's collision geometry (its bounding box,
+// margins included), or the "object" is no longer the solid the file describes.
+void UrdfModel::Impl::check_centre_of_mass_inside(const LinkRecord& link,
+                                                  const btCollisionShape& shape) const {
+  btVector3 low, high;
+  shape.getAabb(link.body_in_link, low, high);  // in the link frame
+  const btVector3 com = link.body_in_link.getOrigin();
+  for (int i = 0; i < 3; ++i)
+    if (com[i] < low[i] || com[i] > high[i])
+      fail_link(link.name, "centre_of_mass override (" + number_text(com.x()) + ", " +
+                               number_text(com.y()) + ", " + number_text(com.z()) +
+                               ") is outside the collision geometry");
+}
+
 void UrdfModel::Impl::create_bodies(const UrdfLoadOptions& options) {
   update_link_poses(false);
   for (auto& link : links) {
     btCollisionShape* shape = create_shape(link);
+    if (options.centre_of_mass.count(link.name) != 0 && !link.collisions.empty())
+      check_centre_of_mass_inside(link, *shape);
     const btScalar mass = link.kinematic ? btScalar(0) : btScalar(link.mass);
     btRigidBody::btRigidBodyConstructionInfo info(
         mass, nullptr, shape, link.kinematic ? btVector3(0, 0, 0) : link.principal_inertia);
@@ -590,7 +607,8 @@ void UrdfModel::Impl::check_mimic(const JointRecord& follower) const {
   if (follower.type != JointType::prismatic || leader.type != JointType::prismatic)
     fail_joint(follower.name, "<mimic> is supported between prismatic joints only");
   if (follower.parent_link != leader.parent_link)
-    fail_joint(follower.name, "<mimic> needs joint '" + leader.name + "' to have the same parent link");
+    fail_joint(follower.name,
+               "<mimic> needs joint '" + leader.name + "' to have the same parent link");
   if (!links[std::size_t(follower.parent_link)].kinematic)
     fail_joint(follower.name, "<mimic> needs a kinematic parent link (fixed base)");
   if (follower.drive == JointDrive::kinematic || leader.drive == JointDrive::kinematic)

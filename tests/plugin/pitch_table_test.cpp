@@ -46,16 +46,24 @@ TEST(PitchTable, ExactAtNodesWithinIntegrationTolerance) {
   EXPECT_NEAR(table(1.0) / models::rectangle_pitch(2.0, 1.0), 1.0, 1e-9);  // beta = 1 is a node
 }
 
+// models/ integrates only for beta in [1e-3, 1e3], the table's range; outside it the table
+// extrapolates, and these tests bound the error of doing so from the integrated values at the
+// ends of the range.
 TEST(PitchTable, BelowRangeIsTheStripLimit) {
-  // Clamping at beta_min: lambda(1e-5) differs from lambda(beta_min) by less than 1e-4 relative.
-  const double strip = models::rectangle_pitch(2.0, 1e-5);
-  EXPECT_NEAR(PitchTable::shared(2.0)(0.0) / strip, 1.0, 1e-4);
-  EXPECT_NEAR(PitchTable::shared(2.0)(1e-5) / strip, 1.0, 1e-4);
+  // lambda(beta) - lambda(0) = O(beta^2 log beta): the change from 2e-3 to 1e-3 is about three
+  // times the change left below 1e-3, so a change under 3e-5 bounds the clamping error by 1e-5.
+  const double at_min = models::rectangle_pitch(2.0, PitchTable::kBetaMin);
+  const double at_twice = models::rectangle_pitch(2.0, 2.0 * PitchTable::kBetaMin);
+  EXPECT_LT(std::abs(at_twice / at_min - 1.0), 3e-5);
+  EXPECT_EQ(PitchTable::shared(2.0)(0.0), PitchTable::shared(2.0)(PitchTable::kBetaMin));
 }
 
 TEST(PitchTable, AboveRangeFollowsLongPatchAsymptote) {
-  const double beta = 3e3;
-  EXPECT_NEAR(PitchTable::shared(2.0)(beta) / models::rectangle_pitch(2.0, beta), 1.0, 1e-4);
+  // m_z -> mu N l / 2 for a long patch: d lambda / d beta -> 1/2, which the table continues.
+  const double slope = (models::rectangle_pitch(2.0, 1000.0) - models::rectangle_pitch(2.0, 900.0)) / 100.0;
+  EXPECT_NEAR(slope, 0.5, 1e-4);
+  const PitchTable& table = PitchTable::shared(2.0);
+  EXPECT_NEAR(table(2000.0) - table(1000.0), 500.0, 1e-9);
 }
 
 TEST(PitchTable, RefusesBadShapeFactor) {

@@ -64,7 +64,8 @@ struct UrdfLoadOptions {
   // kinematic drives. false: every link is dynamic (an object to grasp).
   bool fixed_base = false;
   // Replaces the <inertial> origin (centre of mass, m, in the link frame) of the named links and
-  // keeps their inertia tensor about the centre of mass. How urdf/bar.urdf's offset is set.
+  // keeps their inertia tensor about the centre of mass. How urdf/bar.urdf's offset is set. It
+  // must lie within the link's collision geometry (bounding box).
   std::map<std::string, std::array<double, 3>> centre_of_mass;
   // Bullet friction coefficient of every body except fingertips, which get their mu. Bullet
   // multiplies the two bodies' coefficients, so 1 makes a fingertip contact use the fingertip's mu.
@@ -89,7 +90,8 @@ struct LoadedFingertip {
 class UrdfModel {
  public:
   // Reads `path`, validates it and adds the model to `world`. Throws std::invalid_argument naming
-  // the file and the link, joint or fingertip that is wrong.
+  // the file and the link, joint or fingertip that is wrong; then nothing has been added. Not
+  // thread-safe: urdfdom's messages are captured through console_bridge's global output handler.
   static UrdfModel load(const std::string& path, btDiscreteDynamicsWorld& world,
                         const UrdfLoadOptions& options = {});
 

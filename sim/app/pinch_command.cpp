@@ -1,0 +1,134 @@
+// `softfinger pinch`: the canonical pinch scene of issue 3 (sim/pinch_scene.hpp): slip onset of
+// a box held between two fingertips under a combined tangential force and torque, creep at 90 %
+// of capacity, and the sliding direction; with the soft-finger plugin or Bullet's own friction.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "command_registry.hpp"
+#include "softfinger/models/fingertip_shape.hpp"
+#include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/fingertip_json.hpp"
+#include "softfinger/sim/pinch_scene.hpp"
+
+namespace {
+
+struct PinchCommandOptions {
+  std::string fingertip;
+  double grip_force = 5.0;
+  double mu = 0.8;
+  double k = 2.0;
+  double mass = 0.1;
+  double load_angle = 45.0;
+  std::string friction = "soft";
+  std::string format = "text";
+};
+
+softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
+  using namespace softfinger;
+  sim::PinchSceneOptions scene;
+  scene.fingertip.shape = sim::parse_shape_option(o.fingertip, "--fingertip");
+  models::require_positive(o.grip_force, "--grip-force");
+  models::require_non_negative(o.mu, "--mu");
+  models::require_shape_factor(o.k, "--k");
+  models::require_positive(o.mass, "--mass");
+  if (!(o.load_angle >= 0.0 && o.load_angle <= 90.0))
+    throw std::invalid_argument("--load-angle: must be in [0, 90] degrees (got " +
+                                sim::exact_number(o.load_angle) + ")");
+  scene.fingertip.mu = o.mu;
+  scene.fingertip.k = o.k;
+  scene.grip_force = o.grip_force;
+  scene.box_mass = o.mass;
+  scene.load_angle_deg = o.load_angle;
+  scene.friction = o.friction == "native" ? sim::PinchFriction::native : sim::PinchFriction::soft;
+  return scene;
+}
+
+nlohmann::json optional_number(const std::optional<double>& value) {
+  return value ? softfinger::sim::json_number(*value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json to_json(const softfinger::sim::PinchResult& r) {
+  using softfinger::sim::json_number;
+  nlohmann::json out;
+  softfinger::plugin::FingertipDescription tip = r.scene.fingertip;
+  tip.axis = {0.0, 1.0, 0.0};
+  out["fingertip"] = softfinger::sim::fingertip_json(tip);
+  out["grip_force"] = json_number(r.scene.grip_force);
+  out["a"] = json_number(r.capacity.half_width);
+  out["beta"] = json_number(r.capacity.beta);
+  out["lambda"] = json_number(r.capacity.pitch);
+  out["force_capacity"] = json_number(r.capacity.force);
+  out["torque_capacity"] = json_number(r.capacity.torque);
+  out["load_angle_deg"] = json_number(r.scene.load_angle_deg);
+  out["slip_load_fraction"] = optional_number(r.slip_load_fraction);
+  out["creep"] = {{"load_fraction", json_number(r.creep.load_fraction)},
+                  {"duration_s", json_number(r.creep.duration_s)},
+                  {"slide_m", json_number(r.creep.slide_m)},
+                  {"spin_rad", json_number(r.creep.spin_rad)}};
+  out["normality_angle_deg"] = optional_number(r.normality_angle_deg);
+  out["friction"] = r.scene.friction == softfinger::sim::PinchFriction::native ? "native" : "soft";
+  out["steps"] = r.steps;
+  out["dt"] = json_number(r.scene.time_step);
+  return out;
+}
+
+std::string to_text(const softfinger::sim::PinchResult& r) {
+  using softfinger::sim::exact_number;
+  std::string text;
+  const auto line = [&](const std::string& name, const std::string& value) {
+    text += name + ": " + value + "\n";
+  };
+  line("fingertip", std::string(softfinger::models::to_string(r.scene.fingertip.shape)));
+  line("friction", r.scene.friction == softfinger::sim::PinchFriction::native ? "native" : "soft");
+  line("grip force (N)", exact_number(r.scene.grip_force));
+  line("a (m)", exact_number(r.capacity.half_width));
+  line("beta", exact_number(r.capacity.beta));
+  line("lambda", exact_number(r.capacity.pitch));
+  line("force capacity (N)", exact_number(r.capacity.force));
+  line("torque capacity (N m)", exact_number(r.capacity.torque));
+  line("load angle (deg)", exact_number(r.scene.load_angle_deg));
+  line("slip load fraction", r.slip_load_fraction ? exact_number(*r.slip_load_fraction) : "none");
+  line("creep at 90 % for 1 s: slide (m)", exact_number(r.creep.slide_m));
+  line("creep at 90 % for 1 s: spin (rad)", exact_number(r.creep.spin_rad));
+  line("normality angle (deg)", r.normality_angle_deg ? exact_number(*r.normality_angle_deg) : "none");
+  line("steps", std::to_string(r.steps));
+  line("dt (s)", exact_number(r.scene.time_step));
+  return text;
+}
+
+void run(const PinchCommandOptions& options) {
+  const softfinger::sim::PinchResult result = softfinger::sim::run_pinch(scene_options(options));
+  if (options.format == "json")
+    std::cout << to_json(result).dump(2) << '\n';
+  else
+    std::cout << to_text(result);
+}
+
+void setup_pinch(CLI::App& parent) {
+  auto* command = parent.add_subcommand(
+      "pinch", "Box pinched between two fingertips: slip onset, creep and sliding direction");
+  auto options = std::make_shared<PinchCommandOptions>();
+  command->add_option("--fingertip", options->fingertip, "hemicylinder or hemisphere")->required();
+  command->add_option("--grip-force", options->grip_force, "Grip force N per fingertip (N)")
+      ->capture_default_str();
+  command->add_option("--mu", options->mu, "Friction coefficient")->capture_default_str();
+  command->add_option("--k", options->k, "Pressure shape factor, 0 < k <= inf")->capture_default_str();
+  command->add_option("--mass", options->mass, "Box mass (kg)")->capture_default_str();
+  command->add_option("--load-angle", options->load_angle,
+                      "Direction theta of the load in the normalised limit-surface plane (deg)")
+      ->capture_default_str();
+  command->add_option("--friction", options->friction, "soft (the plugin) or native (Bullet's)")
+      ->check(CLI::IsMember({"soft", "native"}))
+      ->capture_default_str();
+  command->add_option("--format", options->format, "Output format")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  softfinger::app::on_run(*command, [options] { run(*options); });
+}
+
+const softfinger::app::CommandRegistration registration{"pinch", setup_pinch};
+
+}  // namespace

@@ -1,0 +1,18 @@
+#pragma once
+// The fingertip object every `softfinger` command that reports a fingertip writes (issue 3):
+//
+//   {"shape": "hemicylinder" | "hemisphere", "radius": R (m), "length": L (m, null for a
+//    hemisphere), "mu": mu, "k": k (number or "inf"), "c": c (m / N^gamma), "gamma": gamma}
+//
+// c and gamma are those of the contact-size law actually used (from a fit, or Hertz from E and
+// nu, MODEL.md section 3). Numbers as in cli_format.hpp (17 significant digits, inf as "inf").
+#include <nlohmann/json.hpp>
+
+#include "softfinger/plugin/fingertip.hpp"
+
+namespace softfinger::sim {
+
+// Validates the description (std::invalid_argument naming the field).
+nlohmann::json fingertip_json(const plugin::FingertipDescription& fingertip);
+
+}  // namespace softfinger::sim

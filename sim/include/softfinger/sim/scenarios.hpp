@@ -1,0 +1,162 @@
+#pragma once
+// Headless grasp scenarios of issue 4: the gripper of urdf/gripper_<shape>.urdf holds an object
+// of urdf/ under gravity (z down, 9.81 m/s^2), with the soft-finger plugin on both fingertips.
+// Each scenario computes a model prediction from models/ (MODEL.md sections 3, 5 and 6; never
+// from the plugin) and measures the same quantity in the simulation.
+//
+//   hold          the box (default) held at the grip force for hold_s; prediction: each patch
+//                 carries m g / 2, utilisation u = m g / (2 mu N), slip iff u > 1.
+//                 Measured: the mean patch utilisation reported by the solver over the last half
+//                 of the hold, and how far the object slid relative to the fingertips.
+//   release       the box held, then the grip force ramped down until the object slides out;
+//                 prediction N* = m g / (2 mu) (MODEL.md section 6 with m_z = 0).
+//   pivot         the bar gripped at distance e from its centre of mass, held horizontal with the
+//                 grip axis horizontal; the grip force ramped down until the bar moves in the
+//                 grasp. Per patch f_t = m g / 2 and m_z = m g e / 2; prediction: the N* at which
+//                 (f_t / (mu N))^2 + (m_z / (lambda(k, beta(N)) a(N) mu N))^2 = 1.
+//   wrist-rotate  the bar hanging below the grip axis (centre of mass straight down), turned by
+//                 the wrist about the grip axis towards horizontal; the gravity moment on the
+//                 patches is m g e sin(theta) (theta from hanging). Prediction: the theta* at
+//                 which the ellipse above is reached at the set grip force.
+//   lift          the box resting on a table (Bullet's own friction, coefficient 0.5) is
+//                 gripped, lifted 50 mm and held; prediction as for hold with the lift's
+//                 largest upward acceleration added to g.
+//
+// Onset detection (release, pivot, wrist-rotate). The measurement is the value of the ramped
+// quantity (grip force or wrist angle) at the first step at which the object moves relative to
+// the fingertips: relative speed of the object's material point at the grip centre above
+// kSlipSpeed or relative spin above kSlipSpin. Below onset the plugin holds the object without
+// creep (tests/plugin), so these only need to exceed the solver's noise. The ramp is fast while
+// the largest patch utilisation reported by the solver is below kSlowRampUtilisation (a speed
+// choice only: the onset itself is always detected from motion) and slow after; the lag of the
+// detection at the slow rate is below 0.2 % of the onset value (scenario_predictions.cpp derives
+// it per scenario).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "softfinger/models/fingertip_shape.hpp"
+#include "softfinger/plugin/fingertip.hpp"
+
+namespace softfinger::sim {
+
+enum class Scenario { hold, release, pivot, wrist_rotate, lift };
+enum class GraspObject { box, cylinder, bar };
+
+std::string_view to_string(Scenario scenario);   // "hold", "release", "pivot", "wrist-rotate", "lift"
+std::string_view to_string(GraspObject object);  // "box", "cylinder", "bar"
+// Throw std::invalid_argument "<option>: unknown scenario '<name>' (expected ...)".
+Scenario parse_scenario(std::string_view name, std::string_view option);
+GraspObject parse_grasp_object(std::string_view name, std::string_view option);
+
+inline constexpr double kGravity = 9.81;        // m/s^2
+inline constexpr double kSlipSpeed = 2e-4;      // m/s, onset threshold on relative speed
+inline constexpr double kSlipSpin = 2e-3;       // rad/s, onset threshold on relative spin
+inline constexpr double kSlowRampUtilisation = 0.9;
+
+// What the user (command line, tests) asks for. Empty optionals take the scenario's default.
+struct ScenarioOptions {
+  Scenario scenario = Scenario::release;
+  models::FingertipShape shape = models::FingertipShape::hemicylinder;
+  std::filesystem::path urdf_dir;      // where gripper_*.urdf, box.urdf, bar.urdf ... are
+  std::filesystem::path gripper_urdf;  // empty: urdf_dir / "gripper_<shape>.urdf"
+  std::optional<GraspObject> object;   // default: box (hold, release, lift), bar (pivot, wrist)
+  std::optional<double> grip_force;    // N per fingertip; hold, lift, wrist-rotate: the set
+                                       // force; release, pivot: where the ramp starts
+  std::optional<double> mu;            // overrides the URDF fingertips' mu
+  std::optional<double> k;             // overrides the URDF fingertips' k
+  std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
+  std::optional<double> offset;        // m, bar only: centre of mass from the grip point
+  double time_step = 1e-3;             // s
+  int solver_iterations = 10;
+  bool record_trace = false;
+};
+
+// One row of the time series (--trace).
+struct TracePatch {
+  double normal_force = 0.0;     // N
+  double tangential_force = 0.0; // |f_t| (N)
+  double moment = 0.0;           // m_z about the patch normal (N m)
+  double utilisation = 0.0;
+  bool slipping = false;
+};
+struct TraceSample {
+  double time = 0.0;         // s
+  double grip_force = 0.0;   // setpoint (N)
+  double wrist_angle = 0.0;  // wrist pitch (rad)
+  double slide = 0.0;        // object displacement relative to the left fingertip (m)
+  double spin = 0.0;         // object rotation relative to the left fingertip (rad)
+  TracePatch patches[2];     // left, right fingertip
+};
+
+// A named number of the report, in the order it is written.
+using NamedValues = std::vector<std::pair<std::string, double>>;
+
+struct ScenarioResult {
+  Scenario scenario = Scenario::release;
+  GraspObject object = GraspObject::box;
+  plugin::FingertipDescription fingertip;  // as registered (overrides applied)
+  double contact_length = 0.0;  // hemicylinder length in contact (m); 0 for a hemisphere
+  double mass = 0.0;            // kg
+  double offset = 0.0;          // m
+  double grip_force = 0.0;      // N, the set or starting grip force
+  NamedValues predicted;
+  NamedValues measured;
+  // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for
+  // hold and lift); empty when the prediction is 0 or not defined (no onset found).
+  std::optional<double> ratio;
+  bool slipped = false;
+  double sim_time_s = 0.0;
+  long steps = 0;
+  double wall_s = 0.0;
+  std::vector<TraceSample> trace;  // with ScenarioOptions::record_trace
+};
+
+// Validates (std::invalid_argument naming the option: "--mass: ...", "--object: ...", or the
+// URDF loader's "<file>: ..."), builds the scene, runs it.
+ScenarioResult run_scenario(const ScenarioOptions& options);
+
+// The report object of `softfinger simulate --format json`.
+nlohmann::json scenario_json(const ScenarioResult& result);
+// The same as plain text.
+std::string scenario_text(const ScenarioResult& result);
+
+// Writes the trace as CSV to a temporary file next to `path`, then renames it, so a failure
+// never leaves a half-written file. Throws std::runtime_error if it cannot write.
+void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path);
+
+// ---- Model predictions (scenario_predictions.cpp), all from models/ -----------------------------
+
+// One patch at normal force N: a = c N^gamma, beta = l / a (hemicylinder) or 1, lambda from
+// models::rectangle_pitch / disc_pitch, limits mu N and lambda a mu N (MODEL.md section 6).
+struct PatchCapacity {
+  double half_width = 0.0;    // a (m)
+  double beta = 1.0;
+  double pitch = 0.0;         // lambda
+  double force_limit = 0.0;   // mu N (N)
+  double moment_limit = 0.0;  // lambda a mu N (N m)
+};
+// contact_length: the hemicylinder's length in contact (m, l = contact_length / 2).
+PatchCapacity patch_capacity(const plugin::FingertipDescription& fingertip, double contact_length,
+                             double normal_force);
+
+// Ellipse utilisation of one patch carrying tangential force f_t (N) and moment m_z (N m).
+double ellipse_utilisation(const PatchCapacity& capacity, double tangential_force, double moment);
+
+// release: N* = W / (2 mu), W = m g (N).
+double release_onset_force(double mu, double weight);
+// pivot: the N* where one patch carrying W / 2 and W e / 2 reaches the ellipse (bisection on N).
+double pivot_onset_force(const plugin::FingertipDescription& fingertip, double contact_length,
+                         double weight, double offset);
+// wrist-rotate: theta* (rad from hanging) at grip force N; empty if the grasp holds up to
+// horizontal (pi/2), 0 if it cannot even hold the weight.
+std::optional<double> wrist_rotate_onset_angle(const plugin::FingertipDescription& fingertip,
+                                               double contact_length, double weight, double offset,
+                                               double grip_force);
+
+}  // namespace softfinger::sim

@@ -1,0 +1,294 @@
+// The solver in small Bullet worlds of its own: robustness (force and time-step ranges, static
+// bodies, one to four points, contacts that come and go, many fingertips, tip on tip), the
+// contact callback, and determinism. The pinch scene's physics is tested in tests/sim/.
+#include "softfinger/plugin/soft_finger_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace softfinger::plugin {
+namespace {
+
+using models::FingertipShape;
+
+// A world with a static ground (top face at z = 0), gravity off: forces are applied by hand so
+// that N is known exactly.
+struct World {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  SoftFingerSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btDefaultMotionState>> states;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+
+  World() { world.setGravity(btVector3(0, 0, 0)); }
+  ~World() {
+    for (auto& b : bodies) world.removeRigidBody(b.get());
+  }
+  btRigidBody& add(std::unique_ptr<btCollisionShape> shape, double mass, const btVector3& at) {
+    shape->setMargin(btScalar(0.0005));
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(btScalar(mass), inertia);
+    states.push_back(std::make_unique<btDefaultMotionState>(btTransform(btQuaternion::getIdentity(), at)));
+    bodies.push_back(std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(btScalar(mass), states.back().get(), shape.get(), inertia)));
+    shapes.push_back(std::move(shape));
+    btRigidBody& body = *bodies.back();
+    body.setActivationState(DISABLE_DEACTIVATION);
+    body.setFriction(1);
+    world.addRigidBody(&body);
+    return body;
+  }
+  btRigidBody& ground() {
+    return add(std::make_unique<btBoxShape>(btVector3(1, 1, 0.05)), 0.0, btVector3(0, 0, -0.05));
+  }
+  btRigidBody& sphere(double x, double y) {
+    return add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.05, btVector3(btScalar(x), btScalar(y), 0.01));
+  }
+  void step(double dt) { world.stepSimulation(btScalar(dt), 0, btScalar(dt)); }
+};
+
+FingertipDescription hemisphere() {
+  FingertipDescription f;
+  f.shape = FingertipShape::hemisphere;
+  return f;
+}
+
+bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+const PatchReport* report_for(const SoftFingerSolver& s, const btCollisionObject* tip) {
+  for (const PatchReport& r : s.patch_reports())
+    if (r.fingertip == tip) return &r;
+  return nullptr;
+}
+
+// A fingertip pressed on a static body with N from 0.01 to 1000 N and dt from 1/2000 to 1/120 s
+// stays in contact, reports N (the sum of its normal impulses over dt) and holds a tangential
+// force of 90 % of mu N without sliding.
+TEST(SoftFingerSolver, PressedOnStaticBodyOverForceAndStepRanges) {
+  for (double N : {0.01, 1.0, 1000.0}) {
+    for (double dt : {1.0 / 2000.0, 1.0 / 120.0}) {
+      World w;
+      w.ground();
+      btRigidBody& tip = w.sphere(0, 0);
+      w.solver.register_fingertip(tip, hemisphere());
+      const double mu = 0.8;
+      const int steps = int(0.5 / dt);
+      btVector3 start(0, 0, 0);
+      for (int i = 0; i < steps; ++i) {
+        tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+        if (i >= steps / 2) tip.applyCentralForce(btVector3(btScalar(0.9 * mu * N), 0, 0));
+        if (i == steps / 2) start = tip.getWorldTransform().getOrigin();
+        w.step(dt);
+        ASSERT_TRUE(finite(tip.getWorldTransform().getOrigin())) << "N " << N << " dt " << dt;
+        if (i > 10) ASSERT_NE(report_for(w.solver, &tip), nullptr) << "lost contact, N " << N << " dt " << dt;
+      }
+      const PatchReport* r = report_for(w.solver, &tip);
+      // The normal rows carry exactly the applied force at rest; 1e-3 relative is float Bullet.
+      EXPECT_NEAR(r->normal_force / N, 1.0, 1e-3) << "N " << N << " dt " << dt;
+      EXPECT_EQ(r->regime, PatchRegime::stick);
+      // No explosion: the tip sank less than 1 mm and did not slide (float rounding: 1e-6 m).
+      EXPECT_GT(tip.getWorldTransform().getOrigin().z(), 0.009);
+      EXPECT_LT((tip.getWorldTransform().getOrigin() - start).length(), 1e-6) << "N " << N << " dt " << dt;
+    }
+  }
+}
+
+// Bullet's own friction is off on fingertip contacts: above mu N the tip slides with the
+// acceleration (F - mu N) / m of Coulomb friction at mu, although both bodies have Bullet
+// friction 1 (which would hold it).
+TEST(SoftFingerSolver, SlidesAtTheModelsLimitNotBullets) {
+  World w;
+  w.ground();
+  btRigidBody& tip = w.sphere(0, 0);
+  FingertipDescription f = hemisphere();
+  f.mu = 0.5;
+  w.solver.register_fingertip(tip, f);
+  const double dt = 1e-3, N = 2.0, F = 1.5;  // F = 1.5 mu N
+  for (int i = 0; i < 100; ++i) {
+    tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+    w.step(dt);
+  }
+  const double v0 = tip.getLinearVelocity().x();
+  for (int i = 0; i < 200; ++i) {
+    tip.applyCentralForce(btVector3(btScalar(F), 0, btScalar(-N)));
+    w.step(dt);
+  }
+  const double acceleration = (tip.getLinearVelocity().x() - v0) / 0.2;
+  EXPECT_NEAR(acceleration, (F - 0.5 * N) / 0.05, 0.01 * (F - 0.5 * N) / 0.05);  // 1 %: float
+  EXPECT_EQ(w.solver.patch_reports().at(0).regime, PatchRegime::slip);
+  EXPECT_NEAR(w.solver.patch_reports().at(0).utilisation, 1.0, 1e-3);
+}
+
+// One point (sphere) and four points (a box face registered as a fingertip): one patch each,
+// N summed over the points.
+TEST(SoftFingerSolver, PatchOfOneToFourPoints) {
+  World w;
+  w.ground();
+  btRigidBody& sphere = w.sphere(-0.1, 0);
+  btRigidBody& box = w.add(std::make_unique<btBoxShape>(btVector3(0.01, 0.01, 0.01)), 0.05, btVector3(0.1, 0, 0.01));
+  w.solver.register_fingertip(sphere, hemisphere());
+  w.solver.register_fingertip(box, FingertipDescription{});  // hemicylinder along z: tilted
+  for (int i = 0; i < 200; ++i) {
+    sphere.applyCentralForce(btVector3(0, 0, -3));
+    box.applyCentralForce(btVector3(0, 0, -3));
+    w.step(1e-3);
+  }
+  const PatchReport* one = report_for(w.solver, &sphere);
+  const PatchReport* four = report_for(w.solver, &box);
+  ASSERT_NE(one, nullptr);
+  ASSERT_NE(four, nullptr);
+  EXPECT_EQ(one->point_count, 1);
+  EXPECT_EQ(four->point_count, 4);
+  EXPECT_NEAR(one->normal_force, 3.0, 3e-3);
+  EXPECT_NEAR(four->normal_force, 3.0, 3e-3);
+  EXPECT_EQ(w.solver.patch_reports().size(), 2u);
+}
+
+// Contacts that appear and vanish: a fingertip tapping on the ground; reports come and go,
+// nothing becomes NaN, and warm-start data of a vanished contact does no harm.
+TEST(SoftFingerSolver, ContactsAppearAndVanish) {
+  World w;
+  w.ground();
+  btRigidBody& tip = w.sphere(0, 0);
+  w.solver.register_fingertip(tip, hemisphere());
+  int with = 0, without = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const bool pressing = (i / 100) % 2 == 0;
+    tip.applyCentralForce(btVector3(0.5f, 0, pressing ? -5.0f : 5.0f));
+    w.step(1e-3);
+    ASSERT_TRUE(finite(tip.getLinearVelocity()));
+    (w.solver.patch_reports().empty() ? without : with) += 1;
+    if (!pressing) tip.setLinearVelocity(btVector3(0, 0, 0.05f));  // lift off, then come back
+  }
+  EXPECT_GT(with, 100);
+  EXPECT_GT(without, 100);
+}
+
+// Ten fingertips at once, each with its own force: ten patches, each with its own N.
+TEST(SoftFingerSolver, TenFingertips) {
+  World w;
+  w.ground();
+  std::vector<btRigidBody*> tips;
+  for (int i = 0; i < 10; ++i) {
+    tips.push_back(&w.sphere(0.03 * i, 0));
+    w.solver.register_fingertip(*tips.back(), hemisphere());
+  }
+  for (int s = 0; s < 200; ++s) {
+    for (int i = 0; i < 10; ++i) tips[i]->applyCentralForce(btVector3(0.1f * i, 0, -float(i + 1)));
+    w.step(1e-3);
+  }
+  ASSERT_EQ(w.solver.patch_reports().size(), 10u);
+  for (int i = 0; i < 10; ++i) {
+    const PatchReport* r = report_for(w.solver, tips[i]);
+    ASSERT_NE(r, nullptr);
+    EXPECT_NEAR(r->normal_force, i + 1.0, 1e-3 * (i + 1));
+    EXPECT_EQ(r->fingertip_index, i);
+  }
+}
+
+// Two fingertips pressed against each other: one patch, owned by the first registered.
+TEST(SoftFingerSolver, FingertipAgainstFingertip) {
+  World w;
+  btRigidBody& a = w.sphere(-0.01, 0);
+  btRigidBody& b = w.sphere(0.01, 0);
+  w.solver.register_fingertip(a, hemisphere());
+  w.solver.register_fingertip(b, hemisphere());
+  for (int s = 0; s < 300; ++s) {
+    a.applyCentralForce(btVector3(2, 0, 0));
+    b.applyCentralForce(btVector3(-2, 0, 0.5f));  // 0.5 N < mu N = 1.6 N: they stick
+    w.step(1e-3);
+  }
+  ASSERT_EQ(w.solver.patch_reports().size(), 1u);
+  const PatchReport& r = w.solver.patch_reports()[0];
+  EXPECT_EQ(r.fingertip, &a);
+  EXPECT_EQ(r.object, &b);
+  EXPECT_NEAR(r.normal_force, 2.0, 2e-3);
+  EXPECT_EQ(r.regime, PatchRegime::stick);
+  // Both move together along z under the shared 0.5 N: no relative slip.
+  EXPECT_NEAR(a.getLinearVelocity().z(), b.getLinearVelocity().z(), 1e-5);
+}
+
+// A static fingertip and a dynamic object pushed onto it.
+TEST(SoftFingerSolver, StaticFingertip) {
+  World w;
+  btRigidBody& tip = w.add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.0, btVector3(0, 0, 0));
+  btRigidBody& box = w.add(std::make_unique<btBoxShape>(btVector3(0.02, 0.02, 0.02)), 0.1, btVector3(0, 0, 0.03));
+  w.solver.register_fingertip(tip, hemisphere());
+  for (int s = 0; s < 300; ++s) {
+    box.applyCentralForce(btVector3(0.5f, 0, -4));  // 0.5 N < mu N = 3.2 N
+    w.step(1e-3);
+  }
+  ASSERT_EQ(w.solver.patch_reports().size(), 1u);
+  EXPECT_NEAR(w.solver.patch_reports()[0].normal_force, 4.0, 4e-3);
+  EXPECT_LT(std::abs(box.getLinearVelocity().x()), 1e-5);
+  EXPECT_EQ(tip.getWorldTransform().getOrigin(), btVector3(0, 0, 0));
+}
+
+// The contact callback chains to one installed before it and restores it when the last solver
+// goes; registered bodies get CF_CUSTOM_MATERIAL_CALLBACK, and lose it when unregistered.
+int g_user_calls = 0;
+bool user_callback(btManifoldPoint&, const btCollisionObjectWrapper*, int, int, const btCollisionObjectWrapper*, int, int) {
+  ++g_user_calls;
+  return false;
+}
+
+TEST(SoftFingerSolver, ContactCallbackChainsAndRestores) {
+  gContactAddedCallback = &user_callback;
+  g_user_calls = 0;
+  {
+    World w;
+    w.ground();
+    btRigidBody& tip = w.sphere(0, 0);
+    w.solver.register_fingertip(tip, hemisphere());
+    EXPECT_NE(tip.getCollisionFlags() & btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK, 0);
+    EXPECT_TRUE(is_registered_fingertip(&tip));
+    for (int s = 0; s < 20; ++s) {
+      tip.applyCentralForce(btVector3(0, 0, -1));
+      w.step(1e-3);
+    }
+    EXPECT_GT(g_user_calls, 0);
+    EXPECT_NE(gContactAddedCallback, &user_callback);
+    EXPECT_TRUE(w.solver.unregister_fingertip(tip));
+    EXPECT_EQ(tip.getCollisionFlags() & btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK, 0);
+    EXPECT_FALSE(is_registered_fingertip(&tip));
+  }
+  EXPECT_EQ(gContactAddedCallback, &user_callback);
+  gContactAddedCallback = nullptr;
+}
+
+TEST(SoftFingerSolver, RefusesInvalidFingertip) {
+  World w;
+  btRigidBody& tip = w.sphere(0, 0);
+  FingertipDescription f = hemisphere();
+  f.radius = -1.0;
+  EXPECT_THROW(w.solver.register_fingertip(tip, f), std::invalid_argument);
+  EXPECT_EQ(w.solver.fingertip_count(), 0);
+}
+
+// Same inputs, same outputs, to the bit.
+TEST(SoftFingerSolver, Deterministic) {
+  const auto run = [] {
+    World w;
+    w.ground();
+    btRigidBody& tip = w.sphere(0, 0);
+    w.solver.register_fingertip(tip, hemisphere());
+    for (int s = 0; s < 500; ++s) {
+      tip.applyCentralForce(btVector3(btScalar(0.01 * s), 0, -2));
+      tip.applyTorque(btVector3(0, 0, 1e-4f));
+      w.step(1e-3);
+    }
+    return tip.getWorldTransform();
+  };
+  const btTransform a = run(), b = run();
+  EXPECT_EQ(a.getOrigin(), b.getOrigin());
+  EXPECT_EQ(a.getRotation(), b.getRotation());
+}
+
+}  // namespace
+}  // namespace softfinger::plugin
