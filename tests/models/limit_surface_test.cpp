@@ -237,6 +237,28 @@ TEST(Convergence, EveryQuantityMeetsOneInAHundredMillionAtTheDefaultTolerance) {
   }
 }
 
+TEST(Convergence, BenchmarkedSettingsDeliverTheirAccuracy) {
+  // limit_surface_bench times lambda at tolerance 1e-9 and the 256-point curve at 1e-8; this
+  // is the evidence that those settings deliver what they are timed for, on the bench's grid.
+  for (double k : {1.0, 2.0, 3.0, 4.0, 50.0}) {
+    for (double beta : {0.5, 1.0, 2.0, 5.0, 10.0}) {
+      const double exact = rectangle_pitch(k, beta, {1e-14, 10});
+      EXPECT_LT(relative_error(rectangle_pitch(k, beta, {1e-9, 8}), exact), 1e-9)
+          << "k = " << k << ", beta = " << beta;
+    }
+    const auto fast = LimitSurface::rectangle(k, 1.0, {1e-8, 8}).curve(CorAxis::x, 256);
+    const auto exact = LimitSurface::rectangle(k, 1.0, {1e-14, 10}).curve(CorAxis::x, 256);
+    // The end points are exact zeros by construction (ft at d = 0) or by symmetry (mz at
+    // d = inf, rounding noise ~1e-17): compare them absolutely, the rest relatively.
+    EXPECT_EQ(fast.front().ft, 0.0);
+    EXPECT_LT(std::abs(fast.back().mz), 1e-15);
+    for (std::size_t i = 1; i + 1 < fast.size(); ++i) {
+      EXPECT_LE(std::abs(fast[i].ft - exact[i].ft), 1e-8 * exact[i].ft) << i;
+      EXPECT_LE(std::abs(fast[i].mz - exact[i].mz), 1e-8 * exact[i].mz) << i;
+    }
+  }
+}
+
 // ---- Geometry of the curve ----------------------------------------------------------------
 
 TEST(BoundaryCurve, EndsAtPureRotationAndPureTranslation) {

@@ -47,8 +47,11 @@ struct World {
   btRigidBody& ground() {
     return add(std::make_unique<btBoxShape>(btVector3(1, 1, 0.05)), 0.0, btVector3(0, 0, -0.05));
   }
+  // A fingertip as on a finger: it translates but does not turn (a free sphere would roll).
   btRigidBody& sphere(double x, double y) {
-    return add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.05, btVector3(btScalar(x), btScalar(y), 0.01));
+    btRigidBody& b = add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.05, btVector3(btScalar(x), btScalar(y), 0.01));
+    b.setAngularFactor(btVector3(0, 0, 0));
+    return b;
   }
   void step(double dt) { world.stepSimulation(btScalar(dt), 0, btScalar(dt)); }
 };
@@ -86,7 +89,9 @@ TEST(SoftFingerSolver, PressedOnStaticBodyOverForceAndStepRanges) {
         if (i == steps / 2) start = tip.getWorldTransform().getOrigin();
         w.step(dt);
         ASSERT_TRUE(finite(tip.getWorldTransform().getOrigin())) << "N " << N << " dt " << dt;
-        if (i > 10) ASSERT_NE(report_for(w.solver, &tip), nullptr) << "lost contact, N " << N << " dt " << dt;
+        if (i > 10) {
+          ASSERT_NE(report_for(w.solver, &tip), nullptr) << "lost contact, N " << N << " dt " << dt;
+        }
       }
       const PatchReport* r = report_for(w.solver, &tip);
       // The normal rows carry exactly the applied force at rest; 1e-3 relative is float Bullet.
@@ -224,6 +229,7 @@ TEST(SoftFingerSolver, StaticFingertip) {
     box.applyCentralForce(btVector3(0.5f, 0, -4));  // 0.5 N < mu N = 3.2 N
     w.step(1e-3);
   }
+  std::printf("manifolds %d contacts %d z %g\n", w.dispatcher.getNumManifolds(), w.dispatcher.getNumManifolds() ? w.dispatcher.getManifoldByIndexInternal(0)->getNumContacts() : -1, box.getWorldTransform().getOrigin().z());
   ASSERT_EQ(w.solver.patch_reports().size(), 1u);
   EXPECT_NEAR(w.solver.patch_reports()[0].normal_force, 4.0, 4e-3);
   EXPECT_LT(std::abs(box.getLinearVelocity().x()), 1e-5);
