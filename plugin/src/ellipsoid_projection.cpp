@@ -5,10 +5,6 @@
 
 namespace softfinger::plugin {
 
-double limit_ellipsoid_level(const Eigen::Vector3d& p, double F, double M) {
-  return (p.x() * p.x() + p.y() * p.y()) / (F * F) + (p.z() * p.z()) / (M * M);
-}
-
 EllipsoidProjection project_onto_limit_ellipsoid(const Eigen::Matrix3d& K, const Eigen::Vector3d& t,
                                                  double F, double M) {
   EllipsoidProjection result;

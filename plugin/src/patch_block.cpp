@@ -61,6 +61,12 @@ Eigen::Vector3d PatchBlock::warm_start(const Eigen::Vector3d& previous, double F
 Eigen::Vector3d PatchBlock::solve(const Eigen::Vector3d& twist, double F, double M) {
   if (!active) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d trial = impulse - inverse_effective_mass * twist;
+  if (F > 0.0 && M > 0.0 && limit_ellipsoid_level(trial, F, M) <= 1.0) {  // stick: the common case
+    const Eigen::Vector3d delta = trial - impulse;
+    impulse = trial;
+    clamped = false;
+    return delta;
+  }
   const EllipsoidProjection projected = project_onto_limit_ellipsoid(effective_mass, trial, F, M);
   const Eigen::Vector3d delta = projected.impulse - impulse;
   impulse = projected.impulse;

@@ -70,19 +70,6 @@ BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centr
   return out;
 }
 
-// Velocity the solver currently has for a body, with the step's external force and torque
-// (Bullet adds them when it writes the velocities back; leaving them out makes loads creep).
-void body_velocity(const btSolverBody& body, Eigen::Vector3d& linear, Eigen::Vector3d& angular) {
-  if (body.m_originalBody == nullptr) {
-    linear.setZero();
-    angular.setZero();
-    return;
-  }
-  linear = to_eigen(body.m_linearVelocity + body.m_externalForceImpulse + body.m_deltaLinearVelocity);
-  angular =
-      to_eigen(body.m_angularVelocity + body.m_externalTorqueImpulse + body.m_deltaAngularVelocity);
-}
-
 }  // namespace
 
 bool is_registered_fingertip(const btCollisionObject* body) {
@@ -98,7 +85,12 @@ SoftFingerSolver::SoftFingerSolver() {
 }
 
 SoftFingerSolver::~SoftFingerSolver() {
-  while (!fingertips_.empty()) unregister_fingertip(*fingertips_.back().body);
+  // The bodies may already be gone (a world is often torn down bodies first): forget them
+  // without touching them. Their CF_CUSTOM_MATERIAL_CALLBACK flag stays, which only makes
+  // Bullet call the (chained) callback; unregister_fingertip clears it while the body lives.
+  auto& r = registry();
+  for (const Fingertip& tip : fingertips_)
+    if (auto it = r.find(tip.body); it != r.end() && --it->second == 0) r.erase(it);
   if (--g_solver_count == 0 && gContactAddedCallback == &soft_finger_contact_added) {
     gContactAddedCallback = g_previous_callback;
     g_previous_callback = nullptr;
@@ -124,6 +116,9 @@ int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescr
   if (found != index_of_.end()) {  // replace the description, keep the registration
     tip.had_custom_callback_flag = fingertips_[found->second].had_custom_callback_flag;
     fingertips_[found->second] = tip;
+    // What was carried over for this fingertip was computed with its old description.
+    std::erase_if(warm_previous_, [&](const WarmStart& w) { return w.fingertip == &body; });
+    std::erase_if(warm_next_, [&](const WarmStart& w) { return w.fingertip == &body; });
     return found->second;
   }
   tip.had_custom_callback_flag =
@@ -184,6 +179,8 @@ SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btColl
   p.gamma = f.gamma;
   p.pitch_table = f.cylinder ? f.pitch_table : nullptr;
   p.disc_pitch = f.disc_pitch;
+  p.log_c = std::log(f.c);
+  p.log_disc_pitch = f.cylinder ? 0.0 : std::log(f.disc_pitch);
   return p;
 }
 
@@ -274,7 +271,16 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     lo2 = std::min(lo2, double(d.dot(t2)));
     hi2 = std::max(hi2, double(d.dot(t2)));
   }
-  const btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
+  btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
+  const bool flat_cylinder = tip.cylinder && have_axis &&
+                             std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
+                                 std::sin(kFlatTilt);
+  if (flat_cylinder) {
+    // Lying flat, the cylinder touches along its whole length, whose middle is level with the
+    // fingertip body's origin (the cylinder is centred on it): Bullet's cylinder reports a rim
+    // point at one end, which would put the patch centre L/2 off.
+    centre += t1 * (tip.body->getWorldTransform().getOrigin() - centre).dot(t1);
+  }
   patch.frame.centre = to_eigen(centre);
   patch.frame.normal = to_eigen(n);
   patch.frame.tangent1 = to_eigen(t1);
@@ -287,80 +293,140 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   // touches near one end only, and the points' extent along the axis is what we know: l is half
   // of it (0 for a single point: the strip limit of the pitch table).
   patch.half_length = 0.0;
-  if (tip.cylinder) {
-    const btVector3 axis = tip.body->getWorldTransform().getBasis() * tip.axis_local;
-    const bool flat = std::abs(double(axis.dot(n))) <= std::sin(kFlatTilt);
-    patch.half_length = flat ? 0.5 * tip.description.length
-                             : std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
-  }
+  if (tip.cylinder)
+    patch.half_length = flat_cylinder ? 0.5 * tip.description.length
+                                      : std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
+  // ln(l); a single point (l = 0) is the strip limit of the table (ln(beta) -> -inf, clamped).
+  patch.log_half_length = patch.half_length > 0.0 ? std::log(patch.half_length) : -1e300;
 
   const btSolverBody& object = m_tmpSolverBodyPool[patch.solver_body_object];
   const btSolverBody& fingertip = m_tmpSolverBodyPool[patch.solver_body_fingertip];
   patch.object_mass = body_at_patch(object, patch.frame.centre);
   patch.fingertip_mass = body_at_patch(fingertip, patch.frame.centre);
   patch.block.prepare(patch_effective_mass(patch.frame, patch.object_mass, patch.fingertip_mass));
+  const auto matrix = [](const Eigen::Matrix3d& m) {
+    return btMatrix3x3(btScalar(m(0, 0)), btScalar(m(0, 1)), btScalar(m(0, 2)), btScalar(m(1, 0)), btScalar(m(1, 1)),
+                       btScalar(m(1, 2)), btScalar(m(2, 0)), btScalar(m(2, 1)), btScalar(m(2, 2)));
+  };
+  patch.fast = {t1, t2, n,
+                to_bullet(patch.object_mass.arm), to_bullet(patch.fingertip_mass.arm),
+                to_bullet(patch.object_mass.inverse_mass), to_bullet(patch.fingertip_mass.inverse_mass),
+                matrix(patch.object_mass.inverse_inertia), matrix(patch.fingertip_mass.inverse_inertia)};
 
   // Warm start from the same pair's impulse of the previous step, in the new frame.
   patch.block.impulse.setZero();
   if (!(info.m_solverMode & SOLVER_USE_WARMSTARTING)) return;
   for (const WarmStart& w : warm_previous_) {
     if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
+    // The torsion limit's linearisation stays valid across steps for the same l while N moves
+    // by less than 1e-3 (the rule in torsion_per_impulse).
+    if (w.log_half_length == patch.log_half_length) {
+      patch.cached_impulse = w.cached_impulse;
+      patch.cached_torsion = w.cached_torsion;
+      patch.cached_exponent = w.cached_exponent;
+    }
     const Eigen::Vector3d linear = to_eigen(w.linear), angular = to_eigen(w.angular);
     const Eigen::Vector3d previous(linear.dot(patch.frame.tangent1), linear.dot(patch.frame.tangent2),
                                    angular.dot(patch.frame.normal));
-    const Limits l = limits(patch, info.m_timeStep);
-    apply(patch, patch.block.warm_start(previous, l.force_limit, l.moment_limit));
+    const double impulse = normal_impulse(patch);
+    if (impulse > 0.0) {
+      const double moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
+      apply(patch, patch.block.warm_start(previous, patch.mu * impulse, moment_limit));
+    }
     break;
   }
 }
 
+double SoftFingerSolver::normal_impulse(const Patch& patch) const {
+  double sum = 0.0;
+  for (int i = 0; i < patch.row_count; ++i)
+    sum += double(m_tmpSolverContactConstraintPool[patch.rows[i]].m_appliedImpulse);
+  return sum;
+}
+
+// m_z,max / (N dt) = lambda a mu for the iterations. The exact value (limits()) costs a log, an
+// exp and a table lookup; within a step the normal impulse moves by tiny amounts between
+// iterations, so the value is kept with its local exponent e = d ln(lambda a) / d ln N
+// (gamma (1 - d ln lambda / d ln beta), at most 1/2) and extrapolated to first order while
+// |dN / N| <= 1e-3: relative error <= (e dN/N)^2 / 2 <= 1.3e-7, far below float Bullet.
+double SoftFingerSolver::torsion_per_impulse(Patch& patch, double impulse, double dt) {
+  if (patch.cached_impulse > 0.0) {
+    const double change = impulse / patch.cached_impulse - 1.0;
+    if (std::abs(change) <= 1e-3) return patch.cached_torsion * (1.0 + patch.cached_exponent * change);
+  }
+  const double log_a = patch.log_c + patch.gamma * std::log(impulse / dt);
+  double log_pitch = patch.log_disc_pitch, slope = 0.0;
+  if (patch.pitch_table) log_pitch = patch.pitch_table->log_pitch(patch.log_half_length - log_a, &slope);
+  patch.cached_impulse = impulse;
+  patch.cached_torsion = std::exp(log_pitch + log_a) * patch.mu;
+  patch.cached_exponent = patch.gamma * (1.0 - slope);
+  return patch.cached_torsion;
+}
+
 SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt) const {
   Limits l{};
-  for (int i = 0; i < patch.row_count; ++i)
-    l.normal_impulse += double(m_tmpSolverContactConstraintPool[patch.rows[i]].m_appliedImpulse);
+  l.normal_impulse = normal_impulse(patch);
   if (!(l.normal_impulse > 0.0)) {
     l.normal_impulse = 0.0;
     l.beta = patch.pitch_table ? 0.0 : 1.0;
     l.pitch = patch.pitch_table ? (*patch.pitch_table)(0.0) : patch.disc_pitch;
     return l;
   }
-  const double normal_force = l.normal_impulse / dt;  // impulse -> force (MODEL.md 6)
-  l.half_width = patch.c * std::pow(normal_force, patch.gamma);
+  // a = c N^gamma and beta = l / a in logarithms: one log and one exp per iteration (the table
+  // interpolates ln(lambda) against ln(beta)) instead of pow, log and exp.
+  const double log_force = std::log(l.normal_impulse / dt);  // impulse -> force (MODEL.md 6)
+  const double log_a = patch.log_c + patch.gamma * log_force;
+  double log_pitch_a;  // ln(lambda a)
   if (patch.pitch_table) {
-    l.beta = patch.half_length / l.half_width;
-    l.pitch = (*patch.pitch_table)(l.beta);
+    const double log_beta = patch.log_half_length - log_a;
+    log_pitch_a = patch.pitch_table->log_pitch(log_beta) + log_a;
   } else {
-    l.beta = 1.0;
-    l.pitch = patch.disc_pitch;
+    log_pitch_a = patch.log_disc_pitch + log_a;
   }
+  const double pitch_a = std::exp(log_pitch_a);
+  l.half_width = patch.c * std::exp(patch.gamma * log_force);  // for reports only
+  l.pitch = pitch_a / l.half_width;
+  l.beta = patch.pitch_table ? patch.half_length / l.half_width : 1.0;
+  l.moment_limit = pitch_a * patch.mu * l.normal_impulse;
   l.force_limit = patch.mu * l.normal_impulse;
-  l.moment_limit = l.pitch * l.half_width * patch.mu * l.normal_impulse;
   return l;
 }
 
 Eigen::Vector3d SoftFingerSolver::twist(const Patch& patch) const {
-  Eigen::Vector3d vo, wo, vt, wt;
-  body_velocity(m_tmpSolverBodyPool[patch.solver_body_object], vo, wo);
-  body_velocity(m_tmpSolverBodyPool[patch.solver_body_fingertip], vt, wt);
-  const PatchFrame& f = patch.frame;
-  // Velocity of each body at the patch centre, then object relative to fingertip.
-  const Eigen::Vector3d v = (vo + wo.cross(patch.object_mass.arm)) - (vt + wt.cross(patch.fingertip_mass.arm));
-  return {v.dot(f.tangent1), v.dot(f.tangent2), (wo - wt).dot(f.normal)};
+  const Patch::Fast& f = patch.fast;
+  const btSolverBody& o = m_tmpSolverBodyPool[patch.solver_body_object];
+  const btSolverBody& t = m_tmpSolverBodyPool[patch.solver_body_fingertip];
+  // Velocities as Bullet will write them back (with the step's external force and torque:
+  // leaving those out makes loads below the limit creep), zero for the shared static body.
+  btVector3 v(0, 0, 0), w(0, 0, 0);
+  if (o.m_originalBody) {
+    const btVector3 wo = o.m_angularVelocity + o.m_externalTorqueImpulse + o.m_deltaAngularVelocity;
+    v += o.m_linearVelocity + o.m_externalForceImpulse + o.m_deltaLinearVelocity + wo.cross(f.arm_object);
+    w += wo;
+  }
+  if (t.m_originalBody) {
+    const btVector3 wt = t.m_angularVelocity + t.m_externalTorqueImpulse + t.m_deltaAngularVelocity;
+    v -= t.m_linearVelocity + t.m_externalForceImpulse + t.m_deltaLinearVelocity + wt.cross(f.arm_fingertip);
+    w -= wt;
+  }
+  // Object relative to fingertip at the patch centre, in the patch frame.
+  return {double(v.dot(f.t1)), double(v.dot(f.t2)), double(w.dot(f.n))};
 }
 
 void SoftFingerSolver::apply(const Patch& patch, const Eigen::Vector3d& delta) {
-  const PatchFrame& f = patch.frame;
-  const Eigen::Vector3d force = delta.x() * f.tangent1 + delta.y() * f.tangent2;  // on the object
-  const auto push = [&](int solver_body, const BodyAtPatch& mass, double sign) {
-    btSolverBody& body = m_tmpSolverBodyPool[solver_body];
-    if (body.m_originalBody == nullptr) return;  // static bodies stay put
-    const Eigen::Vector3d linear = sign * force;
-    const Eigen::Vector3d angular = sign * (mass.arm.cross(force) + delta.z() * f.normal);
-    body.internalGetDeltaLinearVelocity() += to_bullet(mass.inverse_mass.cwiseProduct(linear));
-    body.internalGetDeltaAngularVelocity() += to_bullet(mass.inverse_inertia * angular);
-  };
-  push(patch.solver_body_object, patch.object_mass, 1.0);
-  push(patch.solver_body_fingertip, patch.fingertip_mass, -1.0);
+  const Patch::Fast& f = patch.fast;
+  const btVector3 force = f.t1 * btScalar(delta.x()) + f.t2 * btScalar(delta.y());  // on the object
+  const btVector3 spin = f.n * btScalar(delta.z());
+  btSolverBody& o = m_tmpSolverBodyPool[patch.solver_body_object];
+  btSolverBody& t = m_tmpSolverBodyPool[patch.solver_body_fingertip];
+  if (o.m_originalBody) {  // static bodies stay put
+    o.internalGetDeltaLinearVelocity() += f.inv_mass_object * force;
+    o.internalGetDeltaAngularVelocity() += f.inv_inertia_object * (f.arm_object.cross(force) + spin);
+  }
+  if (t.m_originalBody) {
+    t.internalGetDeltaLinearVelocity() -= f.inv_mass_fingertip * force;
+    t.internalGetDeltaAngularVelocity() -= f.inv_inertia_fingertip * (f.arm_fingertip.cross(force) + spin);
+  }
 }
 
 btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
@@ -371,8 +437,17 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
       iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
   for (Patch& patch : patches_) {
     if (!patch.block.active) continue;
-    const Limits l = limits(patch, info.m_timeStep);
-    const Eigen::Vector3d delta = patch.block.solve(twist(patch), l.force_limit, l.moment_limit);
+    const double impulse = normal_impulse(patch);
+    double force_limit = 0.0, moment_limit = 0.0;
+    if (impulse > 0.0) {
+      force_limit = patch.mu * impulse;
+      moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
+    }
+    const Eigen::Vector3d delta = patch.block.solve(twist(patch), force_limit, moment_limit);
+    // A change below 1e-9 of the limits does nothing a float (or double) body would notice,
+    // and applying it would push denormal numbers through Bullet's float arithmetic (slow).
+    if (std::abs(delta.x()) + std::abs(delta.y()) <= 1e-9 * force_limit && std::abs(delta.z()) <= 1e-9 * moment_limit)
+      continue;
     apply(patch, delta);
     // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
     residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
@@ -412,7 +487,9 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     r.slip_spin = w.z();
     reports_.push_back(r);
     warm_next_.push_back({patch.fingertip_object, patch.object,
-                          to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal)});
+                          to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
+                          patch.cached_impulse, patch.cached_torsion, patch.cached_exponent,
+                          patch.log_half_length});
   }
   patches_.clear();
   return btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, info);

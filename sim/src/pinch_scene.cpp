@@ -138,7 +138,7 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
 PinchScene::~PinchScene() {
   for (auto& tip : fingertips_) world_->removeRigidBody(tip.get());
   world_->removeRigidBody(box_.get());
-  // The soft solver must unregister while the bodies exist: world_ first, then solver_.
+  // The world refers to the solver: world_ goes first, then solver_ (then the bodies).
   world_.reset();
   solver_.reset();
 }

@@ -68,6 +68,8 @@ class ScenarioScene {
   void set_lift(double z);
 
   RelativeMotion relative_motion() const;
+  // The object's URDF link frame in the world (the bar's axis is its x).
+  btTransform object_link_pose() const;
   // Patch reports of this step between a fingertip and the object (left, right; empty if none).
   std::optional<plugin::PatchReport> patch(FingerSide side) const;
   double largest_utilisation() const;
@@ -100,5 +102,77 @@ class ScenarioScene {
   long steps_ = 0;
   std::vector<TraceSample> trace_;
 };
+
+}  // namespace softfinger::sim::detail
+
+namespace softfinger::sim::detail {
+
+// The protocol of each scenario (scenario_<name>.cpp): fills predicted, measured, ratio and
+// slipped of `result` (the caller fills the rest).
+void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result);
+void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result);
+void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result);
+void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result);
+void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result);
+
+// Default grip force (N) of a scenario when --grip-force is not given.
+double default_grip_force(Scenario scenario);
+
+// Mean of the two patches' normal forces and largest utilisation this step (0 if a patch is
+// missing).
+struct GraspSnapshot {
+  double normal_force = 0.0;
+  double utilisation = 0.0;       // largest of the two
+  double mean_utilisation = 0.0;  // mean of the two
+};
+GraspSnapshot snapshot(const ScenarioScene& scene);
+
+}  // namespace softfinger::sim::detail
+
+namespace softfinger::sim::detail {
+
+// Relative ramp rates of the grip force (1/s, dN/dt = -rate N): fast while the largest patch
+// utilisation is below kSlowRampUtilisation, slow after. The detection lag at the slow rate:
+// once N falls below the onset N*, the excess load grows like q r t (q = d ln capacity / d ln N,
+// 1 for release, 1 + gamma for a pure moment) and the object reaches the threshold speed v after
+// t = sqrt(2 v / (acc q r)), i.e. N lags by r t = sqrt(2 v r / (acc q)). For release (acc = g,
+// v = kSlipSpeed, r = 0.03) that is 1.1e-3 of N*; for the pivot's spin (angular acceleration per
+// unit excess W e / I ~ 25 rad/s^2 for the default bar, q = 1.5, v = kSlipSpin) 1.8e-3.
+inline constexpr double kFastGripRate = 0.5;
+inline constexpr double kSlowGripRate = 0.03;
+
+// The outcome of ramping a quantity until the object moves in the grasp.
+struct Onset {
+  std::optional<double> value;  // the ramped quantity at the first moving step; empty: none
+  GraspSnapshot before;         // the grasp at the last step before the motion began
+  double time = 0.0;            // s
+};
+
+// Onset of gross slip while a quantity (grip force, wrist angle) is ramped. The grasp is
+// statically indeterminate: the solver shares the load between the two patches unevenly, so one
+// patch can reach its limit and let go by a micrometre while the other takes the difference and
+// the grasp holds on. Such a micro-slip is not the onset. The onset is the start of the motion
+// that carries the object out of the grasp: the value of the ramped quantity at the first step of
+// an unbroken run of steps moving above kSlipSpeed / kSlipSpin that ends with the object moved
+// by more than kGrossSlide or turned by more than kGrossTurn relative to the fingertips.
+inline constexpr double kGrossSlide = 0.5e-3;  // m
+inline constexpr double kGrossTurn = 0.01;     // rad
+
+class OnsetDetector {
+ public:
+  // Call once per step with the ramped value of that step; true once gross slip is reached.
+  bool update(const ScenarioScene& scene, double value);
+  bool moving() const { return streak_start_.has_value(); }
+  std::optional<double> onset() const { return onset_; }
+  double onset_time() const { return onset_time_; }
+
+ private:
+  std::optional<double> streak_start_, onset_;
+  double streak_time_ = 0.0, onset_time_ = 0.0;
+};
+
+// Ramps the grip force down from `start` (N) until the object moves in the grasp or the force
+// reaches `floor` (N). Onset at the start itself (moving already) gives value = start.
+Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor);
 
 }  // namespace softfinger::sim::detail

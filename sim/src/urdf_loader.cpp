@@ -122,6 +122,11 @@ struct CollisionSpec {
   double radius = 0.0;     // cylinder, sphere
   double length = 0.0;     // cylinder
   urdf::Pose origin;       // in the link frame
+  // A hemicylinder fingertip's cylinder is simulated as a capsule of the same radius whose
+  // straight part has the cylinder's length: Bullet's btCylinderShape tilts the contact normal
+  // of a line contact and loses 2-9 % of the torque capacity (measured in the pinch scene); the
+  // capsule's line contact is exact and its rounded ends lie beyond the fingertip's length.
+  bool rounded_ends = false;
 };
 
 // One URDF link and its body.
@@ -230,6 +235,7 @@ struct UrdfModel::Impl {
   void create_bodies(const UrdfLoadOptions& options);
   void check_centre_of_mass_inside(const LinkRecord& link, const btCollisionShape& shape) const;
   btCollisionShape* create_shape(const LinkRecord& link);
+  void round_hemicylinder_fingertips(const detail::UrdfExtension& extension);
   void create_constraints();
   void check_mimic(const JointRecord& follower) const;
   void create_couplings();
@@ -491,7 +497,10 @@ btCollisionShape* UrdfModel::Impl::create_shape(const LinkRecord& link) {
         shape = keep(std::make_unique<btBoxShape>(c.half_extents));
         break;
       case CollisionSpec::Kind::cylinder:
-        shape = keep(std::make_unique<btCylinderShapeZ>(c.half_extents));  // URDF cylinders: z
+        if (c.rounded_ends)  // URDF cylinders are along z
+          shape = keep(std::make_unique<btCapsuleShapeZ>(btScalar(c.radius), btScalar(c.length)));
+        else
+          shape = keep(std::make_unique<btCylinderShapeZ>(c.half_extents));
         break;
       case CollisionSpec::Kind::sphere:
         shape = keep(std::make_unique<btSphereShape>(btScalar(c.radius)));
@@ -522,6 +531,16 @@ void UrdfModel::Impl::check_centre_of_mass_inside(const LinkRecord& link,
       fail_link(link.name, "centre_of_mass override (" + number_text(com.x()) + ", " +
                                number_text(com.y()) + ", " + number_text(com.z()) +
                                ") is outside the collision geometry");
+}
+
+void UrdfModel::Impl::round_hemicylinder_fingertips(const detail::UrdfExtension& extension) {
+  for (const auto& element : extension.fingertips) {
+    if (element.description.shape != models::FingertipShape::hemicylinder) continue;
+    const auto it = link_index.find(element.link);
+    if (it == link_index.end()) continue;  // reported by create_fingertips with its line
+    for (auto& collision : links[std::size_t(it->second)].collisions)
+      if (collision.kind == CollisionSpec::Kind::cylinder) collision.rounded_ends = true;
+  }
 }
 
 void UrdfModel::Impl::create_bodies(const UrdfLoadOptions& options) {
@@ -703,6 +722,7 @@ void UrdfModel::Impl::build(const urdf::ModelInterface& model,
   base_pose = options.base_pose;
   add_tree(model, options);
   apply_drives(extension, options);
+  round_hemicylinder_fingertips(extension);
   create_bodies(options);
   create_constraints();
   create_couplings();

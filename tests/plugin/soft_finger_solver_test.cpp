@@ -39,7 +39,7 @@ struct World {
         btRigidBody::btRigidBodyConstructionInfo(btScalar(mass), states.back().get(), shape.get(), inertia)));
     shapes.push_back(std::move(shape));
     btRigidBody& body = *bodies.back();
-    body.setActivationState(DISABLE_DEACTIVATION);
+    if (mass > 0) body.setActivationState(DISABLE_DEACTIVATION);
     body.setFriction(1);
     world.addRigidBody(&body);
     return body;
@@ -224,12 +224,13 @@ TEST(SoftFingerSolver, StaticFingertip) {
   World w;
   btRigidBody& tip = w.add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.0, btVector3(0, 0, 0));
   btRigidBody& box = w.add(std::make_unique<btBoxShape>(btVector3(0.02, 0.02, 0.02)), 0.1, btVector3(0, 0, 0.03));
+  box.setAngularFactor(btVector3(0, 0, 0));  // a box balanced on a sphere would tip over
   w.solver.register_fingertip(tip, hemisphere());
   for (int s = 0; s < 300; ++s) {
     box.applyCentralForce(btVector3(0.5f, 0, -4));  // 0.5 N < mu N = 3.2 N
     w.step(1e-3);
+
   }
-  std::printf("manifolds %d contacts %d z %g\n", w.dispatcher.getNumManifolds(), w.dispatcher.getNumManifolds() ? w.dispatcher.getManifoldByIndexInternal(0)->getNumContacts() : -1, box.getWorldTransform().getOrigin().z());
   ASSERT_EQ(w.solver.patch_reports().size(), 1u);
   EXPECT_NEAR(w.solver.patch_reports()[0].normal_force, 4.0, 4e-3);
   EXPECT_LT(std::abs(box.getLinearVelocity().x()), 1e-5);

@@ -39,6 +39,8 @@ EllipsoidProjection project_onto_limit_ellipsoid(const Eigen::Matrix3d& effectiv
                                                  double moment_limit);
 
 // g(p) = (p_1^2 + p_2^2) / F^2 + p_z^2 / M^2: 1 on the boundary of E. F, M > 0.
-double limit_ellipsoid_level(const Eigen::Vector3d& impulse, double force_limit, double moment_limit);
+inline double limit_ellipsoid_level(const Eigen::Vector3d& p, double F, double M) {
+  return (p.x() * p.x() + p.y() * p.y()) / (F * F) + (p.z() * p.z()) / (M * M);
+}
 
 }  // namespace softfinger::plugin

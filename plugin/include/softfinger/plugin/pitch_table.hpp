@@ -38,6 +38,10 @@ class PitchTable {
   double k() const { return k_; }
   // lambda(k, beta) for beta >= 0 (dimensionless). No allocation, no integration.
   double operator()(double beta) const;
+  // ln(lambda) for ln(beta) (any finite value): the solver's form, one interpolation and no
+  // transcendental call (the solver already works with logarithms of N and a).
+  // With slope: also d ln(lambda) / d ln(beta) there.
+  double log_pitch(double log_beta, double* slope = nullptr) const;
 
  private:
   double k_;

@@ -17,13 +17,18 @@
 //                      CF_CUSTOM_MATERIAL_CALLBACK so that Bullet calls it.
 //   convertContacts    Bullet converts every manifold as usual (fingertip points then carry only
 //                      their normal rows); the points between one fingertip and one other body
-//                      are gathered into one patch: frame (centroid, mean normal, tangent along
-//                      the cylinder axis), half length l, effective mass; warm start.
+//                      are gathered into one patch: mean normal, tangent t1 along the cylinder
+//                      axis, centre in the middle of the extent of the points in contact (within
+//                      1 % of R of the deepest), half length l (L/2 for a cylinder lying flat
+//                      within 1 degree, else half the points' extent), effective mass; warm start
+//                      from the same pair's impulse of the previous step.
 //   solveSingleIteration  after Bullet's rows, each patch solves its 3x3 block (patch_block.hpp):
 //                      N from the patch's normal impulses of this iteration, a = c N^gamma,
 //                      beta = l / a, lambda(k, beta) from PitchTable, m_z,max = lambda a mu N,
 //                      projection onto the ellipsoid in the effective-mass metric. The twist it
-//                      stops includes the step's external force and torque.
+//                      stops includes the step's external force and torque. lambda a is kept
+//                      with its local exponent in N and re-evaluated when N moves by > 1e-3
+//                      (relative error < 2e-7; see torsion_per_impulse in the source).
 //   solveGroupCacheFriendlyFinish  stores a PatchReport per patch, then Bullet's finish.
 // Per iteration there is no allocation, no virtual call and no lookup: patches are flat structs
 // prepared once per step.
@@ -33,6 +38,12 @@
 // patch centre; the slip twist is the object's motion relative to the fingertip there. A contact
 // between two registered fingertips belongs to the one registered first.
 #include <btBulletDynamicsCommon.h>
+
+// Float and double Bullet must not be mixed (BULLET.md): the plugin's build defines
+// SOFTFINGER_DOUBLE for its users exactly when it was built against bullet-float64.
+#if defined(SOFTFINGER_DOUBLE) != defined(BT_USE_DOUBLE_PRECISION)
+#error "softfinger::plugin and this translation unit disagree on BT_USE_DOUBLE_PRECISION"
+#endif
 
 #include <unordered_map>
 #include <vector>
@@ -83,7 +94,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   // Makes body a fingertip (validates the description; throws std::invalid_argument naming the
   // field). Registering the same body again replaces its description. Returns its index.
   int register_fingertip(btRigidBody& body, const FingertipDescription& fingertip);
-  // Returns false if the body was not registered.
+  // Returns false if the body was not registered. Clears the body's
+  // CF_CUSTOM_MATERIAL_CALLBACK flag unless it had it before registration. The destructor
+  // forgets all fingertips without touching them (bodies may be destroyed first).
   bool unregister_fingertip(btRigidBody& body);
   // nullptr if the body is not a registered fingertip.
   const FingertipDescription* fingertip_description(const btCollisionObject& body) const;
@@ -130,10 +143,20 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     btVector3 normal_sum{0, 0, 0};
     PatchFrame frame;
     BodyAtPatch object_mass, fingertip_mass;
+    // The same in Bullet's types for the per-iteration twist and impulse application (no
+    // conversions in the hot loop): frame, arms, inverse masses and inverse inertias.
+    struct Fast {
+      btVector3 t1, t2, n, arm_object, arm_fingertip, inv_mass_object, inv_mass_fingertip;
+      btMatrix3x3 inv_inertia_object, inv_inertia_fingertip;
+    } fast;
     double half_length = 0.0;
     double mu = 0.0, c = 0.0, gamma = 0.0, disc_pitch = 0.0;
+    double log_c = 0.0, log_half_length = 0.0, log_disc_pitch = 0.0;  // logarithms of the above
     const PitchTable* pitch_table = nullptr;
     PatchBlock block;
+    // lambda a mu at normal impulse cached_impulse and its exponent e = d ln(lambda a)/d ln N,
+    // for the iterations (see torsion_per_impulse).
+    double cached_impulse = -1.0, cached_torsion = 0.0, cached_exponent = 0.0;
   };
 
   struct Limits {
@@ -144,6 +167,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     const btCollisionObject* object;
     btVector3 linear;  // N s, world
     btVector3 angular; // N m s, world (spin about the old normal)
+    double cached_impulse, cached_torsion, cached_exponent;  // Patch's, carried over
+    double log_half_length;                                   // the l they were computed for
   };
 
   int fingertip_index(const btCollisionObject* body) const;
@@ -151,6 +176,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
   Limits limits(const Patch& patch, double time_step) const;
+  double normal_impulse(const Patch& patch) const;
+  static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
 

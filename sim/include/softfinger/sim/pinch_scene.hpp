@@ -15,9 +15,10 @@
 // Hemicylinder: a capsule of radius R whose cylindrical part (length L, axis along world y) lies
 // on the face: a line contact across the load direction z. Bullet reports one point with the
 // face's normal for either shape; the plugin takes l = L/2 because the axis lies in the contact
-// plane (soft_finger_solver.hpp). (A polyhedral prism gives Bullet's clipping two to four points
-// but normals tilted by GJK by ~0.5 degrees and a line that friction can lock unevenly loaded:
-// 1 to 2 % of capacity lost, so the capsule it is.)
+// plane (soft_finger_solver.hpp). Measured alternatives: a polyhedral prism gives Bullet's
+// clipping two to four points but normals tilted by ~0.5 degrees and a line that friction locks
+// unevenly loaded (1 to 2 % of capacity lost); btCylinderShape touches at a rim point with a
+// tilted normal (2 to 9 % lost at 5 and 20 N, immediate slip at 1 N). So the capsule it is.
 // While the grip builds up (settle), the box's rotation is locked: the pinch is statically
 // indeterminate and a tilt caught at first contact would be held by friction.
 //

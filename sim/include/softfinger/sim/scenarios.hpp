@@ -17,20 +17,23 @@
 //   wrist-rotate  the bar hanging below the grip axis (centre of mass straight down), turned by
 //                 the wrist about the grip axis towards horizontal; the gravity moment on the
 //                 patches is m g e sin(theta) (theta from hanging). Prediction: the theta* at
-//                 which the ellipse above is reached at the set grip force.
+//                 which the ellipse above is reached at the set grip force. Measured: the bar's
+//                 own angle from hanging when it has slipped in the grasp
+//                 (scenario_wrist_rotate.cpp explains why not the start of the motion).
 //   lift          the box resting on a table (Bullet's own friction, coefficient 0.5) is
 //                 gripped, lifted 50 mm and held; prediction as for hold with the lift's
 //                 largest upward acceleration added to g.
 //
 // Onset detection (release, pivot, wrist-rotate). The measurement is the value of the ramped
-// quantity (grip force or wrist angle) at the first step at which the object moves relative to
-// the fingertips: relative speed of the object's material point at the grip centre above
-// kSlipSpeed or relative spin above kSlipSpin. Below onset the plugin holds the object without
-// creep (tests/plugin), so these only need to exceed the solver's noise. The ramp is fast while
-// the largest patch utilisation reported by the solver is below kSlowRampUtilisation (a speed
-// choice only: the onset itself is always detected from motion) and slow after; the lag of the
-// detection at the slow rate is below 0.2 % of the onset value (scenario_predictions.cpp derives
-// it per scenario).
+// quantity (grip force or wrist angle) at the start of the motion that carries the object out
+// of the grasp: the first step of an unbroken run in which the object moves relative to the
+// fingertips (relative speed of its material point at the grip centre above kSlipSpeed, or
+// relative spin above kSlipSpin) and which ends in gross slip (sim/src/scenario_scene.hpp,
+// OnsetDetector: micro-slips of one patch that the other patch catches are not the onset).
+// Below onset the plugin holds the object without creep, so the thresholds only have to exceed
+// the solver's noise. The ramp is fast while the mean patch utilisation reported by the solver
+// is below kSlowRampUtilisation (a speed choice only: the onset itself is always detected from
+// motion) and slow after; the detection lag at the slow rate is derived in scenario_scene.hpp.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -73,7 +76,11 @@ struct ScenarioOptions {
   std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
   std::optional<double> offset;        // m, bar only: centre of mass from the grip point
   double time_step = 1e-3;             // s
-  int solver_iterations = 10;
+  // Bullet's solver iterations. 100, not Bullet's 10: with 10 (and still with 60) the gripper's
+  // finger joints and the two patches settle into a limit cycle in which the fingers and the
+  // held object rock about the grip axis at about 30 Hz and +-0.9 rad/s (measured), far above the
+  // onset thresholds; at 100 the held object is still to 1e-5 m/s and 1e-4 rad/s.
+  int solver_iterations = 100;
   bool record_trace = false;
 };
 
@@ -84,6 +91,7 @@ struct TracePatch {
   double moment = 0.0;           // m_z about the patch normal (N m)
   double utilisation = 0.0;
   bool slipping = false;
+  double centre_offset[3] = {0, 0, 0};  // patch centre minus the grip centre, world (m)
 };
 struct TraceSample {
   double time = 0.0;         // s

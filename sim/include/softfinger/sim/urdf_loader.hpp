@@ -6,7 +6,9 @@
 //   <link>       one btRigidBody. Its Bullet frame is the link's centre of mass with the principal
 //                axes of <inertial>; <collision> boxes, cylinders (axis = z of the collision
 //                frame) and spheres become its shape (a compound when there are several or they
-//                are off the centre of mass). Meshes are rejected.
+//                are off the centre of mass). Meshes are rejected. The cylinder of a
+//                hemicylinder fingertip becomes a capsule with a straight part of the same
+//                radius and length (exact line contacts; see round_hemicylinder_fingertips).
 //   <joint>      fixed -> btFixedConstraint; revolute, continuous, prismatic ->
 //                btGeneric6DofSpring2Constraint whose frame x axis is the joint axis, with the
 //                <limit> lower/upper as limits (continuous: none). floating and planar are

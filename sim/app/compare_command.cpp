@@ -1,0 +1,86 @@
+// `softfinger compare`: hemicylinder against hemisphere through release, pivot and wrist-rotate
+// (sim/compare.hpp): a table of predicted and measured onsets, the normalised and the physical
+// comparison, and optionally the two figures drawn by gnuplot. Progress on stderr.
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "command_registry.hpp"
+#include "softfinger/sim/compare.hpp"
+#include "softfinger/sim/figures.hpp"
+
+namespace {
+
+struct CompareCommandOptions {
+  double grip_force = 4.0;
+  double offset = 0.02;
+  std::string format = "text";
+  std::string figures;  // directory; empty: no figures
+  std::string figure_format = "svg";
+};
+
+std::filesystem::path urdf_directory() {
+  if (const char* dir = std::getenv("SOFTFINGER_URDF_DIR"); dir != nullptr && *dir != '\0')
+    return dir;
+  return SOFTFINGER_SOURCE_URDF_DIR;
+}
+
+void run(const CompareCommandOptions& options) {
+  namespace fs = std::filesystem;
+  using namespace softfinger::sim;
+  if (!options.figures.empty() && !fs::is_directory(options.figures))
+    throw std::invalid_argument("--figures: not a directory: " + options.figures);
+  CompareOptions o;
+  o.urdf_dir = urdf_directory();
+  o.grip_force = options.grip_force;
+  o.offset = options.offset;
+  // On a terminal one line rewritten in place; into a file or pipe one line per simulation.
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  o.progress = [terminal](int done, int total, const std::string& what) {
+    if (terminal)
+      std::cerr << "\rcompare: " << done << "/" << total << " " << what << "\x1b[K" << std::flush;
+    else
+      std::cerr << "compare: " << done << "/" << total << " " << what << '\n';
+  };
+  const CompareResult result = run_compare(o);
+  if (terminal) std::cerr << "\rcompare: " << result.simulations << " simulations done\x1b[K\n";
+  if (!options.figures.empty()) {
+    const std::string extension = "." + options.figure_format;
+    render_figure(result.torque_figure, fs::path(options.figures) / ("torque_capacity" + extension));
+    render_figure(result.angle_figure, fs::path(options.figures) / ("slip_angle" + extension));
+  }
+  if (options.format == "json")
+    std::cout << compare_json(result).dump(2) << '\n';
+  else
+    std::cout << compare_text(result);
+}
+
+void setup_compare(CLI::App& parent) {
+  auto* command = parent.add_subcommand(
+      "compare", "Hemicylinder against hemisphere: release, pivot and wrist-rotate onsets");
+  auto options = std::make_shared<CompareCommandOptions>();
+  command->add_option("--grip-force", options->grip_force,
+                      "Grip force of wrist-rotate and of the physical comparison (N)")
+      ->capture_default_str();
+  command->add_option("--offset", options->offset, "Bar centre-of-mass offset of the table (m)")
+      ->capture_default_str();
+  command->add_option("--format", options->format, "Output format")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  command->add_option("--figures", options->figures,
+                      "Directory to write torque_capacity and slip_angle figures (gnuplot)");
+  command->add_option("--figure-format", options->figure_format, "Figure image format")
+      ->check(CLI::IsMember({"svg", "png"}))
+      ->capture_default_str();
+  softfinger::app::on_run(*command, [options] { run(*options); });
+}
+
+const softfinger::app::CommandRegistration registration{"compare", setup_compare};
+
+}  // namespace

@@ -1,0 +1,89 @@
+// `softfinger simulate`: one headless grasp scenario of issue 4 (sim/scenarios.hpp) with its
+// model prediction and its measurement, as text or JSON, and optionally the time series as CSV.
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "command_registry.hpp"
+#include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/scenarios.hpp"
+
+namespace {
+
+struct SimulateCommandOptions {
+  std::string scenario;
+  std::string fingertip;
+  std::string urdf;
+  std::string object;
+  std::optional<double> grip_force, mu, k, mass, offset;
+  std::string format = "text";
+  std::string trace;
+};
+
+// urdf/ of the source tree, or $SOFTFINGER_URDF_DIR (an installed or relocated copy).
+std::filesystem::path urdf_directory() {
+  if (const char* dir = std::getenv("SOFTFINGER_URDF_DIR"); dir != nullptr && *dir != '\0')
+    return dir;
+  return SOFTFINGER_SOURCE_URDF_DIR;
+}
+
+softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& o) {
+  using namespace softfinger;
+  sim::ScenarioOptions s;
+  s.scenario = sim::parse_scenario(o.scenario, "--scenario");
+  s.shape = sim::parse_shape_option(o.fingertip, "--fingertip");
+  s.urdf_dir = urdf_directory();
+  if (!o.urdf.empty()) s.gripper_urdf = o.urdf;
+  if (!o.object.empty()) s.object = sim::parse_grasp_object(o.object, "--object");
+  s.grip_force = o.grip_force;
+  s.mu = o.mu;
+  s.k = o.k;
+  s.mass = o.mass;
+  s.offset = o.offset;
+  s.record_trace = !o.trace.empty();
+  return s;
+}
+
+void run(const SimulateCommandOptions& options) {
+  const softfinger::sim::ScenarioResult result =
+      softfinger::sim::run_scenario(scenario_options(options));
+  // The trace first: if it cannot be written, nothing has been printed either.
+  if (!options.trace.empty()) softfinger::sim::write_trace_csv(result.trace, options.trace);
+  if (options.format == "json")
+    std::cout << softfinger::sim::scenario_json(result).dump(2) << '\n';
+  else
+    std::cout << softfinger::sim::scenario_text(result);
+}
+
+void setup_simulate(CLI::App& parent) {
+  auto* command = parent.add_subcommand(
+      "simulate", "Headless grasp scenario: model prediction against simulated measurement");
+  auto options = std::make_shared<SimulateCommandOptions>();
+  command->add_option("--scenario", options->scenario, "hold, release, pivot, wrist-rotate or lift")
+      ->required();
+  command->add_option("--fingertip", options->fingertip, "hemicylinder or hemisphere")->required();
+  command->add_option("--urdf", options->urdf,
+                      "Gripper URDF (default: urdf/gripper_<fingertip>.urdf)");
+  command->add_option("--object", options->object,
+                      "box, cylinder or bar (default: bar for pivot and wrist-rotate, else box)");
+  command->add_option("--grip-force", options->grip_force,
+                      "Grip force per fingertip (N): the set force, or where a ramp starts");
+  command->add_option("--mu", options->mu, "Friction coefficient (default: the URDF's)");
+  command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf (default: the URDF's)");
+  command->add_option("--mass", options->mass, "Object mass (kg, default: the URDF's)");
+  command->add_option("--offset", options->offset,
+                      "Bar only: centre of mass from the grip point (m, default 0.02)");
+  command->add_option("--format", options->format, "Output format")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  command->add_option("--trace", options->trace, "Write the time series to this CSV file");
+  softfinger::app::on_run(*command, [options] { run(*options); });
+}
+
+const softfinger::app::CommandRegistration registration{"simulate", setup_simulate};
+
+}  // namespace

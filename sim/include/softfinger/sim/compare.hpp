@@ -1,0 +1,67 @@
+#pragma once
+// `softfinger compare` (issue 4): the hemicylinder against the hemisphere at equal radius,
+// material (the gripper URDFs' fingertips, same silicone) and grip force, through the release,
+// pivot and wrist-rotate scenarios (scenarios.hpp), predicted and measured side by side; the
+// normalised comparison of the paper (beta = 1, same a) next to the physical one (MODEL.md
+// section 6: each shape's own a = c N^gamma, and the hemicylinder's beta = l / a); and the data
+// of two figures:
+//   torque capacity  per shape, the moment the pair holds against grip force with the bar's
+//                    weight shared as tangential load, 2 lambda a mu N sqrt(1 - (W / (2 mu N))^2)
+//                    (model curve), and the measured pivot onsets (N*, W e) at several offsets
+//   slip angle       per shape, theta*(e) of wrist-rotate at the grip force (model curve) and the
+//                    measured angles at several offsets
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "softfinger/sim/figures.hpp"
+#include "softfinger/sim/scenarios.hpp"
+
+namespace softfinger::sim {
+
+struct CompareOptions {
+  std::filesystem::path urdf_dir;
+  double grip_force = 4.0;  // N: wrist-rotate's set force and the physical comparison's
+  double offset = 0.02;     // m: the bar of the pivot and wrist-rotate rows of the table
+  // Offsets (m) of the measured points of the figures (the table's offset is added).
+  std::vector<double> pivot_offsets = {0.01, 0.03};
+  std::vector<double> wrist_offsets = {0.025, 0.03};
+  // Called before each simulation with (index from 1, count, what).
+  std::function<void(int, int, const std::string&)> progress;
+};
+
+struct CompareEntry {
+  std::optional<double> predicted, measured;  // empty: no onset predicted / found
+};
+
+struct ShapeComparison {
+  models::FingertipShape shape;
+  plugin::FingertipDescription fingertip;
+  double contact_length = 0.0;
+  CompareEntry release_force, pivot_force, wrist_angle;  // N, N, rad
+  // Normalised (paper, beta = 1): lambda of the shape at beta = 1 and the quarter-ellipse area.
+  double normalised_pitch = 0.0;
+  // Physical, at CompareOptions::grip_force: a (m), beta, lambda, m_z,max (N m) of one patch.
+  PatchCapacity physical;
+};
+
+struct CompareResult {
+  CompareOptions options;
+  double mass = 0.0;  // kg, the bar
+  ShapeComparison shapes[2];  // hemicylinder, hemisphere
+  FigureSpec torque_figure, angle_figure;
+  int simulations = 0;
+  double wall_s = 0.0;
+};
+
+// Runs every simulation (about 14, each a few seconds of simulated time).
+CompareResult run_compare(const CompareOptions& options);
+
+std::string compare_text(const CompareResult& result);
+nlohmann::json compare_json(const CompareResult& result);
+
+}  // namespace softfinger::sim

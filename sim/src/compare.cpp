@@ -1,0 +1,280 @@
+// `softfinger compare` (compare.hpp): both fingertip shapes through release, pivot and
+// wrist-rotate, the normalised and the physical comparison, and the data of two figures.
+#include "softfinger/sim/compare.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "softfinger/models/limit_surface.hpp"
+#include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/fingertip_json.hpp"
+
+namespace softfinger::sim {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr int kCurvePoints = 60;
+constexpr double kLargestGripForce = 20.0;  // N, the gripper URDFs' <limit effort>
+constexpr double kLargestOffset = 0.14;     // m, inside the 300 mm bar
+
+class Runner {
+ public:
+  Runner(const CompareOptions& options, int total) : options_(options), total_(total) {}
+
+  ScenarioResult run(Scenario scenario, models::FingertipShape shape, std::optional<double> grip,
+                     std::optional<double> offset) {
+    ++done_;
+    if (options_.progress) {
+      std::string what = std::string(to_string(scenario)) + " " + std::string(models::to_string(shape));
+      if (offset) what += " e=" + fixed_number(*offset, 3) + " m";
+      options_.progress(done_, total_, what);
+    }
+    ScenarioOptions o;
+    o.scenario = scenario;
+    o.shape = shape;
+    o.urdf_dir = options_.urdf_dir;
+    o.grip_force = grip;
+    o.offset = offset;
+    return run_scenario(o);
+  }
+  int done() const { return done_; }
+
+ private:
+  const CompareOptions& options_;
+  int total_;
+  int done_ = 0;
+};
+
+std::optional<double> named(const NamedValues& values, const std::string& name) {
+  for (const auto& [key, v] : values)
+    if (key == name) return v;
+  return std::nullopt;
+}
+
+CompareEntry entry(const ScenarioResult& r, const std::string& name) {
+  return {named(r.predicted, name), r.slipped ? named(r.measured, name) : std::nullopt};
+}
+
+// Moment the pair holds with the weight shared as tangential load (MODEL.md section 6).
+double torque_capacity(const ShapeComparison& s, double weight, double grip_force) {
+  const PatchCapacity cap = patch_capacity(s.fingertip, s.contact_length, grip_force);
+  const double f = 0.5 * weight / cap.force_limit;
+  return f >= 1.0 ? 0.0 : 2.0 * cap.moment_limit * std::sqrt(1.0 - f * f);
+}
+
+int colour(models::FingertipShape shape) {
+  return shape == models::FingertipShape::hemicylinder ? 0 : 1;
+}
+
+std::string shape_name(models::FingertipShape shape) { return std::string(models::to_string(shape)); }
+
+}  // namespace
+
+CompareResult run_compare(const CompareOptions& options) {
+  models::require_positive(options.grip_force, "--grip-force");
+  if (!(options.offset > 0.0 && options.offset <= kLargestOffset))
+    throw std::invalid_argument("--offset: must be in (0, " + exact_number(kLargestOffset) +
+                                "] m (got " + exact_number(options.offset) + ")");
+  const auto wall_start = std::chrono::steady_clock::now();
+  CompareResult result;
+  result.options = options;
+  std::vector<double> pivot_offsets = options.pivot_offsets, wrist_offsets = options.wrist_offsets;
+  pivot_offsets.push_back(options.offset);
+  wrist_offsets.push_back(options.offset);
+  std::sort(pivot_offsets.begin(), pivot_offsets.end());
+  std::sort(wrist_offsets.begin(), wrist_offsets.end());
+  const int total = 2 * int(1 + pivot_offsets.size() + wrist_offsets.size());
+  Runner runner(options, total);
+
+  PlotPanel torque_panel;
+  torque_panel.title = "Torque capacity of the pair with the bar's weight shared";
+  torque_panel.x_label = "grip force N (N)";
+  torque_panel.y_label = "moment about the grip axis (N m)";
+  torque_panel.key_position = "top left";
+  PlotPanel angle_panel;
+  angle_panel.title = "Slip angle in wrist-rotate at N = " + fixed_number(options.grip_force, 1) + " N";
+  angle_panel.x_label = "centre-of-mass offset e (mm)";
+  angle_panel.y_label = "slip angle from hanging (deg)";
+  double weight = 0.0;
+
+  const models::FingertipShape shapes[] = {models::FingertipShape::hemicylinder,
+                                           models::FingertipShape::hemisphere};
+  for (int i = 0; i < 2; ++i) {
+    ShapeComparison& s = result.shapes[i];
+    s.shape = shapes[i];
+    const ScenarioResult release = runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
+    s.release_force = entry(release, "onset_grip_force");
+
+    PlotSeries torque_measured{shape_name(s.shape) + " measured (pivot onsets)",
+                               SeriesStyle::integrated, colour(s.shape), {}};
+    for (const double e : pivot_offsets) {
+      const ScenarioResult pivot = runner.run(Scenario::pivot, s.shape, std::nullopt, e);
+      s.fingertip = pivot.fingertip;
+      s.contact_length = pivot.contact_length;
+      result.mass = pivot.mass;
+      weight = pivot.mass * kGravity;
+      if (e == options.offset) s.pivot_force = entry(pivot, "onset_grip_force");
+      if (const auto N = named(pivot.measured, "onset_grip_force"); N && pivot.slipped)
+        torque_measured.points.push_back({*N, weight * e});
+    }
+
+    PlotSeries angle_measured{shape_name(s.shape) + " measured", SeriesStyle::integrated,
+                              colour(s.shape), {}};
+    for (const double e : wrist_offsets) {
+      const ScenarioResult wrist = runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e);
+      if (e == options.offset) s.wrist_angle = entry(wrist, "onset_angle_rad");
+      if (const auto angle = named(wrist.measured, "onset_angle_rad"); angle && wrist.slipped)
+        angle_measured.points.push_back({1e3 * e, *angle / kDegree});
+    }
+
+    s.normalised_pitch = s.shape == models::FingertipShape::hemicylinder
+                             ? models::rectangle_pitch(s.fingertip.k, 1.0)
+                             : models::disc_pitch(s.fingertip.k);
+    s.physical = patch_capacity(s.fingertip, s.contact_length, options.grip_force);
+
+    // Model curves, from just above the release onset (no torque capacity below it).
+    PlotSeries torque_model{shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
+    const double lowest = release_onset_force(s.fingertip.mu, weight);
+    for (int j = 0; j < kCurvePoints; ++j) {
+      const double N = lowest * std::pow(kLargestGripForce / lowest, double(j) / (kCurvePoints - 1));
+      torque_model.points.push_back({N, torque_capacity(s, weight, N)});
+    }
+    // theta* reaches 90 degrees at e_min = M_cap / W: from there, denser where theta* changes fast.
+    PlotSeries angle_model{shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
+    const double smallest = torque_capacity(s, weight, options.grip_force) / weight;
+    angle_model.points.push_back({1e3 * smallest, 90.0});
+    for (int j = 1; j < kCurvePoints; ++j) {
+      const double e = smallest * std::pow(kLargestOffset / smallest, double(j) / (kCurvePoints - 1));
+      if (const auto angle = wrist_rotate_onset_angle(s.fingertip, s.contact_length, weight, e,
+                                                      options.grip_force))
+        angle_model.points.push_back({1e3 * e, *angle / kDegree});
+    }
+    torque_panel.series.push_back(std::move(torque_model));
+    torque_panel.series.push_back(std::move(torque_measured));
+    angle_panel.series.push_back(std::move(angle_model));
+    angle_panel.series.push_back(std::move(angle_measured));
+  }
+  angle_panel.y_range = {0.0, 90.0};
+  result.torque_figure = {"torque-capacity", "Hemicylinder against hemisphere: torque capacity",
+                          900, 650, {torque_panel}};
+  result.angle_figure = {"slip-angle", "Hemicylinder against hemisphere: wrist-rotate slip angle",
+                         900, 650, {angle_panel}};
+  result.simulations = runner.done();
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+namespace {
+
+std::string cell(const std::optional<double>& v, double scale, int decimals) {
+  return v ? fixed_number(*v * scale, decimals) : "-";
+}
+
+std::string ratio_cell(const CompareEntry& e) {
+  return e.predicted && e.measured && *e.predicted != 0.0 ? fixed_number(*e.measured / *e.predicted, 4) : "-";
+}
+
+nlohmann::json entry_json(const CompareEntry& e) {
+  const auto number = [](const std::optional<double>& v) {
+    return v ? json_number(*v) : nlohmann::json(nullptr);
+  };
+  nlohmann::json out = {{"predicted", number(e.predicted)}, {"measured", number(e.measured)}};
+  out["ratio"] = e.predicted && e.measured && *e.predicted != 0.0
+                     ? json_number(*e.measured / *e.predicted)
+                     : nlohmann::json(nullptr);
+  return out;
+}
+
+}  // namespace
+
+std::string compare_text(const CompareResult& r) {
+  const ShapeComparison& c = r.shapes[0];
+  const ShapeComparison& s = r.shapes[1];
+  std::vector<std::vector<std::string>> rows;
+  const auto add = [&](const std::string& what, const CompareEntry ShapeComparison::*field,
+                       double scale, int decimals) {
+    const CompareEntry& a = c.*field;
+    const CompareEntry& b = s.*field;
+    rows.push_back({what, cell(a.predicted, scale, decimals), cell(a.measured, scale, decimals),
+                    ratio_cell(a), cell(b.predicted, scale, decimals),
+                    cell(b.measured, scale, decimals), ratio_cell(b)});
+  };
+  add("release: grip force at slip (N)", &ShapeComparison::release_force, 1.0, 4);
+  add("pivot e=" + fixed_number(1e3 * r.options.offset, 0) + " mm: grip force (N)",
+      &ShapeComparison::pivot_force, 1.0, 4);
+  add("wrist-rotate N=" + fixed_number(r.options.grip_force, 1) + " N: angle (deg)",
+      &ShapeComparison::wrist_angle, 1.0 / kDegree, 2);
+  std::string text = format_text_table(
+      "Slip onsets, bar " + fixed_number(r.mass, 3) + " kg (predicted from models/, measured in Bullet)",
+      {"scenario", "cyl pred", "cyl meas", "cyl ratio", "sph pred", "sph meas", "sph ratio"}, rows);
+  text += "\n";
+  const double area_c = std::numbers::pi * c.normalised_pitch / 4.0;
+  const double area_s = std::numbers::pi * s.normalised_pitch / 4.0;
+  text += format_text_table(
+      "Normalised comparison (paper: beta = 1, same a; k = " + exact_number(c.fingertip.k) + ")",
+      {"quantity", "hemicylinder", "hemisphere", "cyl / sph"},
+      {{"lambda = m_z,max / (a mu N)", fixed_number(c.normalised_pitch, 6),
+        fixed_number(s.normalised_pitch, 6), fixed_number(c.normalised_pitch / s.normalised_pitch, 4)},
+       {"quarter-ellipse area", fixed_number(area_c, 6), fixed_number(area_s, 6),
+        fixed_number(area_c / area_s, 4)},
+       {"improvement (A_cyl - A_sph) / A_cyl", fixed_number(100.0 * (area_c - area_s) / area_c, 2) + " %",
+        "", ""}});
+  text += "\n";
+  text += format_text_table(
+      "Physical comparison (MODEL.md section 6) at N = " + fixed_number(r.options.grip_force, 2) + " N",
+      {"quantity", "hemicylinder", "hemisphere", "cyl / sph"},
+      {{"a (mm)", fixed_number(1e3 * c.physical.half_width, 4), fixed_number(1e3 * s.physical.half_width, 4),
+        fixed_number(c.physical.half_width / s.physical.half_width, 4)},
+       {"beta = l / a", fixed_number(c.physical.beta, 3), fixed_number(s.physical.beta, 3), ""},
+       {"lambda", fixed_number(c.physical.pitch, 4), fixed_number(s.physical.pitch, 4),
+        fixed_number(c.physical.pitch / s.physical.pitch, 4)},
+       {"m_z,max per patch (N mm)", fixed_number(1e3 * c.physical.moment_limit, 3),
+        fixed_number(1e3 * s.physical.moment_limit, 3),
+        fixed_number(c.physical.moment_limit / s.physical.moment_limit, 4)},
+       {"pivot onset grip force, measured (N)", cell(c.pivot_force.measured, 1.0, 4),
+        cell(s.pivot_force.measured, 1.0, 4),
+        c.pivot_force.measured && s.pivot_force.measured
+            ? fixed_number(*c.pivot_force.measured / *s.pivot_force.measured, 4)
+            : "-"}});
+  text += "\n" + std::to_string(r.simulations) + " simulations in " + fixed_number(r.wall_s, 1) + " s\n";
+  return text;
+}
+
+nlohmann::json compare_json(const CompareResult& r) {
+  nlohmann::json out;
+  out["grip_force"] = json_number(r.options.grip_force);
+  out["offset"] = json_number(r.options.offset);
+  out["bar_mass"] = json_number(r.mass);
+  for (const ShapeComparison& s : r.shapes) {
+    nlohmann::json shape;
+    shape["fingertip"] = fingertip_json(s.fingertip);
+    shape["release_grip_force"] = entry_json(s.release_force);
+    shape["pivot_grip_force"] = entry_json(s.pivot_force);
+    shape["wrist_rotate_angle_rad"] = entry_json(s.wrist_angle);
+    shape["normalised"] = {{"beta", 1.0}, {"lambda", json_number(s.normalised_pitch)}};
+    shape["physical"] = {{"half_width", json_number(s.physical.half_width)},
+                         {"beta", json_number(s.physical.beta)},
+                         {"lambda", json_number(s.physical.pitch)},
+                         {"moment_limit", json_number(s.physical.moment_limit)}};
+    out["shapes"][std::string(models::to_string(s.shape))] = shape;
+  }
+  const auto series_json = [](const FigureSpec& f) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const PlotSeries& series : f.panels.at(0).series) {
+      nlohmann::json points = nlohmann::json::array();
+      for (const auto& p : series.points) points.push_back({json_number(p[0]), json_number(p[1])});
+      out.push_back({{"title", series.title}, {"points", points}});
+    }
+    return out;
+  };
+  out["figures"] = {{"torque_capacity", series_json(r.torque_figure)},
+                    {"slip_angle", series_json(r.angle_figure)}};
+  out["simulations"] = r.simulations;
+  out["wall_s"] = json_number(r.wall_s);
+  return out;
+}
+
+}  // namespace softfinger::sim

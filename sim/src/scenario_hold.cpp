@@ -1,0 +1,45 @@
+// hold (scenarios.hpp): the object held against gravity at the set grip force for kHoldS.
+// Prediction: each patch carries W / 2 (and W e / 2 for the bar): utilisation from the ellipse,
+// slip iff it exceeds 1. Measured: the mean patch utilisation the solver reports over the second
+// half of the hold, and how far the object moved in the grasp.
+#include "scenario_scene.hpp"
+
+namespace softfinger::sim::detail {
+namespace {
+constexpr double kHoldS = 1.0;
+}  // namespace
+
+// Shared with lift: holds for `seconds` and measures utilisation (second half) and slip.
+void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
+                      ScenarioResult& result) {
+  const long steps = std::lround(seconds / scene.time_step());
+  double sum = 0.0;
+  long counted = 0;
+  for (long i = 0; i < steps; ++i) {
+    scene.step();
+    if (2 * i >= steps) {
+      sum += snapshot(scene).mean_utilisation;
+      ++counted;
+    }
+  }
+  const RelativeMotion m = scene.relative_motion();
+  const double utilisation = counted > 0 ? sum / double(counted) : 0.0;
+  result.measured.emplace_back("utilisation", utilisation);
+  result.measured.emplace_back("slide_m", m.slide);
+  result.measured.emplace_back("turn_rad", m.turn);
+  result.slipped = m.slide > kGrossSlide || m.turn > kGrossTurn;
+  if (predicted_utilisation > 0.0) result.ratio = utilisation / predicted_utilisation;
+}
+
+void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
+  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  const double half_weight = 0.5 * scene.weight();
+  const double utilisation = ellipse_utilisation(capacity, half_weight, half_weight * std::abs(result.offset));
+  result.predicted = {{"utilisation", utilisation},
+                      {"slips", utilisation > 1.0 ? 1.0 : 0.0},
+                      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
+  scene.grasp(grip_force);
+  hold_and_measure(scene, kHoldS, utilisation, result);
+}
+
+}  // namespace softfinger::sim::detail

@@ -1,0 +1,31 @@
+// release (scenarios.hpp): the object held at the grip force, which is then ramped down until
+// the object slides out of the grasp. Prediction N* = m g / (2 mu): each of the two patches
+// carries half the weight as tangential force and no moment (MODEL.md section 6).
+#include "scenario_scene.hpp"
+
+namespace softfinger::sim::detail {
+
+void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
+  const double predicted = release_onset_force(scene.fingertip().mu, scene.weight());
+  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
+  result.predicted = {{"onset_grip_force", predicted},
+                      {"half_width", capacity.half_width},
+                      {"beta", capacity.beta}};
+  scene.grasp(grip_force);
+  // Floor: a tenth of the prediction, far below any plausible onset (a grasp that holds there
+  // is reported as no onset, which the tests flag).
+  const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
+  result.slipped = onset.value.has_value();
+  if (onset.value) {
+    result.measured = {{"onset_grip_force", *onset.value},
+                       {"patch_normal_force", onset.before.normal_force},
+                       {"utilisation_before_onset", onset.before.utilisation},
+                       {"onset_time_s", onset.time}};
+    result.ratio = *onset.value / predicted;
+  }
+  // Let it slide a little so that the trace and the slide show the release.
+  for (int i = 0; i < 100; ++i) scene.step();
+  result.measured.emplace_back("slide_m", scene.relative_motion().slide);
+}
+
+}  // namespace softfinger::sim::detail

@@ -1,0 +1,131 @@
+// run_scenario and the report of `softfinger simulate` (scenarios.hpp).
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "scenario_scene.hpp"
+#include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/fingertip_json.hpp"
+
+namespace softfinger::sim {
+namespace {
+
+constexpr std::string_view kScenarioNames[] = {"hold", "release", "pivot", "wrist-rotate", "lift"};
+constexpr std::string_view kObjectNames[] = {"box", "cylinder", "bar"};
+
+}  // namespace
+
+std::string_view to_string(Scenario scenario) { return kScenarioNames[int(scenario)]; }
+std::string_view to_string(GraspObject object) { return kObjectNames[int(object)]; }
+
+Scenario parse_scenario(std::string_view name, std::string_view option) {
+  for (int i = 0; i < 5; ++i)
+    if (name == kScenarioNames[i]) return Scenario(i);
+  throw std::invalid_argument(std::string(option) + ": unknown scenario '" + std::string(name) +
+                              "' (expected hold, release, pivot, wrist-rotate or lift)");
+}
+
+GraspObject parse_grasp_object(std::string_view name, std::string_view option) {
+  for (int i = 0; i < 3; ++i)
+    if (name == kObjectNames[i]) return GraspObject(i);
+  throw std::invalid_argument(std::string(option) + ": unknown object '" + std::string(name) +
+                              "' (expected box, cylinder or bar)");
+}
+
+namespace detail {
+
+double default_grip_force(Scenario scenario) {
+  switch (scenario) {
+    case Scenario::hold: return 5.0;
+    case Scenario::release: return 5.0;
+    case Scenario::pivot: return 20.0;  // the gripper's largest force: the ramp starts held
+    case Scenario::wrist_rotate: return 8.0;
+    case Scenario::lift: return 5.0;
+  }
+  return 5.0;
+}
+
+}  // namespace detail
+
+ScenarioResult run_scenario(const ScenarioOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const detail::ResolvedScenario resolved = detail::resolve(options);
+  detail::ScenarioScene scene(resolved);
+  const double grip_force = options.grip_force.value_or(detail::default_grip_force(options.scenario));
+  const double largest = scene.gripper().model().joint_effort_limit(GripperHandle::kLeftFingerJoint);
+  if (!(grip_force <= largest))
+    throw std::invalid_argument("--grip-force: must be <= " + exact_number(largest) +
+                                " N, the gripper's <limit effort> (got " + exact_number(grip_force) + ")");
+
+  ScenarioResult result;
+  result.scenario = options.scenario;
+  result.object = resolved.object;
+  result.fingertip = scene.fingertip();
+  result.contact_length = scene.contact_length();
+  result.mass = scene.mass();
+  result.offset = resolved.offset;
+  result.grip_force = grip_force;
+  switch (options.scenario) {
+    case Scenario::hold: detail::run_hold(scene, grip_force, result); break;
+    case Scenario::release: detail::run_release(scene, grip_force, result); break;
+    case Scenario::pivot: detail::run_pivot(scene, grip_force, result); break;
+    case Scenario::wrist_rotate: detail::run_wrist_rotate(scene, grip_force, result); break;
+    case Scenario::lift: detail::run_lift(scene, grip_force, result); break;
+  }
+  result.steps = scene.steps();
+  result.sim_time_s = scene.time();
+  result.trace = std::move(scene.trace());
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+namespace {
+
+nlohmann::json values_json(const NamedValues& values) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, value] : values) out[name] = json_number(value);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json scenario_json(const ScenarioResult& r) {
+  nlohmann::json out;
+  out["scenario"] = std::string(to_string(r.scenario));
+  out["fingertip"] = fingertip_json(r.fingertip);
+  out["contact_length"] = json_number(r.contact_length);
+  out["object"] = {{"name", std::string(to_string(r.object))},
+                   {"mass", json_number(r.mass)},
+                   {"offset", json_number(r.offset)}};
+  out["grip_force"] = json_number(r.grip_force);
+  out["predicted"] = values_json(r.predicted);
+  out["measured"] = values_json(r.measured);
+  out["ratio"] = r.ratio ? json_number(*r.ratio) : nlohmann::json(nullptr);
+  out["slipped"] = r.slipped;
+  out["sim_time_s"] = json_number(r.sim_time_s);
+  out["steps"] = r.steps;
+  out["wall_s"] = json_number(r.wall_s);
+  return out;
+}
+
+std::string scenario_text(const ScenarioResult& r) {
+  std::string text;
+  const auto line = [&](const std::string& name, const std::string& value) {
+    text += name + ": " + value + "\n";
+  };
+  line("scenario", std::string(to_string(r.scenario)));
+  line("fingertip", std::string(models::to_string(r.fingertip.shape)));
+  line("object", std::string(to_string(r.object)) + ", mass " + exact_number(r.mass) +
+                     " kg, offset " + exact_number(r.offset) + " m");
+  line("grip force (N)", exact_number(r.grip_force));
+  for (const auto& [name, value] : r.predicted) line("predicted " + name, exact_number(value));
+  for (const auto& [name, value] : r.measured) line("measured " + name, exact_number(value));
+  line("ratio", r.ratio ? exact_number(*r.ratio) : "none");
+  line("slipped", r.slipped ? "yes" : "no");
+  line("sim time (s)", exact_number(r.sim_time_s));
+  line("steps", std::to_string(r.steps));
+  line("wall (s)", exact_number(r.wall_s));
+  return text;
+}
+
+}  // namespace softfinger::sim

@@ -1,0 +1,340 @@
+// The shared scene of the grasp scenarios (scenario_scene.hpp).
+#include "scenario_scene.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "softfinger/sim/cli_format.hpp"
+
+namespace softfinger::sim::detail {
+namespace {
+
+// Grasping protocol (see the header). Times in s.
+constexpr double kMaxClosingS = 3.0;   // fingers travel <= 45 mm at 50 mm/s: 0.9 s
+constexpr double kGripSettleS = 0.2;   // after both patches carry the grip force
+constexpr double kGravityFadeS = 0.3;  // weight handed over smoothly (cosine ramp)
+constexpr double kHoldSettleS = 0.1;   // after the weight is on
+constexpr double kTableSettleS = 0.1;  // lift: object settles on the table before closing
+// Table of the lift scenario: static slab under the object, Bullet's ordinary friction.
+constexpr double kTableFriction = 0.5;
+constexpr double kTableThickness = 0.02;  // m
+constexpr double kTableHalfSize = 0.2;    // m
+// Largest offset of the bar's centre of mass (bar.urdf: keep it inside the 300 mm bar).
+constexpr double kMaxBarOffset = 0.14;
+
+std::string object_file(GraspObject object) { return std::string(to_string(object)) + ".urdf"; }
+
+btVector3 point_velocity(const btRigidBody& body, const btVector3& point) {
+  return body.getLinearVelocity() +
+         body.getAngularVelocity().cross(point - body.getCenterOfMassPosition());
+}
+
+}  // namespace
+
+ResolvedScenario resolve(const ScenarioOptions& options) {
+  ResolvedScenario r;
+  r.options = options;
+  const Scenario s = options.scenario;
+  const bool needs_bar = s == Scenario::pivot || s == Scenario::wrist_rotate;
+  r.object = options.object.value_or(needs_bar ? GraspObject::bar : GraspObject::box);
+  if (needs_bar && r.object != GraspObject::bar)
+    throw std::invalid_argument("--object: " + std::string(to_string(s)) +
+                                " needs the bar (got " + std::string(to_string(r.object)) + ")");
+  if (options.offset && r.object != GraspObject::bar)
+    throw std::invalid_argument("--offset: only the bar has a centre-of-mass offset (object is " +
+                                std::string(to_string(r.object)) + ")");
+  if (options.grip_force) models::require_positive(*options.grip_force, "--grip-force");
+  if (options.mu) models::require_non_negative(*options.mu, "--mu");
+  if (options.k) models::require_shape_factor(*options.k, "--k");
+  if (options.mass) models::require_positive(*options.mass, "--mass");
+  models::require_positive(options.time_step, "dt");
+  if (options.solver_iterations < 1)
+    throw std::invalid_argument("solver_iterations: must be >= 1 (got " +
+                                std::to_string(options.solver_iterations) + ")");
+  if (r.object == GraspObject::bar) {
+    // Default 20 mm: both default fingertips can hold the default bar horizontally within the
+    // gripper's 20 N (the hemisphere cannot at bar.urdf's own 50 mm).
+    r.offset = options.offset.value_or(0.02);
+    if (!std::isfinite(r.offset) || std::abs(r.offset) > kMaxBarOffset)
+      throw std::invalid_argument("--offset: must be within +-" + exact_number(kMaxBarOffset) +
+                                  " m, inside the bar (got " + exact_number(r.offset) + ")");
+  }
+  r.gripper_urdf = options.gripper_urdf.empty()
+                       ? options.urdf_dir / ("gripper_" + std::string(models::to_string(options.shape)) + ".urdf")
+                       : options.gripper_urdf;
+  r.object_urdf = options.urdf_dir / object_file(r.object);
+  r.table = s == Scenario::lift;
+  // wrist-rotate starts with the bar hanging: pitch +90 degrees turns the gripper's x (the bar's
+  // axis, centre of mass at +x) to -z. Turning back to 0 raises the bar to horizontal.
+  r.pitch_start = s == Scenario::wrist_rotate ? 0.5 * std::numbers::pi : 0.0;
+  return r;
+}
+
+ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
+    : scenario_(scenario), dt_(scenario.options.time_step) {
+  collision_configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_configuration_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<plugin::SoftFingerSolver>();
+  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                     solver_.get(), collision_configuration_.get());
+  world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
+  world_->getSolverInfo().m_numIterations = scenario_.options.solver_iterations;
+
+  UrdfLoadOptions gripper_options;
+  gripper_options.fixed_base = true;
+  gripper_options.base_pose = scenario_.wrist_start;
+  gripper_model_.emplace(UrdfModel::load(scenario_.gripper_urdf.string(), *world_, gripper_options));
+  handle_ = std::make_unique<GripperHandle>(*gripper_model_);
+  pitch_ = scenario_.pitch_start;
+  handle_->set_wrist_angles(0.0, pitch_);
+
+  // Both fingertips with the command's overrides; the loader's descriptions otherwise.
+  for (int side = 0; side < 2; ++side) {
+    const LoadedFingertip& tip = handle_->fingertip(side == 0 ? FingerSide::left : FingerSide::right);
+    plugin::FingertipDescription description = tip.description;
+    if (scenario_.options.mu) description.mu = *scenario_.options.mu;
+    if (scenario_.options.k) description.k = *scenario_.options.k;
+    solver_->register_fingertip(*tip.body, description);
+    tips_[side] = tip.body;
+    if (side == 0) fingertip_ = description;
+  }
+
+  // The object at the grip point (the palm frame's origin), in the palm's orientation.
+  const btTransform grip_frame = gripper_model_->link_world_transform("palm");
+  UrdfLoadOptions object_options;
+  object_options.base_pose = grip_frame;
+  const std::string object_link(to_string(scenario_.object));
+  if (scenario_.object == GraspObject::bar)
+    object_options.centre_of_mass[object_link] = {scenario_.offset, 0.0, 0.0};
+  object_model_.emplace(UrdfModel::load(scenario_.object_urdf.string(), *world_, object_options));
+  object_body_ = &object_model_->body(object_link);
+  object_body_->setActivationState(DISABLE_DEACTIVATION);
+  if (scenario_.options.mass) {
+    // Same shape, other density: the inertia scales with the mass.
+    const double urdf_mass = 1.0 / double(object_body_->getInvMass());
+    const btVector3 inertia = object_body_->getLocalInertia() * btScalar(*scenario_.options.mass / urdf_mass);
+    object_body_->setMassProps(btScalar(*scenario_.options.mass), inertia);
+    object_body_->updateInertiaTensor();
+  }
+  mass_ = 1.0 / double(object_body_->getInvMass());
+
+  btVector3 low, high;
+  object_body_->getCollisionShape()->getAabb(object_body_->getWorldTransform(), low, high);
+  if (fingertip_.shape == models::FingertipShape::hemicylinder) {
+    // The length of the cylinder in contact: the object's extent along the fingertip axis (the
+    // scenes keep objects aligned with the gripper), at most the fingertip's length.
+    const std::array<double, 3> a = plugin::unit_axis(fingertip_);
+    const btVector3 axis = tips_[0]->getWorldTransform().getBasis() *
+                           btVector3(btScalar(a[0]), btScalar(a[1]), btScalar(a[2]));
+    const btVector3 extent = high - low;
+    const double along = std::abs(double(extent.x() * axis.x())) + std::abs(double(extent.y() * axis.y())) +
+                         std::abs(double(extent.z() * axis.z()));
+    contact_length_ = std::min(fingertip_.length, along);
+  }
+
+  if (scenario_.table) {
+    const btScalar half = btScalar(0.5 * kTableThickness);
+    table_shape_ = std::make_unique<btBoxShape>(btVector3(btScalar(kTableHalfSize), btScalar(kTableHalfSize), half));
+    const btVector3 top_centre(grip_frame.getOrigin().x(), grip_frame.getOrigin().y(), low.z());
+    // The object's AABB includes its collision margin: the table top sits at the margin's edge.
+    btRigidBody::btRigidBodyConstructionInfo info(
+        0, nullptr, table_shape_.get(), btVector3(0, 0, 0));
+    info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(),
+                                             top_centre - btVector3(0, 0, half));
+    info.m_friction = btScalar(kTableFriction);
+    table_ = std::make_unique<btRigidBody>(info);
+    world_->addRigidBody(table_.get());
+  }
+}
+
+ScenarioScene::~ScenarioScene() {
+  if (table_) world_->removeRigidBody(table_.get());
+  // Models remove their bodies from the world; the solver must outlive them.
+  handle_.reset();
+  object_model_.reset();
+  gripper_model_.reset();
+  world_.reset();
+  solver_.reset();
+}
+
+void ScenarioScene::set_wrist_pitch(double pitch) {
+  pitch_ = pitch;
+  handle_->set_wrist_angles(0.0, pitch);
+}
+
+void ScenarioScene::set_lift(double z) { handle_->set_lift(z); }
+
+void ScenarioScene::step() {
+  world_->stepSimulation(btScalar(dt_), 0, btScalar(dt_));
+  ++steps_;
+  if (scenario_.options.record_trace) record_trace();
+}
+
+void ScenarioScene::grasp(double grip_force) {
+  const long settle_steps = std::lround(kGripSettleS / dt_);
+  if (scenario_.table) {
+    for (long i = 0; i < std::lround(kTableSettleS / dt_); ++i) step();
+  } else {
+    object_body_->setLinearFactor(btVector3(0, 0, 0));
+    object_body_->setAngularFactor(btVector3(0, 0, 0));
+    object_body_->setGravity(btVector3(0, 0, 0));
+  }
+  handle_->set_grip_force(grip_force);
+  long closing = 0;
+  while (!(patch(FingerSide::left) && patch(FingerSide::right))) {
+    if (++closing > std::lround(kMaxClosingS / dt_))
+      throw std::runtime_error("grasp: the fingertips did not reach the object within " +
+                               exact_number(kMaxClosingS) + " s");
+    step();
+  }
+  for (long i = 0; i < settle_steps; ++i) step();
+  if (!scenario_.table) {
+    object_body_->setLinearFactor(btVector3(1, 1, 1));
+    object_body_->setAngularFactor(btVector3(1, 1, 1));
+    const long fade = std::lround(kGravityFadeS / dt_);
+    for (long i = 1; i <= fade; ++i) {
+      const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * double(i) / double(fade));
+      object_body_->setGravity(btVector3(0, 0, btScalar(-kGravity * s)));
+      step();
+    }
+    for (long i = 0; i < std::lround(kHoldSettleS / dt_); ++i) step();
+  }
+  // Reference for the relative motion: the grip centre between the fingertips, in the object.
+  const btVector3 centre = btScalar(0.5) * (tips_[0]->getCenterOfMassPosition() +
+                                            tips_[1]->getCenterOfMassPosition());
+  grip_centre_in_object_ = object_body_->getWorldTransform().inverse() * centre;
+  reference_in_tip_ = tips_[0]->getWorldTransform().inverse() * object_body_->getWorldTransform();
+}
+
+RelativeMotion ScenarioScene::relative_motion() const {
+  RelativeMotion m;
+  const btTransform& object_pose = object_body_->getWorldTransform();
+  const btVector3 point = object_pose * grip_centre_in_object_;
+  m.speed = double((point_velocity(*object_body_, point) - point_velocity(*tips_[0], point)).length());
+  m.spin = double((object_body_->getAngularVelocity() - tips_[0]->getAngularVelocity()).length());
+  const btTransform now_in_tip = tips_[0]->getWorldTransform().inverse() * object_pose;
+  m.slide = double((now_in_tip * grip_centre_in_object_ - reference_in_tip_ * grip_centre_in_object_).length());
+  // Rotation angle 2 atan2(|v|, |w|) of the relative quaternion: accurate near 0, unlike
+  // Bullet's float acos (resolution ~1e-3 rad there).
+  const btQuaternion turn = now_in_tip.getRotation() * reference_in_tip_.getRotation().inverse();
+  const double vector_part = std::sqrt(double(turn.x()) * turn.x() + double(turn.y()) * turn.y() +
+                                       double(turn.z()) * turn.z());
+  m.turn = 2.0 * std::atan2(vector_part, std::abs(double(turn.w())));
+  return m;
+}
+
+btTransform ScenarioScene::object_link_pose() const {
+  return object_model_->link_world_transform(to_string(scenario_.object));
+}
+
+std::optional<plugin::PatchReport> ScenarioScene::patch(FingerSide side) const {
+  const btCollisionObject* tip = tips_[side == FingerSide::left ? 0 : 1];
+  std::optional<plugin::PatchReport> found;
+  for (const plugin::PatchReport& r : solver_->patch_reports()) {
+    if (r.fingertip != tip || r.object != object_body_) continue;
+    if (!found || r.normal_force > found->normal_force) found = r;
+  }
+  return found;
+}
+
+double ScenarioScene::largest_utilisation() const {
+  double u = 0.0;
+  for (const plugin::PatchReport& r : solver_->patch_reports())
+    if (r.object == object_body_) u = std::max(u, r.utilisation);
+  return u;
+}
+
+bool ScenarioScene::moving_in_grasp() const {
+  const RelativeMotion m = relative_motion();
+  return m.speed > kSlipSpeed || m.spin > kSlipSpin;
+}
+
+void ScenarioScene::record_trace() {
+  TraceSample s;
+  s.time = time();
+  s.grip_force = handle_->grip_force();
+  s.wrist_angle = pitch_;
+  const RelativeMotion m = relative_motion();
+  s.slide = m.slide;
+  s.spin = m.turn;
+  for (int side = 0; side < 2; ++side) {
+    if (const auto r = patch(side == 0 ? FingerSide::left : FingerSide::right)) {
+      TracePatch& p = s.patches[side];
+      p.normal_force = r->normal_force;
+      p.tangential_force = double(r->friction_force.length());
+      p.moment = r->friction_moment;
+      p.utilisation = r->utilisation;
+      p.slipping = r->regime == plugin::PatchRegime::slip;
+      const btVector3 offset = r->centre - object_body_->getWorldTransform() * grip_centre_in_object_;
+      for (int i = 0; i < 3; ++i) p.centre_offset[i] = double(offset[i]);
+    }
+  }
+  trace_.push_back(s);
+}
+
+}  // namespace softfinger::sim::detail
+
+namespace softfinger::sim::detail {
+
+GraspSnapshot snapshot(const ScenarioScene& scene) {
+  GraspSnapshot s;
+  const auto left = scene.patch(FingerSide::left);
+  const auto right = scene.patch(FingerSide::right);
+  if (left && right) {
+    s.normal_force = 0.5 * (left->normal_force + right->normal_force);
+    s.utilisation = std::max(left->utilisation, right->utilisation);
+    s.mean_utilisation = 0.5 * (left->utilisation + right->utilisation);
+  }
+  return s;
+}
+
+bool OnsetDetector::update(const ScenarioScene& scene, double value) {
+  const RelativeMotion m = scene.relative_motion();
+  if (m.speed > kSlipSpeed || m.spin > kSlipSpin) {
+    if (!streak_start_) {
+      streak_start_ = value;
+      streak_time_ = scene.time();
+    }
+  } else {
+    streak_start_.reset();
+  }
+  if (streak_start_ && (m.slide > kGrossSlide || m.turn > kGrossTurn)) {
+    onset_ = streak_start_;
+    onset_time_ = streak_time_;
+    return true;
+  }
+  return false;
+}
+
+Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor) {
+  Onset onset;
+  GripperHandle& gripper = scene.gripper();
+  OnsetDetector detector;
+  double force = start;
+  gripper.set_grip_force(force);
+  GraspSnapshot previous = snapshot(scene);
+  const double dt = scene.time_step();
+  bool found = detector.update(scene, force);
+  while (!found && force > floor) {
+    const double rate = previous.mean_utilisation < kSlowRampUtilisation ? kFastGripRate : kSlowGripRate;
+    force *= 1.0 - rate * dt;
+    gripper.set_grip_force(force);
+    scene.step();
+    found = detector.update(scene, force);
+    if (!detector.moving()) previous = snapshot(scene);
+  }
+  if (found) {
+    onset.value = detector.onset();
+    onset.time = detector.onset_time();
+    onset.before = previous;
+  }
+  return onset;
+}
+
+}  // namespace softfinger::sim::detail

@@ -1,0 +1,56 @@
+// The --trace time series of `softfinger simulate` (scenarios.hpp): CSV, one row per step,
+// written to a temporary file beside the target and renamed, so a failure leaves nothing
+// half-written.
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+
+#include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/scenarios.hpp"
+
+namespace softfinger::sim {
+
+void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const fs::path temporary =
+      path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  {
+    std::ofstream out(temporary);
+    if (!out) throw std::runtime_error("--trace: cannot write " + path.string());
+    out << "time_s,grip_force_N,wrist_angle_rad,slide_m,spin_rad";
+    for (const char* side : {"left", "right"})
+      out << ',' << side << "_N," << side << "_ft_N," << side << "_mz_Nm," << side
+          << "_utilisation," << side << "_regime," << side << "_dx_m," << side << "_dy_m,"
+          << side << "_dz_m";
+    out << '\n';
+    for (const TraceSample& s : trace) {
+      out << exact_number(s.time) << ',' << exact_number(s.grip_force) << ','
+          << exact_number(s.wrist_angle) << ',' << exact_number(s.slide) << ','
+          << exact_number(s.spin);
+      for (const TracePatch& p : s.patches)
+        out << ',' << exact_number(p.normal_force) << ',' << exact_number(p.tangential_force) << ','
+            << exact_number(p.moment) << ',' << exact_number(p.utilisation) << ','
+            << (p.slipping ? "slip" : "stick") << ',' << exact_number(p.centre_offset[0]) << ','
+            << exact_number(p.centre_offset[1]) << ',' << exact_number(p.centre_offset[2]);
+      out << '\n';
+    }
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw std::runtime_error("--trace: cannot write " + path.string());
+    }
+  }
+  std::error_code error;
+  fs::rename(temporary, path, error);
+  if (error) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw std::runtime_error("--trace: cannot write " + path.string() + ": " + error.message());
+  }
+}
+
+}  // namespace softfinger::sim

@@ -1,0 +1,87 @@
+// wrist-rotate (scenarios.hpp): the bar hangs below the grip axis and the wrist turns it about
+// the grip axis towards horizontal. Angle theta from hanging: the gravity moment on the pair is
+// W e sin(theta), the tangential load W at every angle. Prediction: the theta* at which the
+// ellipse is reached at the set grip force (wrist_rotate_onset_angle).
+//
+// What is measured. Unlike release and pivot, slip here limits itself: past theta* the bar swings
+// back towards hanging as it slips (a pendulum with Coulomb friction at the grip), so the grasp
+// stick-slips and the back-dated start of the motion (OnsetDetector) is broken up by the stick
+// phases. The measurement is the bar's own angle from hanging (its axis against the vertical, in
+// the world) when it has turned by kGrossTurn in the grasp: the largest angle the grasp holds the
+// bar at. Its error is the bar's overshoot past theta*: it arrives turning with the wrist at
+// omega and is decelerated by a moment excess that starts at zero, which carries it
+// omega / sqrt(W e cos(theta*) / I) beyond theta* (I about the grip axis): 0.02 rad at 0.1 rad/s
+// (measured 1.5 % for the hemisphere at 10 N), hence the slow final rate below.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "scenario_scene.hpp"
+
+namespace softfinger::sim::detail {
+namespace {
+
+// The turn: spin-up to kFastWristRate over kWristBlendS, fast while the mean patch utilisation is
+// below kSlowRampUtilisation, then a smooth blend over kWristBlendS to kSlowWristRate. The
+// blends' angular accelerations (<= 0.3 rad/s^2, I alpha <= 5e-4 N m for the default bar) stay
+// well inside the moment capacity. The slow rate sets the overshoot of the bar past theta* (see
+// above): omega / sqrt(W e cos(theta*) / I), 0.4 % for the default bar at theta* = 66 degrees.
+constexpr double kFastWristRate = 0.3;   // rad/s
+constexpr double kSlowWristRate = 0.02;  // rad/s
+constexpr double kWristBlendS = 1.0;     // s
+
+double blend(double from, double to, double fraction) {
+  const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * std::clamp(fraction, 0.0, 1.0));
+  return from + (to - from) * s;
+}
+
+}  // namespace
+
+void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
+  const std::optional<double> predicted = wrist_rotate_onset_angle(
+      scene.fingertip(), scene.contact_length(), scene.weight(), result.offset, grip_force);
+  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  result.predicted = {{"half_width", capacity.half_width},
+                      {"beta", capacity.beta},
+                      {"pitch", capacity.pitch},
+                      {"moment_capacity_pair", 2.0 * capacity.moment_limit}};
+  if (predicted) result.predicted.insert(result.predicted.begin(), {"onset_angle_rad", *predicted});
+  scene.grasp(grip_force);
+
+  const double start_pitch = scene.wrist_pitch();  // pi/2: hanging
+  const double dt = scene.time_step();
+  OnsetDetector detector;
+  double theta = 0.0, rate = 0.0, t = 0.0;
+  std::optional<double> slow_from;  // time the blend to the slow rate began
+  bool found = false;
+  while (!found && theta < 0.5 * std::numbers::pi) {
+    t += dt;
+    if (!slow_from && snapshot(scene).mean_utilisation >= kSlowRampUtilisation) slow_from = t;
+    rate = slow_from ? blend(std::min(kFastWristRate, rate), kSlowWristRate, (t - *slow_from) / kWristBlendS)
+                     : blend(0.0, kFastWristRate, t / kWristBlendS);
+    theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
+    scene.set_wrist_pitch(start_pitch - theta);
+    scene.step();
+    found = detector.update(scene, theta);
+  }
+  result.slipped = found;
+  if (found) {
+    const btVector3 axis = scene.object_link_pose().getBasis().getColumn(0);  // bar axis, world
+    const double bar_angle = std::atan2(std::hypot(double(axis.x()), double(axis.y())),
+                                        -double(axis.z()));
+    result.measured = {{"onset_angle_rad", bar_angle},
+                       {"wrist_angle_at_motion_start_rad", *detector.onset()},
+                       {"onset_time_s", detector.onset_time()}};
+    if (predicted && *predicted > 0.0) result.ratio = bar_angle / *predicted;
+  }
+  // The wrist turns on for a while so that the trace shows the slip.
+  for (int i = 0; found && i < 500 && theta < 0.5 * std::numbers::pi; ++i) {
+    theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
+    scene.set_wrist_pitch(start_pitch - theta);
+    scene.step();
+  }
+  result.measured.emplace_back("final_angle_rad", theta);
+  result.measured.emplace_back("turn_rad", scene.relative_motion().turn);
+}
+
+}  // namespace softfinger::sim::detail

@@ -1,0 +1,138 @@
+// pinch_step: steps per second of the pinch scene (issue 3), soft-finger plugin against Bullet's
+// own friction in the same run, at 10 and 50 solver iterations. Also counts heap allocations
+// per step in steady state (a replaced global operator new), reported as allocs_per_step.
+//
+// The scene is the one of sim/pinch_scene.hpp rebuilt here with Bullet and the plugin only (the
+// benchmark links softfinger::plugin, not softfinger::sim): a 40 mm, 0.1 kg box squeezed with 5 N
+// between two capsule fingertips (R = 10 mm, L = 20 mm, axis y, free along x only), gravity
+// off, dt = 1 ms, after 0.2 s of settling, holding the grip without load: Bullet's own friction
+// lets the box go under any load in this scene (tests/sim/pinch_creep_test.cpp), and a box
+// that has flown away costs nothing to step, which would flatter native. Both solvers stop
+// early when Bullet's least-squares residual reaches its threshold (0 by default): the soft
+// finger's blocks converge exactly at rest, so at 50 iterations it does fewer than native.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include "softfinger/models/limit_surface.hpp"
+#include "softfinger/plugin/pitch_table.hpp"
+#include "softfinger/plugin/soft_finger_solver.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC cannot see that every pointer freed here came from the malloc in operator new below.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace softfinger;
+
+struct BenchScene {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  btBoxShape box_shape{btVector3(0.02f, 0.02f, 0.02f)};
+  btCapsuleShape tip_shape{0.01f, 0.02f};
+  btDefaultMotionState states[3];
+  std::unique_ptr<btRigidBody> box, tips[2];
+  double force = 0, torque = 0;
+
+  BenchScene(bool soft, int iterations) {
+    plugin::FingertipDescription tip;
+    tip.axis = {0, 1, 0};
+    const models::ContactSizeLaw law = plugin::contact_size_law(tip);
+    const double N = 5.0, a = law.c * std::pow(N, law.gamma);
+    const double lambda = plugin::PitchTable::shared(tip.k)(0.5 * tip.length / a);
+    force = 2 * tip.mu * N;
+    torque = 2 * lambda * a * tip.mu * N;
+    plugin::SoftFingerSolver* soft_solver = nullptr;
+    if (soft) {
+      auto s = std::make_unique<plugin::SoftFingerSolver>();
+      soft_solver = s.get();
+      solver = std::move(s);
+    } else {
+      solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    }
+    world = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher, &broadphase, solver.get(), &configuration);
+    world->setGravity(btVector3(0, 0, 0));
+    world->getSolverInfo().m_numIterations = iterations;
+    box_shape.setMargin(0.0005f);
+    btVector3 inertia;
+    box_shape.calculateLocalInertia(0.1f, inertia);
+    box = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.1f, &states[0], &box_shape, inertia));
+    box->setActivationState(DISABLE_DEACTIVATION);
+    box->setFriction(1);
+    world->addRigidBody(box.get());
+    tip_shape.calculateLocalInertia(0.05f, inertia);
+    for (int side = 0; side < 2; ++side) {
+      states[side + 1].setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(side ? 0.03f : -0.03f, 0, 0)));
+      tips[side] = std::make_unique<btRigidBody>(
+          btRigidBody::btRigidBodyConstructionInfo(0.05f, &states[side + 1], &tip_shape, inertia));
+      tips[side]->setLinearFactor(btVector3(1, 0, 0));
+      tips[side]->setAngularFactor(btVector3(0, 0, 0));
+      tips[side]->setActivationState(DISABLE_DEACTIVATION);
+      if (soft_solver) {
+        soft_solver->register_fingertip(*tips[side], tip);
+      } else {
+        const btScalar spin = btScalar(lambda * a * tip.mu);
+        tips[side]->setFriction(btScalar(tip.mu));
+        tips[side]->setSpinningFriction(spin);
+        tips[side]->setRollingFriction(spin);
+      }
+      world->addRigidBody(tips[side].get());
+    }
+    for (int i = 0; i < 200; ++i) step(0.0);
+  }
+  ~BenchScene() {
+    for (auto& t : tips) world->removeRigidBody(t.get());
+    world->removeRigidBody(box.get());
+  }
+  void step(double s) {
+    tips[0]->applyCentralForce(btVector3(5, 0, 0));
+    tips[1]->applyCentralForce(btVector3(-5, 0, 0));
+    const double c = std::cos(M_PI / 4);
+    box->applyCentralForce(btVector3(0, 0, btScalar(s * force * c)));
+    box->applyTorque(btVector3(btScalar(s * torque * c), 0, 0));
+    world->stepSimulation(1e-3f, 0, 1e-3f);
+  }
+};
+
+void pinch_step(benchmark::State& state, bool soft) {
+  BenchScene scene(soft, int(state.range(0)));
+  for (int i = 0; i < 100; ++i) scene.step(0.0);  // reach steady state before counting
+  const long before = g_allocations.load();
+  long steps = 0;
+  for (auto _ : state) {
+    scene.step(0.0);
+    ++steps;
+  }
+  state.counters["allocs_per_step"] = double(g_allocations.load() - before) / double(steps);
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+}
+
+void soft(benchmark::State& state) { pinch_step(state, true); }
+void native(benchmark::State& state) { pinch_step(state, false); }
+
+BENCHMARK(soft)->Name("pinch_step/soft")->Arg(10)->Arg(50);
+BENCHMARK(native)->Name("pinch_step/native")->Arg(10)->Arg(50);
+
+}  // namespace

@@ -1,0 +1,93 @@
+// compare: one run of both shapes through release, pivot and wrist-rotate. The table's entries
+// agree with the models, the hemicylinder beats the hemisphere as the model says, the figures'
+// measured points lie on their model curves, and the command writes the table with progress.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "cli_runner.hpp"
+#include "softfinger/models/limit_surface.hpp"
+#include "softfinger/sim/compare.hpp"
+
+namespace softfinger::test {
+namespace {
+
+const sim::CompareResult& compare_result() {
+  static const sim::CompareResult result = [] {
+    sim::CompareOptions o;
+    o.urdf_dir = SOFTFINGER_URDF_DIR;
+    return sim::run_compare(o);
+  }();
+  return result;
+}
+
+TEST(Compare, OnsetsAgreeWithTheModels) {
+  for (const sim::ShapeComparison& s : compare_result().shapes) {
+    SCOPED_TRACE(std::string(models::to_string(s.shape)));
+    ASSERT_TRUE(s.release_force.measured && s.pivot_force.measured);
+    // Issue 4: release and pivot within 1 % (margins: see scenario_release/pivot_test.cpp).
+    EXPECT_NEAR(*s.release_force.measured / *s.release_force.predicted, 1.0, 0.01);
+    EXPECT_NEAR(*s.pivot_force.measured / *s.pivot_force.predicted, 1.0, 0.01);
+    ASSERT_TRUE(s.wrist_angle.predicted && s.wrist_angle.measured);
+  }
+}
+
+TEST(Compare, NormalisedAndPhysicalComparisonsComeFromTheModels) {
+  const sim::ShapeComparison& cyl = compare_result().shapes[0];
+  const sim::ShapeComparison& sph = compare_result().shapes[1];
+  EXPECT_EQ(cyl.shape, models::FingertipShape::hemicylinder);
+  EXPECT_NEAR(cyl.normalised_pitch, models::rectangle_pitch(2.0, 1.0), 1e-12);
+  // The hemisphere's closed form 3 pi / 16 at k = 2 (MODEL.md section 5).
+  EXPECT_NEAR(sph.normalised_pitch, 3.0 * std::numbers::pi / 16.0, 1e-9);
+  // Physically the hemicylinder's long patch wins by far more than at beta = 1.
+  EXPECT_GT(cyl.physical.moment_limit / sph.physical.moment_limit,
+            cyl.normalised_pitch / sph.normalised_pitch);
+  // ... and it holds the offset bar at a lower grip force, by the model's factor (2 %).
+  const double predicted = *cyl.pivot_force.predicted / *sph.pivot_force.predicted;
+  const double measured = *cyl.pivot_force.measured / *sph.pivot_force.measured;
+  EXPECT_NEAR(measured / predicted, 1.0, 0.02);
+}
+
+TEST(Compare, TorqueFigureMeasuredPointsLieOnTheModelCurves) {
+  const sim::PlotPanel& panel = compare_result().torque_figure.panels.at(0);
+  ASSERT_EQ(panel.series.size(), 4u);  // model and measured for each shape
+  for (int shape = 0; shape < 2; ++shape) {
+    const sim::PlotSeries& model = panel.series[2 * shape];
+    const sim::PlotSeries& measured = panel.series[2 * shape + 1];
+    ASSERT_EQ(measured.points.size(), 3u);
+    for (const auto& [N, moment] : measured.points) {
+      // Interpolate the model curve at the measured grip force (it is smooth and sampled
+      // densely: interpolation error well below the 1 % of the pivot onsets).
+      for (std::size_t i = 1; i < model.points.size(); ++i) {
+        if (model.points[i][0] < N) continue;
+        const auto& a = model.points[i - 1];
+        const auto& b = model.points[i];
+        const double on_curve = a[1] + (b[1] - a[1]) * (N - a[0]) / (b[0] - a[0]);
+        // The moment held at the measured onset force against the capacity there: within 2 %
+        // (pivot onsets are within 1 % in N; the capacity grows like N^(1 + gamma)).
+        EXPECT_NEAR(moment / on_curve, 1.0, 0.02) << measured.title << " at N = " << N;
+        break;
+      }
+    }
+  }
+}
+
+TEST(CompareCli, WritesTheTableWithProgressOnStderr) {
+  const CliResult r = run_softfinger({"compare"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("release: grip force at slip"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Normalised comparison"), std::string::npos);
+  EXPECT_NE(r.out.find("Physical comparison"), std::string::npos);
+  EXPECT_NE(r.err.find("compare: 14/14"), std::string::npos) << r.err;
+}
+
+TEST(CompareCli, RefusesBadArguments) {
+  const CliResult r = run_softfinger({"compare", "--offset", "-0.01"});
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("--offset"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace softfinger::test

@@ -1,0 +1,58 @@
+// Performance of the grasp scenarios (issue 4), measured, never asserted:
+//   BM_Hold/iterations:N  the hold scenario at dt = 1 ms; counter real_time_factor = simulated
+//                         seconds per wall second. N = 100 is what the scenarios use; N = 10
+//                         (Bullet's default) is the baseline in the same run, so the cost of the
+//                         iterations shows as a ratio (scenarios.hpp explains why 100).
+//   BM_Compare            the wall time of `softfinger compare`'s computation (target < 60 s on
+//                         one core); counter simulations.
+// Run: ./tests/scenario_bench  (Release build; the machine's other load shows in the numbers).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "softfinger/sim/compare.hpp"
+#include "softfinger/sim/scenarios.hpp"
+
+namespace {
+
+// tests/CMakeLists.txt gives benchmarks no SOFTFINGER_URDF_DIR: $SOFTFINGER_URDF_DIR, else the
+// source tree's urdf/ found from this file's path (CMake compiles it by absolute path).
+std::filesystem::path urdf_dir() {
+  if (const char* dir = std::getenv("SOFTFINGER_URDF_DIR"); dir != nullptr && *dir != '\0') return dir;
+  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "urdf";
+}
+
+void BM_Hold(benchmark::State& state) {
+  softfinger::sim::ScenarioOptions o;
+  o.scenario = softfinger::sim::Scenario::hold;
+  o.shape = softfinger::models::FingertipShape::hemicylinder;
+  o.urdf_dir = urdf_dir();
+  o.solver_iterations = int(state.range(0));
+  double simulated = 0.0, wall = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    const softfinger::sim::ScenarioResult r = softfinger::sim::run_scenario(o);
+    simulated += r.sim_time_s;
+    wall += r.wall_s;
+    steps += r.steps;
+    benchmark::DoNotOptimize(r.measured.data());
+  }
+  state.counters["real_time_factor"] = simulated / wall;
+  state.counters["us_per_step"] = 1e6 * wall / double(steps);
+}
+BENCHMARK(BM_Hold)->ArgName("iterations")->Arg(100)->Arg(10)->Unit(benchmark::kMillisecond);
+
+void BM_Compare(benchmark::State& state) {
+  softfinger::sim::CompareOptions o;
+  o.urdf_dir = urdf_dir();
+  int simulations = 0;
+  for (auto _ : state) {
+    const softfinger::sim::CompareResult r = softfinger::sim::run_compare(o);
+    simulations = r.simulations;
+  }
+  state.counters["simulations"] = simulations;
+}
+BENCHMARK(BM_Compare)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace

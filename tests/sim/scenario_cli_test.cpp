@@ -1,0 +1,87 @@
+// `softfinger simulate`: the JSON contract, the trace file, and bad input (exit code 2, one line
+// on stderr naming the argument, no trace file left behind).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace softfinger::test {
+namespace {
+
+TEST(SimulateCli, ReleaseJsonHasTheContractFields) {
+  TemporaryDirectory dir;
+  const auto trace = dir.path() / "release.csv";
+  const CliResult r = run_softfinger({"simulate", "--scenario", "release", "--fingertip",
+                                      "hemisphere", "--format", "json", "--trace", trace.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("scenario"), "release");
+  for (const char* key : {"shape", "radius", "length", "mu", "k", "c", "gamma"})
+    EXPECT_TRUE(j.at("fingertip").contains(key)) << key;
+  EXPECT_EQ(j.at("fingertip").at("shape"), "hemisphere");
+  EXPECT_TRUE(j.at("object").contains("mass"));
+  EXPECT_TRUE(j.at("object").contains("offset"));
+  const double predicted = j.at("predicted").at("onset_grip_force").get<double>();
+  const double measured = j.at("measured").at("onset_grip_force").get<double>();
+  EXPECT_DOUBLE_EQ(j.at("ratio").get<double>(), measured / predicted);
+  EXPECT_TRUE(j.at("slipped").get<bool>());
+  EXPECT_GT(j.at("steps").get<long>(), 0);
+  EXPECT_GT(j.at("sim_time_s").get<double>(), 0.0);
+  EXPECT_TRUE(j.contains("wall_s"));
+
+  // One row per step after the header, with the per-patch columns.
+  std::ifstream in(trace);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find("left_utilisation"), std::string::npos);
+  EXPECT_NE(header.find("right_regime"), std::string::npos);
+  long rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, j.at("steps").get<long>());
+  // Only the trace itself is in the directory (the temporary file was renamed).
+  long files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);
+}
+
+struct BadInput {
+  std::vector<std::string> args;
+  std::string names;  // what the one stderr line must mention
+};
+
+class SimulateBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(SimulateBadInput, ExitsTwoWithOneLineAndNoTrace) {
+  TemporaryDirectory dir;
+  const auto trace = dir.path() / "trace.csv";
+  std::vector<std::string> args = {"simulate"};
+  args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
+  args.insert(args.end(), {"--trace", trace.string()});
+  const CliResult r = run_softfinger(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_NE(r.error_lines()[0].find(GetParam().names), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Arguments, SimulateBadInput,
+    ::testing::Values(
+        BadInput{{"--scenario", "juggle", "--fingertip", "hemisphere"}, "--scenario"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object", "sphere"}, "--object"},
+        BadInput{{"--scenario", "hold", "--fingertip", "cube"}, "--fingertip"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--mass", "-1"}, "--mass"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--grip-force", "-3"}, "--grip-force"},
+        BadInput{{"--scenario", "pivot", "--fingertip", "hemisphere", "--object", "box"}, "--object"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
+                  std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/malformed.urdf"},
+                 "malformed.urdf"}));
+
+}  // namespace
+}  // namespace softfinger::test
