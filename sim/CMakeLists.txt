@@ -23,13 +23,16 @@ if(TARGET softfinger_urdf_deps)
   target_link_libraries(softfinger_sim PUBLIC softfinger_urdf_deps)
 endif()
 
+# Where urdf_directory() (resources.hpp) finds urdf/: the source tree, or the installed copy.
+target_compile_definitions(softfinger_sim PRIVATE
+  SOFTFINGER_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
+  SOFTFINGER_INSTALLED_URDF_DIR="${CMAKE_INSTALL_FULL_DATADIR}/softfinger/urdf")
+
 file(GLOB SOFTFINGER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(softfinger ${SOFTFINGER_APP_SOURCES})
 target_link_libraries(softfinger PRIVATE softfinger::sim CLI11::CLI11 softfinger_warnings)
-# Where the command finds urdf/ when run from the build tree; installed copies go to share/.
-target_compile_definitions(softfinger PRIVATE
-  SOFTFINGER_SOURCE_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
 
 install(TARGETS softfinger_sim EXPORT softfingerTargets)
 install(TARGETS softfinger RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/urdf/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softfinger/urdf)

@@ -1,17 +1,17 @@
 // `softfinger compare`: hemicylinder against hemisphere through release, pivot and wrist-rotate
 // (sim/compare.hpp): a table of predicted and measured onsets, the normalised and the physical
 // comparison, and optionally the two figures drawn by gnuplot. Progress on stderr.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include <unistd.h>
-
-#include <CLI/CLI.hpp>
-
 #include "command_registry.hpp"
+#include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/compare.hpp"
 #include "softfinger/sim/figures.hpp"
 
@@ -25,19 +25,13 @@ struct CompareCommandOptions {
   std::string figure_format = "svg";
 };
 
-std::filesystem::path urdf_directory() {
-  if (const char* dir = std::getenv("SOFTFINGER_URDF_DIR"); dir != nullptr && *dir != '\0')
-    return dir;
-  return SOFTFINGER_SOURCE_URDF_DIR;
-}
-
 void run(const CompareCommandOptions& options) {
   namespace fs = std::filesystem;
   using namespace softfinger::sim;
   if (!options.figures.empty() && !fs::is_directory(options.figures))
     throw std::invalid_argument("--figures: not a directory: " + options.figures);
   CompareOptions o;
-  o.urdf_dir = urdf_directory();
+  o.urdf_dir = softfinger::sim::urdf_directory();
   o.grip_force = options.grip_force;
   o.offset = options.offset;
   // On a terminal one line rewritten in place; into a file or pipe one line per simulation.
@@ -52,7 +46,8 @@ void run(const CompareCommandOptions& options) {
   if (terminal) std::cerr << "\rcompare: " << result.simulations << " simulations done\x1b[K\n";
   if (!options.figures.empty()) {
     const std::string extension = "." + options.figure_format;
-    render_figure(result.torque_figure, fs::path(options.figures) / ("torque_capacity" + extension));
+    render_figure(result.torque_figure,
+                  fs::path(options.figures) / ("torque_capacity" + extension));
     render_figure(result.angle_figure, fs::path(options.figures) / ("slip_angle" + extension));
   }
   if (options.format == "json")
@@ -65,8 +60,9 @@ void setup_compare(CLI::App& parent) {
   auto* command = parent.add_subcommand(
       "compare", "Hemicylinder against hemisphere: release, pivot and wrist-rotate onsets");
   auto options = std::make_shared<CompareCommandOptions>();
-  command->add_option("--grip-force", options->grip_force,
-                      "Grip force of wrist-rotate and of the physical comparison (N)")
+  command
+      ->add_option("--grip-force", options->grip_force,
+                   "Grip force of wrist-rotate and of the physical comparison (N)")
       ->capture_default_str();
   command->add_option("--offset", options->offset, "Bar centre-of-mass offset of the table (m)")
       ->capture_default_str();

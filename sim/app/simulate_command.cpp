@@ -1,14 +1,14 @@
 // `softfinger simulate`: one headless grasp scenario of issue 4 (sim/scenarios.hpp) with its
 // model prediction and its measurement, as text or JSON, and optionally the time series as CSV.
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "command_registry.hpp"
+#include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/scenarios.hpp"
 
@@ -24,19 +24,12 @@ struct SimulateCommandOptions {
   std::string trace;
 };
 
-// urdf/ of the source tree, or $SOFTFINGER_URDF_DIR (an installed or relocated copy).
-std::filesystem::path urdf_directory() {
-  if (const char* dir = std::getenv("SOFTFINGER_URDF_DIR"); dir != nullptr && *dir != '\0')
-    return dir;
-  return SOFTFINGER_SOURCE_URDF_DIR;
-}
-
 softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& o) {
   using namespace softfinger;
   sim::ScenarioOptions s;
   s.scenario = sim::parse_scenario(o.scenario, "--scenario");
   s.shape = sim::parse_shape_option(o.fingertip, "--fingertip");
-  s.urdf_dir = urdf_directory();
+  s.urdf_dir = softfinger::sim::urdf_directory();
   if (!o.urdf.empty()) s.gripper_urdf = o.urdf;
   if (!o.object.empty()) s.object = sim::parse_grasp_object(o.object, "--object");
   s.grip_force = o.grip_force;
@@ -73,7 +66,8 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--grip-force", options->grip_force,
                       "Grip force per fingertip (N): the set force, or where a ramp starts");
   command->add_option("--mu", options->mu, "Friction coefficient (default: the URDF's)");
-  command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf (default: the URDF's)");
+  command->add_option("--k", options->k,
+                      "Pressure shape factor, 0.1 <= k <= inf (default: the URDF's)");
   command->add_option("--mass", options->mass, "Object mass (kg, default: the URDF's)");
   command->add_option("--offset", options->offset,
                       "Bar only: centre of mass from the grip point (m, default 0.02)");

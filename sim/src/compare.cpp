@@ -28,7 +28,8 @@ class Runner {
                      std::optional<double> offset) {
     ++done_;
     if (options_.progress) {
-      std::string what = std::string(to_string(scenario)) + " " + std::string(models::to_string(shape));
+      std::string what =
+          std::string(to_string(scenario)) + " " + std::string(models::to_string(shape));
       if (offset) what += " e=" + fixed_number(*offset, 3) + " m";
       options_.progress(done_, total_, what);
     }
@@ -69,7 +70,9 @@ int colour(models::FingertipShape shape) {
   return shape == models::FingertipShape::hemicylinder ? 0 : 1;
 }
 
-std::string shape_name(models::FingertipShape shape) { return std::string(models::to_string(shape)); }
+std::string shape_name(models::FingertipShape shape) {
+  return std::string(models::to_string(shape));
+}
 
 }  // namespace
 
@@ -95,7 +98,8 @@ CompareResult run_compare(const CompareOptions& options) {
   torque_panel.y_label = "moment about the grip axis (N m)";
   torque_panel.key_position = "top left";
   PlotPanel angle_panel;
-  angle_panel.title = "Slip angle in wrist-rotate at N = " + fixed_number(options.grip_force, 1) + " N";
+  angle_panel.title =
+      "Slip angle in wrist-rotate at N = " + fixed_number(options.grip_force, 1) + " N";
   angle_panel.x_label = "centre-of-mass offset e (mm)";
   angle_panel.y_label = "slip angle from hanging (deg)";
   double weight = 0.0;
@@ -105,11 +109,14 @@ CompareResult run_compare(const CompareOptions& options) {
   for (int i = 0; i < 2; ++i) {
     ShapeComparison& s = result.shapes[i];
     s.shape = shapes[i];
-    const ScenarioResult release = runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
+    const ScenarioResult release =
+        runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
     s.release_force = entry(release, "onset_grip_force");
 
     PlotSeries torque_measured{shape_name(s.shape) + " measured (pivot onsets)",
-                               SeriesStyle::integrated, colour(s.shape), {}};
+                               SeriesStyle::integrated,
+                               colour(s.shape),
+                               {}};
     for (const double e : pivot_offsets) {
       const ScenarioResult pivot = runner.run(Scenario::pivot, s.shape, std::nullopt, e);
       s.fingertip = pivot.fingertip;
@@ -121,10 +128,11 @@ CompareResult run_compare(const CompareOptions& options) {
         torque_measured.points.push_back({*N, weight * e});
     }
 
-    PlotSeries angle_measured{shape_name(s.shape) + " measured", SeriesStyle::integrated,
-                              colour(s.shape), {}};
+    PlotSeries angle_measured{
+        shape_name(s.shape) + " measured", SeriesStyle::integrated, colour(s.shape), {}};
     for (const double e : wrist_offsets) {
-      const ScenarioResult wrist = runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e);
+      const ScenarioResult wrist =
+          runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e);
       if (e == options.offset) s.wrist_angle = entry(wrist, "onset_angle_rad");
       if (const auto angle = named(wrist.measured, "onset_angle_rad"); angle && wrist.slipped)
         angle_measured.points.push_back({1e3 * e, *angle / kDegree});
@@ -136,18 +144,22 @@ CompareResult run_compare(const CompareOptions& options) {
     s.physical = patch_capacity(s.fingertip, s.contact_length, options.grip_force);
 
     // Model curves, from just above the release onset (no torque capacity below it).
-    PlotSeries torque_model{shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
+    PlotSeries torque_model{
+        shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
     const double lowest = release_onset_force(s.fingertip.mu, weight);
     for (int j = 0; j < kCurvePoints; ++j) {
-      const double N = lowest * std::pow(kLargestGripForce / lowest, double(j) / (kCurvePoints - 1));
+      const double N =
+          lowest * std::pow(kLargestGripForce / lowest, double(j) / (kCurvePoints - 1));
       torque_model.points.push_back({N, torque_capacity(s, weight, N)});
     }
     // theta* reaches 90 degrees at e_min = M_cap / W: from there, denser where theta* changes fast.
-    PlotSeries angle_model{shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
+    PlotSeries angle_model{
+        shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
     const double smallest = torque_capacity(s, weight, options.grip_force) / weight;
     angle_model.points.push_back({1e3 * smallest, 90.0});
     for (int j = 1; j < kCurvePoints; ++j) {
-      const double e = smallest * std::pow(kLargestOffset / smallest, double(j) / (kCurvePoints - 1));
+      const double e =
+          smallest * std::pow(kLargestOffset / smallest, double(j) / (kCurvePoints - 1));
       if (const auto angle = wrist_rotate_onset_angle(s.fingertip, s.contact_length, weight, e,
                                                       options.grip_force))
         angle_model.points.push_back({1e3 * e, *angle / kDegree});
@@ -158,12 +170,19 @@ CompareResult run_compare(const CompareOptions& options) {
     angle_panel.series.push_back(std::move(angle_measured));
   }
   angle_panel.y_range = {0.0, 90.0};
-  result.torque_figure = {"torque-capacity", "Hemicylinder against hemisphere: torque capacity",
-                          900, 650, {torque_panel}};
-  result.angle_figure = {"slip-angle", "Hemicylinder against hemisphere: wrist-rotate slip angle",
-                         900, 650, {angle_panel}};
+  result.torque_figure = {"torque-capacity",
+                          "Hemicylinder against hemisphere: torque capacity",
+                          900,
+                          650,
+                          {torque_panel}};
+  result.angle_figure = {"slip-angle",
+                         "Hemicylinder against hemisphere: wrist-rotate slip angle",
+                         900,
+                         650,
+                         {angle_panel}};
   result.simulations = runner.done();
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
 
@@ -174,7 +193,9 @@ std::string cell(const std::optional<double>& v, double scale, int decimals) {
 }
 
 std::string ratio_cell(const CompareEntry& e) {
-  return e.predicted && e.measured && *e.predicted != 0.0 ? fixed_number(*e.measured / *e.predicted, 4) : "-";
+  return e.predicted && e.measured && *e.predicted != 0.0
+             ? fixed_number(*e.measured / *e.predicted, 4)
+             : "-";
 }
 
 nlohmann::json entry_json(const CompareEntry& e) {
@@ -208,7 +229,8 @@ std::string compare_text(const CompareResult& r) {
   add("wrist-rotate N=" + fixed_number(r.options.grip_force, 1) + " N: angle (deg)",
       &ShapeComparison::wrist_angle, 1.0 / kDegree, 2);
   std::string text = format_text_table(
-      "Slip onsets, bar " + fixed_number(r.mass, 3) + " kg (predicted from models/, measured in Bullet)",
+      "Slip onsets, bar " + fixed_number(r.mass, 3) +
+          " kg (predicted from models/, measured in Bullet)",
       {"scenario", "cyl pred", "cyl meas", "cyl ratio", "sph pred", "sph meas", "sph ratio"}, rows);
   text += "\n";
   const double area_c = std::numbers::pi * c.normalised_pitch / 4.0;
@@ -217,16 +239,19 @@ std::string compare_text(const CompareResult& r) {
       "Normalised comparison (paper: beta = 1, same a; k = " + exact_number(c.fingertip.k) + ")",
       {"quantity", "hemicylinder", "hemisphere", "cyl / sph"},
       {{"lambda = m_z,max / (a mu N)", fixed_number(c.normalised_pitch, 6),
-        fixed_number(s.normalised_pitch, 6), fixed_number(c.normalised_pitch / s.normalised_pitch, 4)},
+        fixed_number(s.normalised_pitch, 6),
+        fixed_number(c.normalised_pitch / s.normalised_pitch, 4)},
        {"quarter-ellipse area", fixed_number(area_c, 6), fixed_number(area_s, 6),
         fixed_number(area_c / area_s, 4)},
-       {"improvement (A_cyl - A_sph) / A_cyl", fixed_number(100.0 * (area_c - area_s) / area_c, 2) + " %",
-        "", ""}});
+       {"improvement (A_cyl - A_sph) / A_cyl",
+        fixed_number(100.0 * (area_c - area_s) / area_c, 2) + " %", "", ""}});
   text += "\n";
   text += format_text_table(
-      "Physical comparison (MODEL.md section 6) at N = " + fixed_number(r.options.grip_force, 2) + " N",
+      "Physical comparison (MODEL.md section 6) at N = " + fixed_number(r.options.grip_force, 2) +
+          " N",
       {"quantity", "hemicylinder", "hemisphere", "cyl / sph"},
-      {{"a (mm)", fixed_number(1e3 * c.physical.half_width, 4), fixed_number(1e3 * s.physical.half_width, 4),
+      {{"a (mm)", fixed_number(1e3 * c.physical.half_width, 4),
+        fixed_number(1e3 * s.physical.half_width, 4),
         fixed_number(c.physical.half_width / s.physical.half_width, 4)},
        {"beta = l / a", fixed_number(c.physical.beta, 3), fixed_number(s.physical.beta, 3), ""},
        {"lambda", fixed_number(c.physical.pitch, 4), fixed_number(s.physical.pitch, 4),
@@ -234,12 +259,18 @@ std::string compare_text(const CompareResult& r) {
        {"m_z,max per patch (N mm)", fixed_number(1e3 * c.physical.moment_limit, 3),
         fixed_number(1e3 * s.physical.moment_limit, 3),
         fixed_number(c.physical.moment_limit / s.physical.moment_limit, 4)},
+       {"pivot onset grip force, predicted (N)", cell(c.pivot_force.predicted, 1.0, 4),
+        cell(s.pivot_force.predicted, 1.0, 4),
+        c.pivot_force.predicted && s.pivot_force.predicted
+            ? fixed_number(*c.pivot_force.predicted / *s.pivot_force.predicted, 4)
+            : "-"},
        {"pivot onset grip force, measured (N)", cell(c.pivot_force.measured, 1.0, 4),
         cell(s.pivot_force.measured, 1.0, 4),
         c.pivot_force.measured && s.pivot_force.measured
             ? fixed_number(*c.pivot_force.measured / *s.pivot_force.measured, 4)
             : "-"}});
-  text += "\n" + std::to_string(r.simulations) + " simulations in " + fixed_number(r.wall_s, 1) + " s\n";
+  text += "\n" + std::to_string(r.simulations) + " simulations in " + fixed_number(r.wall_s, 1) +
+          " s\n";
   return text;
 }
 

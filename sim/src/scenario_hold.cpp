@@ -2,6 +2,8 @@
 // Prediction: each patch carries W / 2 (and W e / 2 for the bar): utilisation from the ellipse,
 // slip iff it exceeds 1. Measured: the mean patch utilisation the solver reports over the second
 // half of the hold, and how far the object moved in the grasp.
+#include <cmath>
+
 #include "scenario_scene.hpp"
 
 namespace softfinger::sim::detail {
@@ -9,7 +11,6 @@ namespace {
 constexpr double kHoldS = 1.0;
 }  // namespace
 
-// Shared with lift: holds for `seconds` and measures utilisation (second half) and slip.
 void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
                       ScenarioResult& result) {
   const long steps = std::lround(seconds / scene.time_step());
@@ -28,16 +29,21 @@ void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_uti
   result.measured.emplace_back("slide_m", m.slide);
   result.measured.emplace_back("turn_rad", m.turn);
   result.slipped = m.slide > kGrossSlide || m.turn > kGrossTurn;
-  if (predicted_utilisation > 0.0) result.ratio = utilisation / predicted_utilisation;
+  // Above 1 the model says the grasp slips and the solver caps the utilisation at 1: no ratio.
+  if (predicted_utilisation > 0.0 && predicted_utilisation <= 1.0)
+    result.ratio = utilisation / predicted_utilisation;
 }
 
 void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
-  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  const PatchCapacity capacity =
+      patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
   const double half_weight = 0.5 * scene.weight();
-  const double utilisation = ellipse_utilisation(capacity, half_weight, half_weight * std::abs(result.offset));
-  result.predicted = {{"utilisation", utilisation},
-                      {"slips", utilisation > 1.0 ? 1.0 : 0.0},
-                      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
+  const double utilisation =
+      ellipse_utilisation(capacity, half_weight, half_weight * std::abs(result.offset));
+  result.predicted = {
+      {"utilisation", utilisation},
+      {"slips", utilisation > 1.0 ? 1.0 : 0.0},
+      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
   scene.grasp(grip_force);
   hold_and_measure(scene, kHoldS, utilisation, result);
 }

@@ -9,9 +9,6 @@
 
 namespace softfinger::sim::detail {
 
-void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
-                      ScenarioResult& result);
-
 namespace {
 constexpr double kLiftHeight = 0.05;  // m
 constexpr double kLiftS = 1.0;        // s
@@ -21,11 +18,13 @@ constexpr double kHoldS = 0.5;        // s
 void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double mu = scene.fingertip().mu;
   const double peak_acceleration = std::pow(std::numbers::pi / kLiftS, 2) * 0.5 * kLiftHeight;
-  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  const PatchCapacity capacity =
+      patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
   const double utilisation = 0.5 * scene.weight() / capacity.force_limit;
-  result.predicted = {{"utilisation", utilisation},
-                      {"required_grip_force", scene.mass() * (kGravity + peak_acceleration) / (2.0 * mu)},
-                      {"lift_m", kLiftHeight}};
+  result.predicted = {
+      {"utilisation", utilisation},
+      {"required_grip_force", scene.mass() * (kGravity + peak_acceleration) / (2.0 * mu)},
+      {"lift_m", kLiftHeight}};
   scene.grasp(grip_force);
   const double z0 = double(scene.object().getCenterOfMassPosition().z());
   const long steps = std::lround(kLiftS / scene.time_step());

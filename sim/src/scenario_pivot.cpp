@@ -11,19 +11,24 @@ namespace softfinger::sim::detail {
 
 void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double offset = result.offset;
-  const double predicted = pivot_onset_force(scene.fingertip(), scene.contact_length(),
-                                             scene.weight(), offset);
-  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
-  result.predicted = {{"onset_grip_force", predicted},
-                      {"half_width", capacity.half_width},
-                      {"beta", capacity.beta},
-                      {"pitch", capacity.pitch},
-                      {"moment_capacity_pair", 2.0 * capacity.moment_limit},
-                      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
+  const double predicted =
+      pivot_onset_force(scene.fingertip(), scene.contact_length(), scene.weight(), offset);
+  const PatchCapacity capacity =
+      patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
+  result.predicted = {
+      {"onset_grip_force", predicted},
+      {"half_width", capacity.half_width},
+      {"beta", capacity.beta},
+      {"pitch", capacity.pitch},
+      {"moment_capacity_pair", 2.0 * capacity.moment_limit},
+      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
   scene.grasp(grip_force);
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
   result.slipped = onset.value.has_value();
-  if (onset.value) {
+  if (onset.value && *onset.value >= grip_force) {
+    // Slipping at the starting force already: the onset is above it, not measured.
+    result.measured = {{"slipped_at_start_grip_force", grip_force}};
+  } else if (onset.value) {
     result.measured = {{"onset_grip_force", *onset.value},
                        {"patch_normal_force", onset.before.normal_force},
                        {"utilisation_before_onset", onset.before.mean_utilisation},

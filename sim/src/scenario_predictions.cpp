@@ -19,8 +19,8 @@ PatchCapacity patch_capacity(const plugin::FingertipDescription& fingertip, doub
   cap.half_width = law.half_width(normal_force);
   if (fingertip.shape == models::FingertipShape::hemicylinder) {
     const double half_length = 0.5 * contact_length;
-    cap.beta = std::clamp(half_length / cap.half_width, models::kMinAspectRatio,
-                          models::kMaxAspectRatio);
+    cap.beta =
+        std::clamp(half_length / cap.half_width, models::kMinAspectRatio, models::kMaxAspectRatio);
     cap.pitch = models::rectangle_pitch(fingertip.k, cap.beta);
   } else {
     cap.pitch = models::disc_pitch(fingertip.k);
@@ -74,8 +74,8 @@ std::optional<double> wrist_rotate_onset_angle(const plugin::FingertipDescriptio
   const double force_ratio = 0.5 * weight / cap.force_limit;
   if (force_ratio >= 1.0) return 0.0;
   const double moment_at_horizontal = 0.5 * weight * std::abs(offset);
-  const double sine = cap.moment_limit * std::sqrt(1.0 - force_ratio * force_ratio) /
-                      moment_at_horizontal;
+  const double sine =
+      cap.moment_limit * std::sqrt(1.0 - force_ratio * force_ratio) / moment_at_horizontal;
   if (!(sine < 1.0)) return std::nullopt;
   return std::asin(sine);
 }

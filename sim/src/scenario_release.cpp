@@ -7,7 +7,8 @@ namespace softfinger::sim::detail {
 
 void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double predicted = release_onset_force(scene.fingertip().mu, scene.weight());
-  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
+  const PatchCapacity capacity =
+      patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
   result.predicted = {{"onset_grip_force", predicted},
                       {"half_width", capacity.half_width},
                       {"beta", capacity.beta}};
@@ -16,7 +17,10 @@ void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result
   // is reported as no onset, which the tests flag).
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
   result.slipped = onset.value.has_value();
-  if (onset.value) {
+  if (onset.value && *onset.value >= grip_force) {
+    // Slipping at the starting force already: the onset is above it, not measured.
+    result.measured = {{"slipped_at_start_grip_force", grip_force}};
+  } else if (onset.value) {
     result.measured = {{"onset_grip_force", *onset.value},
                        {"patch_normal_force", onset.before.normal_force},
                        {"utilisation_before_onset", onset.before.utilisation},

@@ -36,11 +36,16 @@ namespace detail {
 
 double default_grip_force(Scenario scenario) {
   switch (scenario) {
-    case Scenario::hold: return 5.0;
-    case Scenario::release: return 5.0;
-    case Scenario::pivot: return 20.0;  // the gripper's largest force: the ramp starts held
-    case Scenario::wrist_rotate: return 8.0;
-    case Scenario::lift: return 5.0;
+    case Scenario::hold:
+      return 5.0;
+    case Scenario::release:
+      return 5.0;
+    case Scenario::pivot:
+      return 20.0;  // the gripper's largest force: the ramp starts held
+    case Scenario::wrist_rotate:
+      return 8.0;
+    case Scenario::lift:
+      return 5.0;
   }
   return 5.0;
 }
@@ -51,11 +56,14 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const detail::ResolvedScenario resolved = detail::resolve(options);
   detail::ScenarioScene scene(resolved);
-  const double grip_force = options.grip_force.value_or(detail::default_grip_force(options.scenario));
-  const double largest = scene.gripper().model().joint_effort_limit(GripperHandle::kLeftFingerJoint);
+  const double grip_force =
+      options.grip_force.value_or(detail::default_grip_force(options.scenario));
+  const double largest =
+      scene.gripper().model().joint_effort_limit(GripperHandle::kLeftFingerJoint);
   if (!(grip_force <= largest))
     throw std::invalid_argument("--grip-force: must be <= " + exact_number(largest) +
-                                " N, the gripper's <limit effort> (got " + exact_number(grip_force) + ")");
+                                " N, the gripper's <limit effort> (got " +
+                                exact_number(grip_force) + ")");
 
   ScenarioResult result;
   result.scenario = options.scenario;
@@ -66,16 +74,27 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.offset = resolved.offset;
   result.grip_force = grip_force;
   switch (options.scenario) {
-    case Scenario::hold: detail::run_hold(scene, grip_force, result); break;
-    case Scenario::release: detail::run_release(scene, grip_force, result); break;
-    case Scenario::pivot: detail::run_pivot(scene, grip_force, result); break;
-    case Scenario::wrist_rotate: detail::run_wrist_rotate(scene, grip_force, result); break;
-    case Scenario::lift: detail::run_lift(scene, grip_force, result); break;
+    case Scenario::hold:
+      detail::run_hold(scene, grip_force, result);
+      break;
+    case Scenario::release:
+      detail::run_release(scene, grip_force, result);
+      break;
+    case Scenario::pivot:
+      detail::run_pivot(scene, grip_force, result);
+      break;
+    case Scenario::wrist_rotate:
+      detail::run_wrist_rotate(scene, grip_force, result);
+      break;
+    case Scenario::lift:
+      detail::run_lift(scene, grip_force, result);
+      break;
   }
   result.steps = scene.steps();
   result.sim_time_s = scene.time();
   result.trace = std::move(scene.trace());
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
 

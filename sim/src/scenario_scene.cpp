@@ -2,8 +2,6 @@
 #include "scenario_scene.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -43,8 +41,8 @@ ResolvedScenario resolve(const ScenarioOptions& options) {
   const bool needs_bar = s == Scenario::pivot || s == Scenario::wrist_rotate;
   r.object = options.object.value_or(needs_bar ? GraspObject::bar : GraspObject::box);
   if (needs_bar && r.object != GraspObject::bar)
-    throw std::invalid_argument("--object: " + std::string(to_string(s)) +
-                                " needs the bar (got " + std::string(to_string(r.object)) + ")");
+    throw std::invalid_argument("--object: " + std::string(to_string(s)) + " needs the bar (got " +
+                                std::string(to_string(r.object)) + ")");
   if (options.offset && r.object != GraspObject::bar)
     throw std::invalid_argument("--offset: only the bar has a centre-of-mass offset (object is " +
                                 std::string(to_string(r.object)) + ")");
@@ -65,7 +63,8 @@ ResolvedScenario resolve(const ScenarioOptions& options) {
                                   " m, inside the bar (got " + exact_number(r.offset) + ")");
   }
   r.gripper_urdf = options.gripper_urdf.empty()
-                       ? options.urdf_dir / ("gripper_" + std::string(models::to_string(options.shape)) + ".urdf")
+                       ? options.urdf_dir /
+                             ("gripper_" + std::string(models::to_string(options.shape)) + ".urdf")
                        : options.gripper_urdf;
   r.object_urdf = options.urdf_dir / object_file(r.object);
   r.table = s == Scenario::lift;
@@ -89,14 +88,16 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   UrdfLoadOptions gripper_options;
   gripper_options.fixed_base = true;
   gripper_options.base_pose = scenario_.wrist_start;
-  gripper_model_.emplace(UrdfModel::load(scenario_.gripper_urdf.string(), *world_, gripper_options));
+  gripper_model_.emplace(
+      UrdfModel::load(scenario_.gripper_urdf.string(), *world_, gripper_options));
   handle_ = std::make_unique<GripperHandle>(*gripper_model_);
   pitch_ = scenario_.pitch_start;
   handle_->set_wrist_angles(0.0, pitch_);
 
   // Both fingertips with the command's overrides; the loader's descriptions otherwise.
   for (int side = 0; side < 2; ++side) {
-    const LoadedFingertip& tip = handle_->fingertip(side == 0 ? FingerSide::left : FingerSide::right);
+    const LoadedFingertip& tip =
+        handle_->fingertip(side == 0 ? FingerSide::left : FingerSide::right);
     plugin::FingertipDescription description = tip.description;
     if (scenario_.options.mu) description.mu = *scenario_.options.mu;
     if (scenario_.options.k) description.k = *scenario_.options.k;
@@ -118,7 +119,8 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   if (scenario_.options.mass) {
     // Same shape, other density: the inertia scales with the mass.
     const double urdf_mass = 1.0 / double(object_body_->getInvMass());
-    const btVector3 inertia = object_body_->getLocalInertia() * btScalar(*scenario_.options.mass / urdf_mass);
+    const btVector3 inertia =
+        object_body_->getLocalInertia() * btScalar(*scenario_.options.mass / urdf_mass);
     object_body_->setMassProps(btScalar(*scenario_.options.mass), inertia);
     object_body_->updateInertiaTensor();
   }
@@ -133,20 +135,26 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
     const btVector3 axis = tips_[0]->getWorldTransform().getBasis() *
                            btVector3(btScalar(a[0]), btScalar(a[1]), btScalar(a[2]));
     const btVector3 extent = high - low;
-    const double along = std::abs(double(extent.x() * axis.x())) + std::abs(double(extent.y() * axis.y())) +
+    const double along = std::abs(double(extent.x() * axis.x())) +
+                         std::abs(double(extent.y() * axis.y())) +
                          std::abs(double(extent.z() * axis.z()));
     contact_length_ = std::min(fingertip_.length, along);
   }
 
+  // Relative motion until grasp() sets the real reference: the object in the left tip's frame now.
+  grip_centre_in_object_ = object_body_->getWorldTransform().inverse() * grip_frame.getOrigin();
+  reference_in_tip_ = tips_[0]->getWorldTransform().inverse() * object_body_->getWorldTransform();
+
   if (scenario_.table) {
     const btScalar half = btScalar(0.5 * kTableThickness);
-    table_shape_ = std::make_unique<btBoxShape>(btVector3(btScalar(kTableHalfSize), btScalar(kTableHalfSize), half));
+    table_shape_ = std::make_unique<btBoxShape>(
+        btVector3(btScalar(kTableHalfSize), btScalar(kTableHalfSize), half));
     const btVector3 top_centre(grip_frame.getOrigin().x(), grip_frame.getOrigin().y(), low.z());
     // The object's AABB includes its collision margin: the table top sits at the margin's edge.
-    btRigidBody::btRigidBodyConstructionInfo info(
-        0, nullptr, table_shape_.get(), btVector3(0, 0, 0));
-    info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(),
-                                             top_centre - btVector3(0, 0, half));
+    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, table_shape_.get(),
+                                                  btVector3(0, 0, 0));
+    info.m_startWorldTransform =
+        btTransform(btQuaternion::getIdentity(), top_centre - btVector3(0, 0, half));
     info.m_friction = btScalar(kTableFriction);
     table_ = std::make_unique<btRigidBody>(info);
     world_->addRigidBody(table_.get());
@@ -206,8 +214,8 @@ void ScenarioScene::grasp(double grip_force) {
     for (long i = 0; i < std::lround(kHoldSettleS / dt_); ++i) step();
   }
   // Reference for the relative motion: the grip centre between the fingertips, in the object.
-  const btVector3 centre = btScalar(0.5) * (tips_[0]->getCenterOfMassPosition() +
-                                            tips_[1]->getCenterOfMassPosition());
+  const btVector3 centre =
+      btScalar(0.5) * (tips_[0]->getCenterOfMassPosition() + tips_[1]->getCenterOfMassPosition());
   grip_centre_in_object_ = object_body_->getWorldTransform().inverse() * centre;
   reference_in_tip_ = tips_[0]->getWorldTransform().inverse() * object_body_->getWorldTransform();
 }
@@ -216,10 +224,12 @@ RelativeMotion ScenarioScene::relative_motion() const {
   RelativeMotion m;
   const btTransform& object_pose = object_body_->getWorldTransform();
   const btVector3 point = object_pose * grip_centre_in_object_;
-  m.speed = double((point_velocity(*object_body_, point) - point_velocity(*tips_[0], point)).length());
+  m.speed =
+      double((point_velocity(*object_body_, point) - point_velocity(*tips_[0], point)).length());
   m.spin = double((object_body_->getAngularVelocity() - tips_[0]->getAngularVelocity()).length());
   const btTransform now_in_tip = tips_[0]->getWorldTransform().inverse() * object_pose;
-  m.slide = double((now_in_tip * grip_centre_in_object_ - reference_in_tip_ * grip_centre_in_object_).length());
+  m.slide = double(
+      (now_in_tip * grip_centre_in_object_ - reference_in_tip_ * grip_centre_in_object_).length());
   // Rotation angle 2 atan2(|v|, |w|) of the relative quaternion: accurate near 0, unlike
   // Bullet's float acos (resolution ~1e-3 rad there).
   const btQuaternion turn = now_in_tip.getRotation() * reference_in_tip_.getRotation().inverse();
@@ -271,7 +281,8 @@ void ScenarioScene::record_trace() {
       p.moment = r->friction_moment;
       p.utilisation = r->utilisation;
       p.slipping = r->regime == plugin::PatchRegime::slip;
-      const btVector3 offset = r->centre - object_body_->getWorldTransform() * grip_centre_in_object_;
+      const btVector3 offset =
+          r->centre - object_body_->getWorldTransform() * grip_centre_in_object_;
       for (int i = 0; i < 3; ++i) p.centre_offset[i] = double(offset[i]);
     }
   }
@@ -322,7 +333,8 @@ Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor) {
   const double dt = scene.time_step();
   bool found = detector.update(scene, force);
   while (!found && force > floor) {
-    const double rate = previous.mean_utilisation < kSlowRampUtilisation ? kFastGripRate : kSlowGripRate;
+    const double rate =
+        previous.mean_utilisation < kSlowRampUtilisation ? kFastGripRate : kSlowGripRate;
     force *= 1.0 - rate * dt;
     gripper.set_grip_force(force);
     scene.step();

@@ -8,11 +8,11 @@
 // in place (linear and angular factors 0, no gravity) so that the first, one-sided contact cannot
 // push or tilt it; then it is released and gravity is faded in smoothly, so that the grasp takes
 // the weight without a jolt. The lift scenario skips the holding: its object rests on the table.
+#include <btBulletDynamicsCommon.h>
+
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <btBulletDynamicsCommon.h>
 
 #include "softfinger/plugin/soft_finger_solver.hpp"
 #include "softfinger/sim/gripper_handle.hpp"
@@ -98,7 +98,7 @@ class ScenarioScene {
   double mass_ = 0.0;
   double pitch_ = 0.0;
   btTransform reference_in_tip_ = btTransform::getIdentity();  // object in the left tip frame
-  btVector3 grip_centre_in_object_{0, 0, 0};                    // object frame
+  btVector3 grip_centre_in_object_{0, 0, 0};                   // object frame
   long steps_ = 0;
   std::vector<TraceSample> trace_;
 };
@@ -114,6 +114,11 @@ void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result
 void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result);
+
+// hold and lift: holds for `seconds`, then fills measured utilisation (mean over the second
+// half), slide and turn, slipped (gross slip) and the ratio against `predicted_utilisation`.
+void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
+                      ScenarioResult& result);
 
 // Default grip force (N) of a scenario when --grip-force is not given.
 double default_grip_force(Scenario scenario);
@@ -155,6 +160,10 @@ struct Onset {
 // that carries the object out of the grasp: the value of the ramped quantity at the first step of
 // an unbroken run of steps moving above kSlipSpeed / kSlipSpin that ends with the object moved
 // by more than kGrossSlide or turned by more than kGrossTurn relative to the fingertips.
+// (Tolerating short still gaps inside the run was tried and is worse: the solver's jitter during
+// the fast part of a ramp then starts the run far too early, +6 % to +38 % in pivot.) Near onset
+// the grasp can stick-slip, which breaks the run and makes the onset late: pivot -0.5 % to
+// -0.65 % (measured), while both patches report utilisation 1 within 0.05 % of the predicted N*.
 inline constexpr double kGrossSlide = 0.5e-3;  // m
 inline constexpr double kGrossTurn = 0.01;     // rad
 

@@ -1,11 +1,12 @@
 // The --trace time series of `softfinger simulate` (scenarios.hpp): CSV, one row per step,
 // written to a temporary file beside the target and renamed, so a failure leaves nothing
 // half-written.
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/scenarios.hpp"
@@ -22,8 +23,8 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
     out << "time_s,grip_force_N,wrist_angle_rad,slide_m,spin_rad";
     for (const char* side : {"left", "right"})
       out << ',' << side << "_N," << side << "_ft_N," << side << "_mz_Nm," << side
-          << "_utilisation," << side << "_regime," << side << "_dx_m," << side << "_dy_m,"
-          << side << "_dz_m";
+          << "_utilisation," << side << "_regime," << side << "_dx_m," << side << "_dy_m," << side
+          << "_dz_m";
     out << '\n';
     for (const TraceSample& s : trace) {
       out << exact_number(s.time) << ',' << exact_number(s.grip_force) << ','

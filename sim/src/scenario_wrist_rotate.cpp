@@ -40,7 +40,8 @@ double blend(double from, double to, double fraction) {
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const std::optional<double> predicted = wrist_rotate_onset_angle(
       scene.fingertip(), scene.contact_length(), scene.weight(), result.offset, grip_force);
-  const PatchCapacity capacity = patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  const PatchCapacity capacity =
+      patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
   result.predicted = {{"half_width", capacity.half_width},
                       {"beta", capacity.beta},
                       {"pitch", capacity.pitch},
@@ -57,7 +58,8 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   while (!found && theta < 0.5 * std::numbers::pi) {
     t += dt;
     if (!slow_from && snapshot(scene).mean_utilisation >= kSlowRampUtilisation) slow_from = t;
-    rate = slow_from ? blend(std::min(kFastWristRate, rate), kSlowWristRate, (t - *slow_from) / kWristBlendS)
+    rate = slow_from ? blend(std::min(kFastWristRate, rate), kSlowWristRate,
+                             (t - *slow_from) / kWristBlendS)
                      : blend(0.0, kFastWristRate, t / kWristBlendS);
     theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
     scene.set_wrist_pitch(start_pitch - theta);
@@ -67,8 +69,8 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   result.slipped = found;
   if (found) {
     const btVector3 axis = scene.object_link_pose().getBasis().getColumn(0);  // bar axis, world
-    const double bar_angle = std::atan2(std::hypot(double(axis.x()), double(axis.y())),
-                                        -double(axis.z()));
+    const double bar_angle =
+        std::atan2(std::hypot(double(axis.x()), double(axis.y())), -double(axis.z()));
     result.measured = {{"onset_angle_rad", bar_angle},
                        {"wrist_angle_at_motion_start_rad", *detector.onset()},
                        {"onset_time_s", detector.onset_time()}};

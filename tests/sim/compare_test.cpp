@@ -1,6 +1,8 @@
 // compare: one run of both shapes through release, pivot and wrist-rotate. The table's entries
 // agree with the models, the hemicylinder beats the hemisphere as the model says, the figures'
 // measured points lie on their model curves, and the command writes the table with progress.
+#include "softfinger/sim/compare.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "cli_runner.hpp"
 #include "softfinger/models/limit_surface.hpp"
-#include "softfinger/sim/compare.hpp"
 
 namespace softfinger::test {
 namespace {
@@ -22,7 +23,7 @@ const sim::CompareResult& compare_result() {
   return result;
 }
 
-TEST(Compare, OnsetsAgreeWithTheModels) {
+void check_OnsetsAgreeWithTheModels() {
   for (const sim::ShapeComparison& s : compare_result().shapes) {
     SCOPED_TRACE(std::string(models::to_string(s.shape)));
     ASSERT_TRUE(s.release_force.measured && s.pivot_force.measured);
@@ -33,7 +34,7 @@ TEST(Compare, OnsetsAgreeWithTheModels) {
   }
 }
 
-TEST(Compare, NormalisedAndPhysicalComparisonsComeFromTheModels) {
+void check_NormalisedAndPhysicalComparisonsComeFromTheModels() {
   const sim::ShapeComparison& cyl = compare_result().shapes[0];
   const sim::ShapeComparison& sph = compare_result().shapes[1];
   EXPECT_EQ(cyl.shape, models::FingertipShape::hemicylinder);
@@ -49,7 +50,7 @@ TEST(Compare, NormalisedAndPhysicalComparisonsComeFromTheModels) {
   EXPECT_NEAR(measured / predicted, 1.0, 0.02);
 }
 
-TEST(Compare, TorqueFigureMeasuredPointsLieOnTheModelCurves) {
+void check_TorqueFigureMeasuredPointsLieOnTheModelCurves() {
   const sim::PlotPanel& panel = compare_result().torque_figure.panels.at(0);
   ASSERT_EQ(panel.series.size(), 4u);  // model and measured for each shape
   for (int shape = 0; shape < 2; ++shape) {
@@ -70,6 +71,45 @@ TEST(Compare, TorqueFigureMeasuredPointsLieOnTheModelCurves) {
         break;
       }
     }
+  }
+}
+
+void check_SlipAngleMeasuredPointsLieOnTheModelCurves() {
+  const sim::CompareResult& r = compare_result();
+  const sim::PlotPanel& panel = r.angle_figure.panels.at(0);
+  ASSERT_EQ(panel.series.size(), 4u);
+  for (int shape = 0; shape < 2; ++shape) {
+    const sim::ShapeComparison& s = r.shapes[shape];
+    const sim::PlotSeries& measured = panel.series[2 * shape + 1];
+    ASSERT_EQ(measured.points.size(), 3u) << measured.title;
+    for (const auto& [e_mm, degrees] : measured.points) {
+      const auto predicted = sim::wrist_rotate_onset_angle(
+          s.fingertip, s.contact_length, r.mass * sim::kGravity, 1e-3 * e_mm, r.options.grip_force);
+      ASSERT_TRUE(predicted);
+      // Issue 4: wrist-rotate within 2 % (scenario_wrist_rotate_test.cpp has the margins).
+      EXPECT_NEAR(degrees * std::numbers::pi / 180.0 / *predicted, 1.0, 0.02)
+          << measured.title << " at e = " << e_mm << " mm";
+    }
+  }
+}
+
+// One test, so that ctest (a process per test) runs the 14 simulations once.
+TEST(Compare, TableAndFiguresAgreeWithTheModels) {
+  {
+    SCOPED_TRACE("OnsetsAgreeWithTheModels");
+    check_OnsetsAgreeWithTheModels();
+  }
+  {
+    SCOPED_TRACE("NormalisedAndPhysicalComparisonsComeFromTheModels");
+    check_NormalisedAndPhysicalComparisonsComeFromTheModels();
+  }
+  {
+    SCOPED_TRACE("TorqueFigureMeasuredPointsLieOnTheModelCurves");
+    check_TorqueFigureMeasuredPointsLieOnTheModelCurves();
+  }
+  {
+    SCOPED_TRACE("SlipAngleMeasuredPointsLieOnTheModelCurves");
+    check_SlipAngleMeasuredPointsLieOnTheModelCurves();
   }
 }
 

@@ -12,22 +12,16 @@
 #include <filesystem>
 
 #include "softfinger/sim/compare.hpp"
+#include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/scenarios.hpp"
 
 namespace {
-
-// tests/CMakeLists.txt gives benchmarks no SOFTFINGER_URDF_DIR: $SOFTFINGER_URDF_DIR, else the
-// source tree's urdf/ found from this file's path (CMake compiles it by absolute path).
-std::filesystem::path urdf_dir() {
-  if (const char* dir = std::getenv("SOFTFINGER_URDF_DIR"); dir != nullptr && *dir != '\0') return dir;
-  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "urdf";
-}
 
 void BM_Hold(benchmark::State& state) {
   softfinger::sim::ScenarioOptions o;
   o.scenario = softfinger::sim::Scenario::hold;
   o.shape = softfinger::models::FingertipShape::hemicylinder;
-  o.urdf_dir = urdf_dir();
+  o.urdf_dir = softfinger::sim::urdf_directory();
   o.solver_iterations = int(state.range(0));
   double simulated = 0.0, wall = 0.0;
   long steps = 0;
@@ -45,7 +39,7 @@ BENCHMARK(BM_Hold)->ArgName("iterations")->Arg(100)->Arg(10)->Unit(benchmark::kM
 
 void BM_Compare(benchmark::State& state) {
   softfinger::sim::CompareOptions o;
-  o.urdf_dir = urdf_dir();
+  o.urdf_dir = softfinger::sim::urdf_directory();
   int simulations = 0;
   for (auto _ : state) {
     const softfinger::sim::CompareResult r = softfinger::sim::run_compare(o);

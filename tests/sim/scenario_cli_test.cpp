@@ -4,9 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_runner.hpp"
 
@@ -45,7 +44,8 @@ TEST(SimulateCli, ReleaseJsonHasTheContractFields) {
   EXPECT_EQ(rows, j.at("steps").get<long>());
   // Only the trace itself is in the directory (the temporary file was renamed).
   long files = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    ++files;
   EXPECT_EQ(files, 1);
 }
 
@@ -74,11 +74,14 @@ INSTANTIATE_TEST_SUITE_P(
     Arguments, SimulateBadInput,
     ::testing::Values(
         BadInput{{"--scenario", "juggle", "--fingertip", "hemisphere"}, "--scenario"},
-        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object", "sphere"}, "--object"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object", "sphere"},
+                 "--object"},
         BadInput{{"--scenario", "hold", "--fingertip", "cube"}, "--fingertip"},
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--mass", "-1"}, "--mass"},
-        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--grip-force", "-3"}, "--grip-force"},
-        BadInput{{"--scenario", "pivot", "--fingertip", "hemisphere", "--object", "box"}, "--object"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--grip-force", "-3"},
+                 "--grip-force"},
+        BadInput{{"--scenario", "pivot", "--fingertip", "hemisphere", "--object", "box"},
+                 "--object"},
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
                   std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/malformed.urdf"},
                  "malformed.urdf"}));

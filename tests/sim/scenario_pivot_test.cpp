@@ -28,8 +28,8 @@ TEST_P(PivotOnset, GripForceAtOnsetWithinOnePercentOfEllipse) {
   const double measured = value(r.measured, "onset_grip_force");
   // Issue 4: pivot within 1 %. Measured: hemicylinder -0.5 % (20 and 30 mm), hemisphere -0.65 %
   // (20 mm), -0.6 % (30 mm): the bar holds on slightly longer than the model says.
-  EXPECT_NEAR(measured / predicted, 1.0, 0.01) << "measured " << measured << " N, predicted "
-                                               << predicted << " N";
+  EXPECT_NEAR(measured / predicted, 1.0, 0.01)
+      << "measured " << measured << " N, predicted " << predicted << " N";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapesTwoOffsets, PivotOnset,
@@ -39,14 +39,14 @@ INSTANTIATE_TEST_SUITE_P(BothShapesTwoOffsets, PivotOnset,
 TEST(Pivot, HemicylinderHoldsTheBarAtLowerGripForceByTheModelsFactor) {
   const sim::ScenarioResult cyl = run_pivot(models::FingertipShape::hemicylinder, 0.02);
   const sim::ScenarioResult sph = run_pivot(models::FingertipShape::hemisphere, 0.02);
-  const double predicted = value(cyl.predicted, "onset_grip_force") /
-                           value(sph.predicted, "onset_grip_force");
-  const double measured = value(cyl.measured, "onset_grip_force") /
-                          value(sph.measured, "onset_grip_force");
+  const double predicted =
+      value(cyl.predicted, "onset_grip_force") / value(sph.predicted, "onset_grip_force");
+  const double measured =
+      value(cyl.measured, "onset_grip_force") / value(sph.measured, "onset_grip_force");
   EXPECT_LT(measured, 1.0);
   // Issue 4: within 2 %.
-  EXPECT_NEAR(measured / predicted, 1.0, 0.02) << "measured ratio " << measured
-                                               << ", predicted " << predicted;
+  EXPECT_NEAR(measured / predicted, 1.0, 0.02)
+      << "measured ratio " << measured << ", predicted " << predicted;
 }
 
 }  // namespace

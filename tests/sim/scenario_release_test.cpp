@@ -24,8 +24,8 @@ TEST_P(ReleaseOnset, GripForceAtSlipWithinOnePercentOfModel) {
   // Issue 4: release within 1 %. Measured (100 solver iterations, dt 1 ms): hemicylinder
   // +0.13 % (0.15 kg), +0.18 % (0.3 kg); hemisphere +0.04 %, +0.06 %; the detection lag of the
   // ramp is ~0.1 % (scenario_scene.hpp).
-  EXPECT_NEAR(measured / predicted, 1.0, 0.01) << "measured " << measured << " N, predicted "
-                                               << predicted << " N";
+  EXPECT_NEAR(measured / predicted, 1.0, 0.01)
+      << "measured " << measured << " N, predicted " << predicted << " N";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapesTwoMasses, ReleaseOnset,
@@ -33,7 +33,8 @@ INSTANTIATE_TEST_SUITE_P(BothShapesTwoMasses, ReleaseOnset,
                                             ::testing::Values(0.15, 0.3)));
 
 TEST(Release, IsDeterministic) {
-  const sim::ScenarioOptions o = scenario(sim::Scenario::release, models::FingertipShape::hemisphere);
+  const sim::ScenarioOptions o =
+      scenario(sim::Scenario::release, models::FingertipShape::hemisphere);
   const sim::ScenarioResult a = sim::run_scenario(o), b = sim::run_scenario(o);
   ASSERT_EQ(a.steps, b.steps);
   EXPECT_EQ(value(a.measured, "onset_grip_force"), value(b.measured, "onset_grip_force"));

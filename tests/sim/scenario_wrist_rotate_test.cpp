@@ -24,8 +24,8 @@ TEST_P(WristRotateOnset, AngleWithinTwoPercentOfEllipse) {
   // Issue 4: within 2 %. Measured (slow final turn at 0.02 rad/s): hemicylinder -0.1 % (3 N),
   // +0.3 % (4 N); hemisphere -0.8 % (4 N), +0.2 % (8 N). The remaining error is the bar's
   // overshoot past theta* and the grasp's vibration at small angles (scenario_wrist_rotate.cpp).
-  EXPECT_NEAR(measured / predicted, 1.0, 0.02) << "measured " << measured << " rad, predicted "
-                                               << predicted << " rad";
+  EXPECT_NEAR(measured / predicted, 1.0, 0.02)
+      << "measured " << measured << " rad, predicted " << predicted << " rad";
 }
 
 // Grip forces between each shape's release onset (1.23 N) and pivot onset (hemicylinder 4.96 N,

@@ -12,11 +12,10 @@
 //                    measured angles at several offsets
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "softfinger/sim/figures.hpp"
 #include "softfinger/sim/scenarios.hpp"
@@ -51,7 +50,7 @@ struct ShapeComparison {
 
 struct CompareResult {
   CompareOptions options;
-  double mass = 0.0;  // kg, the bar
+  double mass = 0.0;          // kg, the bar
   ShapeComparison shapes[2];  // hemicylinder, hemisphere
   FigureSpec torque_figure, angle_figure;
   int simulations = 0;

@@ -35,13 +35,12 @@
 // is below kSlowRampUtilisation (a speed choice only: the onset itself is always detected from
 // motion) and slow after; the detection lag at the slow rate is derived in scenario_scene.hpp.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/plugin/fingertip.hpp"
@@ -51,15 +50,16 @@ namespace softfinger::sim {
 enum class Scenario { hold, release, pivot, wrist_rotate, lift };
 enum class GraspObject { box, cylinder, bar };
 
-std::string_view to_string(Scenario scenario);   // "hold", "release", "pivot", "wrist-rotate", "lift"
+std::string_view to_string(
+    Scenario scenario);  // "hold", "release", "pivot", "wrist-rotate", "lift"
 std::string_view to_string(GraspObject object);  // "box", "cylinder", "bar"
 // Throw std::invalid_argument "<option>: unknown scenario '<name>' (expected ...)".
 Scenario parse_scenario(std::string_view name, std::string_view option);
 GraspObject parse_grasp_object(std::string_view name, std::string_view option);
 
-inline constexpr double kGravity = 9.81;        // m/s^2
-inline constexpr double kSlipSpeed = 2e-4;      // m/s, onset threshold on relative speed
-inline constexpr double kSlipSpin = 2e-3;       // rad/s, onset threshold on relative spin
+inline constexpr double kGravity = 9.81;    // m/s^2
+inline constexpr double kSlipSpeed = 2e-4;  // m/s, onset threshold on relative speed
+inline constexpr double kSlipSpin = 2e-3;   // rad/s, onset threshold on relative spin
 inline constexpr double kSlowRampUtilisation = 0.9;
 
 // What the user (command line, tests) asks for. Empty optionals take the scenario's default.
@@ -86,9 +86,9 @@ struct ScenarioOptions {
 
 // One row of the time series (--trace).
 struct TracePatch {
-  double normal_force = 0.0;     // N
-  double tangential_force = 0.0; // |f_t| (N)
-  double moment = 0.0;           // m_z about the patch normal (N m)
+  double normal_force = 0.0;      // N
+  double tangential_force = 0.0;  // |f_t| (N)
+  double moment = 0.0;            // m_z about the patch normal (N m)
   double utilisation = 0.0;
   bool slipping = false;
   double centre_offset[3] = {0, 0, 0};  // patch centre minus the grip centre, world (m)
@@ -109,10 +109,10 @@ struct ScenarioResult {
   Scenario scenario = Scenario::release;
   GraspObject object = GraspObject::box;
   plugin::FingertipDescription fingertip;  // as registered (overrides applied)
-  double contact_length = 0.0;  // hemicylinder length in contact (m); 0 for a hemisphere
-  double mass = 0.0;            // kg
-  double offset = 0.0;          // m
-  double grip_force = 0.0;      // N, the set or starting grip force
+  double contact_length = 0.0;             // hemicylinder length in contact (m); 0 for a hemisphere
+  double mass = 0.0;                       // kg
+  double offset = 0.0;                     // m
+  double grip_force = 0.0;                 // N, the set or starting grip force
   NamedValues predicted;
   NamedValues measured;
   // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for
@@ -143,7 +143,7 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
 // One patch at normal force N: a = c N^gamma, beta = l / a (hemicylinder) or 1, lambda from
 // models::rectangle_pitch / disc_pitch, limits mu N and lambda a mu N (MODEL.md section 6).
 struct PatchCapacity {
-  double half_width = 0.0;    // a (m)
+  double half_width = 0.0;  // a (m)
   double beta = 1.0;
   double pitch = 0.0;         // lambda
   double force_limit = 0.0;   // mu N (N)
