@@ -24,17 +24,7 @@ void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) 
       {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
   scene.grasp(grip_force);
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
-  result.slipped = onset.value.has_value();
-  if (onset.value && *onset.value >= grip_force) {
-    // Slipping at the starting force already: the onset is above it, not measured.
-    result.measured = {{"slipped_at_start_grip_force", grip_force}};
-  } else if (onset.value) {
-    result.measured = {{"onset_grip_force", *onset.value},
-                       {"patch_normal_force", onset.before.normal_force},
-                       {"utilisation_before_onset", onset.before.mean_utilisation},
-                       {"onset_time_s", onset.time}};
-    result.ratio = *onset.value / predicted;
-  }
+  record_grip_force_onset(onset, grip_force, predicted, onset.before.mean_utilisation, result);
   result.measured.emplace_back("turn_rad", scene.relative_motion().turn);
 }
 

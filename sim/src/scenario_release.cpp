@@ -16,17 +16,7 @@ void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result
   // Floor: a tenth of the prediction, far below any plausible onset (a grasp that holds there
   // is reported as no onset, which the tests flag).
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
-  result.slipped = onset.value.has_value();
-  if (onset.value && *onset.value >= grip_force) {
-    // Slipping at the starting force already: the onset is above it, not measured.
-    result.measured = {{"slipped_at_start_grip_force", grip_force}};
-  } else if (onset.value) {
-    result.measured = {{"onset_grip_force", *onset.value},
-                       {"patch_normal_force", onset.before.normal_force},
-                       {"utilisation_before_onset", onset.before.utilisation},
-                       {"onset_time_s", onset.time}};
-    result.ratio = *onset.value / predicted;
-  }
+  record_grip_force_onset(onset, grip_force, predicted, onset.before.utilisation, result);
   // Let it slide a little so that the trace and the slide show the release.
   for (int i = 0; i < 100; ++i) scene.step();
   result.measured.emplace_back("slide_m", scene.relative_motion().slide);

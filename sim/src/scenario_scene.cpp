@@ -323,6 +323,21 @@ bool OnsetDetector::update(const ScenarioScene& scene, double value) {
   return false;
 }
 
+void record_grip_force_onset(const Onset& onset, double start, double predicted,
+                             double utilisation_before, ScenarioResult& result) {
+  result.slipped = onset.value.has_value();
+  if (onset.value && *onset.value >= start) {
+    // Slipping at the starting force already: the onset is above it, not measured.
+    result.measured = {{"slipped_at_start_grip_force", start}};
+  } else if (onset.value) {
+    result.measured = {{"onset_grip_force", *onset.value},
+                       {"patch_normal_force", onset.before.normal_force},
+                       {"utilisation_before_onset", utilisation_before},
+                       {"onset_time_s", onset.time}};
+    result.ratio = *onset.value / predicted;
+  }
+}
+
 Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor) {
   Onset onset;
   GripperHandle& gripper = scene.gripper();

@@ -184,4 +184,10 @@ class OnsetDetector {
 // reaches `floor` (N). Onset at the start itself (moving already) gives value = start.
 Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor);
 
+// Records a grip-force ramp's onset in result (release and pivot): slipped, the measured onset
+// force with the grasp's state just before it, and measured / predicted. utilisation_before is
+// the patch utilisation that scenario reports (one patch's, or the mean of the two).
+void record_grip_force_onset(const Onset& onset, double start, double predicted,
+                             double utilisation_before, ScenarioResult& result);
+
 }  // namespace softfinger::sim::detail
