@@ -52,3 +52,9 @@ add_test(NAME install.find_package_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES
   LABELS install PASS_REGULAR_EXPRESSION "consumer printed 0\\.589049")
+
+# The scenarios across Bullet's solver settings (iterations, time step, warm starting, order,
+# split impulse): built with the tests, run by hand (tests/sim/settings_matrix.cpp).
+find_package(CLI11 REQUIRED)
+add_executable(settings_matrix sim/settings_matrix.cpp)
+target_link_libraries(settings_matrix PRIVATE softfinger::sim CLI11::CLI11 softfinger_warnings)

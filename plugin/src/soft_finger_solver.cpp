@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/plugin/ellipsoid_projection.hpp"
@@ -14,36 +16,18 @@
 namespace softfinger::plugin {
 namespace {
 
-// ---- The contact callback (one global pointer in Bullet: chain, never overwrite) -------------
-
-std::unordered_map<const btCollisionObject*, int>& registry() {
-  static std::unordered_map<const btCollisionObject*, int> fingertips;  // body -> registrations
-  return fingertips;
-}
-int g_solver_count = 0;
 // Largest tilt of a cylinder's axis out of the contact plane (rad) for which its whole length is
 // taken to be in contact. A soft fingertip compressed by delta lifts off its far end once
 // L tilt > delta; delta ~ a^2 / R is of order 0.1 mm here, over L = 20 mm: about 0.3 degrees,
 // and 1 degree leaves room for the solver's own jitter.
 constexpr double kFlatTilt = 1.0 * 3.14159265358979323846 / 180.0;
-ContactAddedCallback g_previous_callback = nullptr;
 
-bool soft_finger_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* wrap0, int part0,
-                               int index0, const btCollisionObjectWrapper* wrap1, int part1,
-                               int index1) {
-  bool modified = false;
-  if (g_previous_callback != nullptr)
-    modified = g_previous_callback(cp, wrap0, part0, index0, wrap1, part1, index1);
-  if (is_registered_fingertip(wrap0->getCollisionObject()) ||
-      is_registered_fingertip(wrap1->getCollisionObject())) {
-    // Bullet's point friction off: the patch block owns all friction of this contact. A replaced
-    // point keeps impulses but not these values, so this runs every time (BULLET.md).
-    cp.m_combinedFriction = 0;
-    cp.m_combinedRollingFriction = 0;
-    cp.m_combinedSpinningFriction = 0;
-    modified = true;
-  }
-  return modified;
+// The broadphase's id of a body in the world (-1 without a proxy). With Bullet's default
+// btDbvtBroadphase ids are never reused, so a body deleted and another built at the same address
+// and added has a different id.
+int proxy_id(const btCollisionObject& body) {
+  const btBroadphaseProxy* proxy = body.getBroadphaseHandle();
+  return proxy == nullptr ? -1 : proxy->m_uniqueId;
 }
 
 Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
@@ -72,36 +56,36 @@ BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centr
 
 }  // namespace
 
-bool is_registered_fingertip(const btCollisionObject* body) {
-  const auto& r = registry();
-  return !r.empty() && r.find(body) != r.end();
+SoftFingerSolver::SoftFingerSolver() = default;
+SoftFingerSolver::~SoftFingerSolver() = default;
+
+void SoftFingerSolver::attach(btDiscreteDynamicsWorld& world) {
+  if (world_ != nullptr && world_ != &world)
+    throw std::logic_error("SoftFingerSolver::attach: already attached to another world");
+  world_ = &world;
+  world.setConstraintSolver(this);
 }
 
-SoftFingerSolver::SoftFingerSolver() {
-  if (g_solver_count++ == 0) {
-    g_previous_callback = gContactAddedCallback == &soft_finger_contact_added ? nullptr : gContactAddedCallback;
-    gContactAddedCallback = &soft_finger_contact_added;
-  }
-}
-
-SoftFingerSolver::~SoftFingerSolver() {
-  // The bodies may already be gone (a world is often torn down bodies first): forget them
-  // without touching them. Their CF_CUSTOM_MATERIAL_CALLBACK flag stays, which only makes
-  // Bullet call the (chained) callback; unregister_fingertip clears it while the body lives.
-  auto& r = registry();
-  for (const Fingertip& tip : fingertips_)
-    if (auto it = r.find(tip.body); it != r.end() && --it->second == 0) r.erase(it);
-  if (--g_solver_count == 0 && gContactAddedCallback == &soft_finger_contact_added) {
-    gContactAddedCallback = g_previous_callback;
-    g_previous_callback = nullptr;
-  }
+int SoftFingerSolver::world_index(const btCollisionObject* body, int hint) const {
+  const btCollisionObjectArray& objects = world_->getCollisionObjectArray();
+  if (hint >= 0 && hint < objects.size() && objects[hint] == body) return hint;
+  const int found = objects.findLinearSearch(const_cast<btCollisionObject*>(body));
+  return found < objects.size() ? found : -1;
 }
 
 int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescription& description) {
   const models::ContactSizeLaw law = contact_size_law(description);  // validates, throws
+  const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
+  if (world_ == nullptr)
+    throw std::logic_error(name + ": attach the solver to its world (solver.attach(world)) before registering");
+  const int in_world = world_index(&body, body.getWorldArrayIndex());
+  if (in_world < 0)
+    throw std::invalid_argument(name + ": the body is not in the solver's world (add it first)");
   Fingertip tip;
   tip.body = &body;
   tip.description = description;
+  tip.world_index = in_world;
+  tip.proxy_id = proxy_id(body);
   tip.c = law.c;
   tip.gamma = law.gamma;
   tip.cylinder = description.shape == models::FingertipShape::hemicylinder;
@@ -114,34 +98,42 @@ int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescr
 
   const auto found = index_of_.find(&body);
   if (found != index_of_.end()) {  // replace the description, keep the registration
-    tip.had_custom_callback_flag = fingertips_[found->second].had_custom_callback_flag;
     fingertips_[found->second] = tip;
     // What was carried over for this fingertip was computed with its old description.
     std::erase_if(warm_previous_, [&](const WarmStart& w) { return w.fingertip == &body; });
     std::erase_if(warm_next_, [&](const WarmStart& w) { return w.fingertip == &body; });
     return found->second;
   }
-  tip.had_custom_callback_flag =
-      (body.getCollisionFlags() & btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK) != 0;
-  body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-  ++registry()[&body];
   fingertips_.push_back(tip);
   index_of_[&body] = fingertip_count() - 1;
   return fingertip_count() - 1;
 }
 
-bool SoftFingerSolver::unregister_fingertip(btRigidBody& body) {
+bool SoftFingerSolver::unregister_fingertip(const btCollisionObject& body) {
   const auto found = index_of_.find(&body);
   if (found == index_of_.end()) return false;
-  const int index = found->second;
-  if (!fingertips_[index].had_custom_callback_flag)
-    body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-  auto& r = registry();
-  if (auto it = r.find(&body); it != r.end() && --it->second == 0) r.erase(it);
+  forget_fingertip(found->second);
+  return true;
+}
+
+void SoftFingerSolver::forget_fingertip(int index) {
+  const btCollisionObject* body = fingertips_[index].body;
+  std::erase_if(warm_previous_, [&](const WarmStart& w) { return w.fingertip == body; });
+  std::erase_if(warm_next_, [&](const WarmStart& w) { return w.fingertip == body; });
   fingertips_.erase(fingertips_.begin() + index);
   index_of_.clear();
   for (int i = 0; i < fingertip_count(); ++i) index_of_[fingertips_[i].body] = i;
-  return true;
+}
+
+// A registration lasts while its body is in the world. Nothing here reads a body that is not in
+// the world's object array (it may have been deleted): the array is searched for the pointer
+// first, and only a body found there is asked for its broadphase id.
+void SoftFingerSolver::drop_fingertips_not_in_world() {
+  for (int i = fingertip_count() - 1; i >= 0; --i) {
+    Fingertip& tip = fingertips_[i];
+    tip.world_index = world_index(tip.body, tip.world_index);
+    if (tip.world_index < 0 || proxy_id(*tip.body) != tip.proxy_id) forget_fingertip(i);
+  }
 }
 
 const FingertipDescription* SoftFingerSolver::fingertip_description(const btCollisionObject& body) const {
@@ -156,10 +148,29 @@ int SoftFingerSolver::fingertip_index(const btCollisionObject* body) const {
 }
 
 void SoftFingerSolver::prepareSolve(int numBodies, int numManifolds) {
+  if (world_ != nullptr && world_->getConstraintSolver() != this)
+    throw std::logic_error(
+        "SoftFingerSolver: stepped by a world it is not attached to (its world uses another "
+        "solver); use solver.attach(world) for the world that steps it");
   btSequentialImpulseConstraintSolver::prepareSolve(numBodies, numManifolds);
+  if (world_ != nullptr) drop_fingertips_not_in_world();
   reports_.clear();
   warm_previous_.swap(warm_next_);
   warm_next_.clear();
+}
+
+btScalar SoftFingerSolver::solveGroup(btCollisionObject** bodies, int numBodies,
+                                      btPersistentManifold** manifolds, int numManifolds,
+                                      btTypedConstraint** constraints, int numConstraints,
+                                      const btContactSolverInfo& info, btIDebugDraw* debugDrawer,
+                                      btDispatcher* dispatcher) {
+  if (world_ != nullptr && dispatcher != world_->getDispatcher())
+    throw std::logic_error(
+        "SoftFingerSolver: stepped by a world it is not attached to; use solver.attach(world) "
+        "for the world that steps it (one solver per world)");
+  return btSequentialImpulseConstraintSolver::solveGroup(bodies, numBodies, manifolds, numManifolds,
+                                                         constraints, numConstraints, info, debugDrawer,
+                                                         dispatcher);
 }
 
 SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btCollisionObject* tip,
@@ -199,10 +210,16 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     }
     // The patch belongs to the fingertip registered first (tip-on-tip contacts).
     const bool tip_is_body0 = tip0 >= 0 && (tip1 < 0 || tip0 < tip1);
-    // Friction off again here: the callback only runs when a point is added or replaced, and
-    // another library may have replaced the callback after us.
-    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+    // Bullet's point friction off for the conversion only: the patch block owns all friction of
+    // this contact. The points get their values back at once, so nothing of this outlives the
+    // call (the manifold may be solved by another solver next step, or the body unregistered).
+    btScalar saved[MANIFOLD_CACHE_SIZE][3];
+    const int points = manifold->getNumContacts();
+    for (int j = 0; j < points; ++j) {
       btManifoldPoint& cp = manifold->getContactPoint(j);
+      saved[j][0] = cp.m_combinedFriction;
+      saved[j][1] = cp.m_combinedRollingFriction;
+      saved[j][2] = cp.m_combinedSpinningFriction;
       cp.m_combinedFriction = 0;
       cp.m_combinedRollingFriction = 0;
       cp.m_combinedSpinningFriction = 0;
@@ -210,6 +227,12 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     const int first_row = m_tmpSolverContactConstraintPool.size();
     convertContact(manifold, info);  // normal rows (and friction rows bounded by 0)
     const int end_row = m_tmpSolverContactConstraintPool.size();
+    for (int j = 0; j < points; ++j) {
+      btManifoldPoint& cp = manifold->getContactPoint(j);
+      cp.m_combinedFriction = saved[j][0];
+      cp.m_combinedRollingFriction = saved[j][1];
+      cp.m_combinedSpinningFriction = saved[j][2];
+    }
     if (end_row == first_row) continue;  // no point within the processing threshold, or static pair
 
     const btSolverConstraint& first = m_tmpSolverContactConstraintPool[first_row];
@@ -482,9 +505,14 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     r.friction_moment = p.z() / dt;
     if (l.force_limit > 0.0 && l.moment_limit > 0.0)
       r.utilisation = std::sqrt(limit_ellipsoid_level(p, l.force_limit, l.moment_limit));
-    r.regime = patch.block.clamped ? PatchRegime::slip : PatchRegime::stick;
     r.slip_velocity = to_bullet(w.x() * f.tangent1 + w.y() * f.tangent2);
     r.slip_spin = w.z();
+    const double sliding = std::hypot(w.x(), w.y()) + l.half_width * std::abs(w.z());
+    r.regime = patch.block.clamped || sliding > kStickSpeed ? PatchRegime::slip : PatchRegime::stick;
+    const double radius = fingertips_[patch.fingertip].description.radius;
+    double deepest = 0.0;
+    for (int i = 0; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
+    r.outside_model = l.half_width > radius / 3.0 || -deepest > radius / 5.0;
     reports_.push_back(r);
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),

@@ -22,6 +22,10 @@ struct SimulateCommandOptions {
   std::optional<double> grip_force, mu, k, mass, offset;
   std::string format = "text";
   std::string trace;
+  int iterations = 100;
+  double dt = 1e-3;
+  std::string warm_starting = "on", split_impulse = "on";
+  bool randomize_order = false;
 };
 
 softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& o) {
@@ -38,6 +42,11 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.mass = o.mass;
   s.offset = o.offset;
   s.record_trace = !o.trace.empty();
+  s.solver_iterations = o.iterations;
+  s.time_step = o.dt;
+  s.warm_starting = o.warm_starting == "on";
+  s.split_impulse = o.split_impulse == "on";
+  s.randomize_order = o.randomize_order;
   return s;
 }
 
@@ -75,6 +84,22 @@ void setup_simulate(CLI::App& parent) {
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
+  command->add_option("--iterations", options->iterations,
+                      "Bullet solver iterations, 1 to 10000 (Bullet's default is 10; below 100 the "
+                      "gripper's solution has not converged)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  command->add_option("--dt", options->dt, "Time step (s), 1e-5 to 0.02")
+      ->check(CLI::Range(1e-5, 0.02))
+      ->capture_default_str();
+  command->add_option("--warm-starting", options->warm_starting, "Bullet's warm starting")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  command->add_option("--split-impulse", options->split_impulse, "Bullet's split impulse")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  command->add_flag("--randomize-order", options->randomize_order,
+                    "Bullet's SOLVER_RANDMIZE_ORDER (rows in random order each iteration)");
   softfinger::app::on_run(*command, [options] { run(*options); });
 }
 

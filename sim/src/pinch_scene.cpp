@@ -78,6 +78,7 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   }
   world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                      solver_.get(), collision_configuration_.get());
+  if (soft_solver_ != nullptr) soft_solver_->attach(*world_);
   world_->setGravity(btVector3(0, 0, 0));
   world_->getSolverInfo().m_numIterations = options_.solver_iterations;
 
@@ -116,6 +117,7 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
     body->setAngularFactor(btVector3(0, 0, 0));
     body->setActivationState(DISABLE_DEACTIVATION);
     body->setDamping(0, 0);
+    world_->addRigidBody(body.get());  // a fingertip is registered once it is in the world
     if (soft_solver_ != nullptr) {
       soft_solver_->register_fingertip(*body, tip);
     } else {
@@ -128,7 +130,6 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
       body->setSpinningFriction(torsion);
       body->setRollingFriction(torsion);
     }
-    world_->addRigidBody(body.get());
     fingertips_[side] = std::move(body);
   }
   box_->setFriction(1);

@@ -2,6 +2,7 @@
 // Prediction: each patch carries W / 2 (and W e / 2 for the bar): utilisation from the ellipse,
 // slip iff it exceeds 1. Measured: the mean patch utilisation the solver reports over the second
 // half of the hold, and how far the object moved in the grasp.
+#include <algorithm>
 #include <cmath>
 
 #include "scenario_scene.hpp"
@@ -14,13 +15,20 @@ constexpr double kHoldS = 1.0;
 void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
                       ScenarioResult& result) {
   const long steps = std::lround(seconds / scene.time_step());
-  double sum = 0.0;
+  double sum = 0.0, largest_speed = 0.0, largest_spin = 0.0;
   long counted = 0;
   for (long i = 0; i < steps; ++i) {
     scene.step();
     if (2 * i >= steps) {
       sum += snapshot(scene).mean_utilisation;
       ++counted;
+      // A settled grasp is still in both fingertips: any motion here is a solver artefact (a
+      // limit cycle or creep), not slip.
+      for (const FingerSide side : {FingerSide::left, FingerSide::right}) {
+        const RelativeMotion in_tip = scene.relative_motion(side);
+        largest_speed = std::max(largest_speed, in_tip.speed);
+        largest_spin = std::max(largest_spin, in_tip.spin);
+      }
     }
   }
   const RelativeMotion m = scene.relative_motion();
@@ -28,6 +36,8 @@ void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_uti
   result.measured.emplace_back("utilisation", utilisation);
   result.measured.emplace_back("slide_m", m.slide);
   result.measured.emplace_back("turn_rad", m.turn);
+  result.measured.emplace_back("largest_relative_speed_m_per_s", largest_speed);
+  result.measured.emplace_back("largest_relative_spin_rad_per_s", largest_spin);
   result.slipped = m.slide > kGrossSlide || m.turn > kGrossTurn;
   // Above 1 the model says the grasp slips and the solver caps the utilisation at 1: no ratio.
   if (predicted_utilisation > 0.0 && predicted_utilisation <= 1.0)

@@ -18,6 +18,7 @@ constexpr std::string_view kObjectNames[] = {"box", "cylinder", "bar"};
 std::string_view to_string(Scenario scenario) { return kScenarioNames[int(scenario)]; }
 std::string_view to_string(GraspObject object) { return kObjectNames[int(object)]; }
 
+
 Scenario parse_scenario(std::string_view name, std::string_view option) {
   for (int i = 0; i < 5; ++i)
     if (name == kScenarioNames[i]) return Scenario(i);
@@ -73,6 +74,11 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.mass = scene.mass();
   result.offset = resolved.offset;
   result.grip_force = grip_force;
+  result.solver_iterations = options.solver_iterations;
+  result.time_step = options.time_step;
+  result.warm_starting = options.warm_starting;
+  result.randomize_order = options.randomize_order;
+  result.split_impulse = options.split_impulse;
   switch (options.scenario) {
     case Scenario::hold:
       detail::run_hold(scene, grip_force, result);
@@ -117,6 +123,13 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"mass", json_number(r.mass)},
                    {"offset", json_number(r.offset)}};
   out["grip_force"] = json_number(r.grip_force);
+  out["iterations"] = r.solver_iterations;
+  out["dt"] = json_number(r.time_step);
+  out["solver"] = {{"iterations", r.solver_iterations},
+                   {"dt", json_number(r.time_step)},
+                   {"warm_starting", r.warm_starting},
+                   {"split_impulse", r.split_impulse},
+                   {"randomize_order", r.randomize_order}};
   out["predicted"] = values_json(r.predicted);
   out["measured"] = values_json(r.measured);
   out["ratio"] = r.ratio ? json_number(*r.ratio) : nlohmann::json(nullptr);
@@ -137,6 +150,11 @@ std::string scenario_text(const ScenarioResult& r) {
   line("object", std::string(to_string(r.object)) + ", mass " + exact_number(r.mass) +
                      " kg, offset " + exact_number(r.offset) + " m");
   line("grip force (N)", exact_number(r.grip_force));
+  line("solver", std::to_string(r.solver_iterations) + " iterations, dt " +
+                     exact_number(r.time_step) + " s, warm starting " +
+                     (r.warm_starting ? "on" : "off") + ", split impulse " +
+                     (r.split_impulse ? "on" : "off") +
+                     (r.randomize_order ? ", randomized order" : ""));
   for (const auto& [name, value] : r.predicted) line("predicted " + name, exact_number(value));
   for (const auto& [name, value] : r.measured) line("measured " + name, exact_number(value));
   line("ratio", r.ratio ? exact_number(*r.ratio) : "none");

@@ -82,8 +82,16 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   solver_ = std::make_unique<plugin::SoftFingerSolver>();
   world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                      solver_.get(), collision_configuration_.get());
+  solver_->attach(*world_);
   world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
-  world_->getSolverInfo().m_numIterations = scenario_.options.solver_iterations;
+  btContactSolverInfo& info = world_->getSolverInfo();
+  info.m_numIterations = scenario_.options.solver_iterations;
+  info.m_splitImpulse = scenario_.options.split_impulse ? 1 : 0;
+  const auto set_mode = [&info](int flag, bool on) {
+    info.m_solverMode = on ? (info.m_solverMode | flag) : (info.m_solverMode & ~flag);
+  };
+  set_mode(SOLVER_USE_WARMSTARTING, scenario_.options.warm_starting);
+  set_mode(SOLVER_RANDMIZE_ORDER, scenario_.options.randomize_order);
 
   UrdfLoadOptions gripper_options;
   gripper_options.fixed_base = true;
@@ -220,22 +228,47 @@ void ScenarioScene::grasp(double grip_force) {
   reference_in_tip_ = tips_[0]->getWorldTransform().inverse() * object_body_->getWorldTransform();
 }
 
+btVector3 ScenarioScene::across_grip_axis(const btVector3& v) const {
+  btVector3 axis = tips_[1]->getCenterOfMassPosition() - tips_[0]->getCenterOfMassPosition();
+  if (axis.length2() <= btScalar(0)) return v;
+  axis.normalize();
+  return v - axis * axis.dot(v);
+}
+
 RelativeMotion ScenarioScene::relative_motion() const {
   RelativeMotion m;
   const btTransform& object_pose = object_body_->getWorldTransform();
   const btVector3 point = object_pose * grip_centre_in_object_;
-  m.speed =
-      double((point_velocity(*object_body_, point) - point_velocity(*tips_[0], point)).length());
+  m.speed = double(
+      across_grip_axis(point_velocity(*object_body_, point) - point_velocity(*tips_[0], point))
+          .length());
   m.spin = double((object_body_->getAngularVelocity() - tips_[0]->getAngularVelocity()).length());
   const btTransform now_in_tip = tips_[0]->getWorldTransform().inverse() * object_pose;
-  m.slide = double(
-      (now_in_tip * grip_centre_in_object_ - reference_in_tip_ * grip_centre_in_object_).length());
+  // The slide in the tip's frame; its component along the grip axis (the tip's own axis at the
+  // reference: the fingertips close along it) is the fingertip's indentation changing with the
+  // grip force, not slip.
+  const btVector3 moved =
+      now_in_tip * grip_centre_in_object_ - reference_in_tip_ * grip_centre_in_object_;
+  const btVector3 axis_in_tip =
+      tips_[0]->getWorldTransform().getBasis().transpose() *
+      (tips_[1]->getCenterOfMassPosition() - tips_[0]->getCenterOfMassPosition()).normalized();
+  m.slide = double((moved - axis_in_tip * axis_in_tip.dot(moved)).length());
   // Rotation angle 2 atan2(|v|, |w|) of the relative quaternion: accurate near 0, unlike
   // Bullet's float acos (resolution ~1e-3 rad there).
   const btQuaternion turn = now_in_tip.getRotation() * reference_in_tip_.getRotation().inverse();
   const double vector_part = std::sqrt(double(turn.x()) * turn.x() + double(turn.y()) * turn.y() +
                                        double(turn.z()) * turn.z());
   m.turn = 2.0 * std::atan2(vector_part, std::abs(double(turn.w())));
+  return m;
+}
+
+RelativeMotion ScenarioScene::relative_motion(FingerSide side) const {
+  const btRigidBody& tip = *tips_[side == FingerSide::left ? 0 : 1];
+  const btVector3 point = object_body_->getWorldTransform() * grip_centre_in_object_;
+  RelativeMotion m;
+  m.speed = double(
+      across_grip_axis(point_velocity(*object_body_, point) - point_velocity(tip, point)).length());
+  m.spin = double((object_body_->getAngularVelocity() - tip.getAngularVelocity()).length());
   return m;
 }
 
@@ -281,6 +314,7 @@ void ScenarioScene::record_trace() {
       p.moment = r->friction_moment;
       p.utilisation = r->utilisation;
       p.slipping = r->regime == plugin::PatchRegime::slip;
+      p.outside_model = r->outside_model;
       const btVector3 offset =
           r->centre - object_body_->getWorldTransform() * grip_centre_in_object_;
       for (int i = 0; i < 3; ++i) p.centre_offset[i] = double(offset[i]);

@@ -35,7 +35,8 @@ ResolvedScenario resolve(const ScenarioOptions& options);
 
 // Motion of the object relative to the left fingertip since the grasp was completed.
 struct RelativeMotion {
-  double speed = 0.0;  // m/s, of the object's material point at the grip centre
+  // m/s, of the object's material point at the grip centre, across the grip axis
+  double speed = 0.0;
   double spin = 0.0;   // rad/s, relative angular velocity
   double slide = 0.0;  // m, displacement of that point
   double turn = 0.0;   // rad, rotation
@@ -67,7 +68,10 @@ class ScenarioScene {
   void set_wrist_pitch(double pitch);
   void set_lift(double z);
 
+  // Relative to the left fingertip (the slide and turn since grasp(), speed and spin now), or
+  // speed and spin relative to the given fingertip (slide and turn then 0).
   RelativeMotion relative_motion() const;
+  RelativeMotion relative_motion(FingerSide side) const;
   // The object's URDF link frame in the world (the bar's axis is its x).
   btTransform object_link_pose() const;
   // Patch reports of this step between a fingertip and the object (left, right; empty if none).
@@ -79,6 +83,9 @@ class ScenarioScene {
 
  private:
   void record_trace();
+  // v without its component along the grip axis (the line through both fingertips): motion
+  // along it is the fingertips' indentation changing, not slip.
+  btVector3 across_grip_axis(const btVector3& v) const;
 
   ResolvedScenario scenario_;
   double dt_;

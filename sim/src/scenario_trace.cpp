@@ -25,6 +25,8 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
       out << ',' << side << "_N," << side << "_ft_N," << side << "_mz_Nm," << side
           << "_utilisation," << side << "_regime," << side << "_dx_m," << side << "_dy_m," << side
           << "_dz_m";
+    // Added after the first release of the format: new columns go at the end.
+    for (const char* side : {"left", "right"}) out << ',' << side << "_outside_model";
     out << '\n';
     for (const TraceSample& s : trace) {
       out << exact_number(s.time) << ',' << exact_number(s.grip_force) << ','
@@ -35,6 +37,7 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
             << exact_number(p.moment) << ',' << exact_number(p.utilisation) << ','
             << (p.slipping ? "slip" : "stick") << ',' << exact_number(p.centre_offset[0]) << ','
             << exact_number(p.centre_offset[1]) << ',' << exact_number(p.centre_offset[2]);
+      for (const TracePatch& p : s.patches) out << ',' << (p.outside_model ? 1 : 0);
       out << '\n';
     }
     out.flush();

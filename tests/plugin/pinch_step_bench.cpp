@@ -73,6 +73,7 @@ struct BenchScene {
       solver = std::make_unique<btSequentialImpulseConstraintSolver>();
     }
     world = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher, &broadphase, solver.get(), &configuration);
+    if (soft_solver) soft_solver->attach(*world);
     world->setGravity(btVector3(0, 0, 0));
     world->getSolverInfo().m_numIterations = iterations;
     box_shape.setMargin(0.0005f);
@@ -90,6 +91,7 @@ struct BenchScene {
       tips[side]->setLinearFactor(btVector3(1, 0, 0));
       tips[side]->setAngularFactor(btVector3(0, 0, 0));
       tips[side]->setActivationState(DISABLE_DEACTIVATION);
+      world->addRigidBody(tips[side].get());
       if (soft_solver) {
         soft_solver->register_fingertip(*tips[side], tip);
       } else {
@@ -98,7 +100,6 @@ struct BenchScene {
         tips[side]->setSpinningFriction(spin);
         tips[side]->setRollingFriction(spin);
       }
-      world->addRigidBody(tips[side].get());
     }
     for (int i = 0; i < 200; ++i) step(0.0);
   }

@@ -1,6 +1,6 @@
 // The solver in small Bullet worlds of its own: robustness (force and time-step ranges, static
 // bodies, one to four points, contacts that come and go, many fingertips, tip on tip), the
-// contact callback, and determinism. The pinch scene's physics is tested in tests/sim/.
+// state it keeps (none global) and the life of a registration, and determinism. The pinch scene's physics is tested in tests/sim/.
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -26,7 +26,10 @@ struct World {
   std::vector<std::unique_ptr<btDefaultMotionState>> states;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
 
-  World() { world.setGravity(btVector3(0, 0, 0)); }
+  World() {
+    solver.attach(world);
+    world.setGravity(btVector3(0, 0, 0));
+  }
   ~World() {
     for (auto& b : bodies) world.removeRigidBody(b.get());
   }
@@ -245,28 +248,201 @@ bool user_callback(btManifoldPoint&, const btCollisionObjectWrapper*, int, int, 
   return false;
 }
 
-TEST(SoftFingerSolver, ContactCallbackChainsAndRestores) {
+// No global state: a user's contact callback stays installed and is still called, and
+// registration does not touch the body's collision flags.
+TEST(SoftFingerSolver, LeavesTheContactCallbackAndTheBodyFlagsAlone) {
   gContactAddedCallback = &user_callback;
   g_user_calls = 0;
   {
     World w;
     w.ground();
     btRigidBody& tip = w.sphere(0, 0);
+    tip.setCollisionFlags(tip.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+    const int flags = tip.getCollisionFlags();
     w.solver.register_fingertip(tip, hemisphere());
-    EXPECT_NE(tip.getCollisionFlags() & btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK, 0);
-    EXPECT_TRUE(is_registered_fingertip(&tip));
+    EXPECT_EQ(tip.getCollisionFlags(), flags);
     for (int s = 0; s < 20; ++s) {
       tip.applyCentralForce(btVector3(0, 0, -1));
       w.step(1e-3);
     }
     EXPECT_GT(g_user_calls, 0);
-    EXPECT_NE(gContactAddedCallback, &user_callback);
+    EXPECT_EQ(gContactAddedCallback, &user_callback);
+    ASSERT_NE(report_for(w.solver, &tip), nullptr);
     EXPECT_TRUE(w.solver.unregister_fingertip(tip));
-    EXPECT_EQ(tip.getCollisionFlags() & btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK, 0);
-    EXPECT_FALSE(is_registered_fingertip(&tip));
+    EXPECT_EQ(tip.getCollisionFlags(), flags);
   }
   EXPECT_EQ(gContactAddedCallback, &user_callback);
   gContactAddedCallback = nullptr;
+}
+
+// A box of mass 1 kg on the ground, pushed sideways by 0.5 N (Bullet's friction: coefficient 1,
+// so it holds), for 1 s. Returns how far it moved.
+double pushed_box_slide(World& w, btRigidBody& box) {
+  const btVector3 start = box.getCenterOfMassPosition();
+  for (int s = 0; s < 1000; ++s) {
+    box.applyCentralForce(btVector3(0.5f, 0, -9.81f));
+    w.step(1e-3);
+  }
+  return double((box.getCenterOfMassPosition() - start).length());
+}
+
+btRigidBody& box_on_ground(World& w) {
+  w.ground();
+  return w.add(std::make_unique<btBoxShape>(btVector3(0.02f, 0.02f, 0.02f)), 1.0, btVector3(0, 0, 0.02f));
+}
+
+// A registered body keeps Bullet's friction in a world that steps with another solver (the
+// registration belongs to the solver, not to the process), and two soft-finger solvers in two
+// worlds do not see each other's fingertips.
+TEST(SoftFingerSolver, RegistrationBelongsToTheSolversOwnWorld) {
+  double plain = 0.0;
+  {
+    World w;
+    w.world.setConstraintSolver(nullptr);  // Bullet's own solver
+    btSequentialImpulseConstraintSolver bullet;
+    w.world.setConstraintSolver(&bullet);
+    plain = pushed_box_slide(w, box_on_ground(w));
+  }
+  EXPECT_LT(plain, 1e-4);
+  {
+    World w;
+    btRigidBody& box = box_on_ground(w);
+    w.solver.register_fingertip(box, hemisphere());
+    btSequentialImpulseConstraintSolver bullet;
+    w.world.setConstraintSolver(&bullet);  // the world no longer uses the soft-finger solver
+    EXPECT_NEAR(pushed_box_slide(w, box), plain, 1e-9);
+  }
+  {
+    World with_fingertip, without;
+    btRigidBody& tip = with_fingertip.sphere(0, 0);
+    with_fingertip.ground();
+    with_fingertip.solver.register_fingertip(tip, hemisphere());
+    btRigidBody& box = box_on_ground(without);
+    for (int s = 0; s < 50; ++s) {
+      tip.applyCentralForce(btVector3(0, 0, -1));
+      with_fingertip.step(1e-3);
+    }
+    EXPECT_NEAR(pushed_box_slide(without, box), plain, 1e-9);
+    EXPECT_EQ(without.solver.fingertip_count(), 0);
+    EXPECT_TRUE(without.solver.patch_reports().empty());
+    EXPECT_EQ(with_fingertip.solver.fingertip_count(), 1);
+    EXPECT_FALSE(with_fingertip.solver.patch_reports().empty());
+  }
+}
+
+// A fingertip removed from the world and deleted without unregistering leaves no registration
+// behind, and a plain body built later at the very same address keeps Bullet's friction. (Run
+// under AddressSanitizer by CI's sanitizer build: the solver must not read the deleted body.)
+TEST(SoftFingerSolver, RegistrationEndsWhenTheBodyLeavesTheWorld) {
+  World w;
+  btRigidBody& ground = w.ground();
+  (void)ground;
+  btBoxShape shape(btVector3(0.02f, 0.02f, 0.02f));
+  shape.setMargin(0.0005f);
+  btVector3 inertia;
+  shape.calculateLocalInertia(1.0f, inertia);
+  btDefaultMotionState state(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.02f)));
+  const btRigidBody::btRigidBodyConstructionInfo info(1.0f, &state, &shape, inertia);
+  alignas(btRigidBody) unsigned char storage[sizeof(btRigidBody)];
+
+  auto* fingertip = new (storage) btRigidBody(info);
+  fingertip->setActivationState(DISABLE_DEACTIVATION);
+  w.world.addRigidBody(fingertip);
+  FingertipDescription slippery = hemisphere();
+  slippery.mu = 0.0;
+  w.solver.register_fingertip(*fingertip, slippery);
+  w.step(1e-3);
+  EXPECT_EQ(w.solver.fingertip_count(), 1);
+  w.world.removeRigidBody(fingertip);
+  fingertip->~btRigidBody();  // deleted, never unregistered
+
+  state.setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.02f)));
+  auto* plain = new (storage) btRigidBody(info);  // the same address
+  plain->setActivationState(DISABLE_DEACTIVATION);
+  plain->setFriction(1);
+  w.world.addRigidBody(plain);
+  const double slide = pushed_box_slide(w, *plain);
+  EXPECT_EQ(w.solver.fingertip_count(), 0);
+  EXPECT_EQ(w.solver.fingertip_description(*plain), nullptr);
+  EXPECT_TRUE(w.solver.patch_reports().empty());
+  EXPECT_LT(slide, 1e-4);  // with the fingertip's mu 0 it would have slid 0.25 m
+  w.world.removeRigidBody(plain);
+  plain->~btRigidBody();
+}
+
+TEST(SoftFingerSolver, RefusesMisuseWithAClearError) {
+  {
+    btDefaultCollisionConfiguration configuration;
+    btCollisionDispatcher dispatcher(&configuration);
+    btDbvtBroadphase broadphase;
+    SoftFingerSolver solver;  // never attached
+    btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &configuration);
+    btSphereShape sphere(0.01f);
+    btRigidBody body(1.0f, nullptr, &sphere);
+    world.addRigidBody(&body);
+    EXPECT_THROW(solver.register_fingertip(body, hemisphere()), std::logic_error);
+    world.removeRigidBody(&body);
+  }
+  {
+    World w;
+    btSphereShape sphere(0.01f);
+    btRigidBody outside(1.0f, nullptr, &sphere);  // not in the world
+    EXPECT_THROW(w.solver.register_fingertip(outside, hemisphere()), std::invalid_argument);
+    World other;
+    EXPECT_THROW(w.solver.attach(other.world), std::logic_error);
+  }
+  {
+    // A solver stepped by a world it is not attached to says so on that step.
+    World w;
+    btDefaultCollisionConfiguration configuration;
+    btCollisionDispatcher dispatcher(&configuration);
+    btDbvtBroadphase broadphase;
+    btDiscreteDynamicsWorld stranger(&dispatcher, &broadphase, &w.solver, &configuration);
+    btSphereShape sphere(0.01f);
+    btRigidBody body(1.0f, nullptr, &sphere);
+    stranger.addRigidBody(&body);
+    EXPECT_THROW(stranger.stepSimulation(1e-3f, 0, 1e-3f), std::logic_error);
+    stranger.removeRigidBody(&body);
+  }
+}
+
+// Static fingertips pushed 0.5 mm into a free box under gravity: the interference gives normal
+// forces far beyond the model's range. Every patch that moves is reported as slipping (with
+// mu 0.8 the box is held, with mu 1e-4 it slides out), and a patch whose half-width exceeds a
+// third of the radius is flagged as outside the model.
+TEST(SoftFingerSolver, ReportsSlidingAndOutOfModelPatchesHonestly) {
+  for (const double mu : {0.8, 1e-4}) {
+    World w;
+    w.world.setGravity(btVector3(0, 0, -9.81f));
+    const double R = 0.01, half = 0.02, interference = 0.0005;
+    w.add(std::make_unique<btBoxShape>(btVector3(btScalar(half), btScalar(half), btScalar(half))), 0.1,
+          btVector3(0, 0, 0.2f));
+    FingertipDescription tip = hemisphere();
+    tip.mu = mu;
+    for (const double side : {-1.0, 1.0}) {
+      btRigidBody& t = w.add(std::make_unique<btSphereShape>(btScalar(R)), 0.0,
+                             btVector3(btScalar(side * (half + R - interference)), 0, 0.2f));
+      w.solver.register_fingertip(t, tip);
+    }
+    int moving = 0, outside = 0, reports = 0;
+    for (int s = 0; s < 300; ++s) {
+      w.step(1e-3);
+      for (const PatchReport& r : w.solver.patch_reports()) {
+        ++reports;
+        const double sliding = double(r.slip_velocity.length()) + r.half_width * std::abs(r.slip_spin);
+        if (sliding > kStickSpeed) {
+          ++moving;
+          EXPECT_EQ(r.regime, PatchRegime::slip) << "step " << s << ": sliding at " << sliding << " m/s";
+        }
+        if (r.half_width > R / 3.0) ++outside;
+        EXPECT_EQ(r.outside_model, r.half_width > R / 3.0)
+            << "a = " << r.half_width << " m, N = " << r.normal_force << " N";
+      }
+    }
+    EXPECT_GT(reports, 0);
+    if (mu > 0.1) EXPECT_EQ(outside, reports);  // held in the interference: thousands of newtons
+    if (mu < 0.01) EXPECT_GT(moving, 0);  // the box does slide out
+  }
 }
 
 TEST(SoftFingerSolver, RefusesInvalidFingertip) {

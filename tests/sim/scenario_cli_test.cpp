@@ -12,6 +12,34 @@
 namespace softfinger::test {
 namespace {
 
+// The solver settings are options, and the report says what it ran with. The hold at 10
+// iterations and 2 ms steps takes 1.1 s of simulated time in fewer steps than at 1 ms.
+TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
+  const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere",
+                                      "--iterations", "10", "--dt", "0.002", "--warm-starting",
+                                      "off", "--randomize-order", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("iterations"), 10);
+  EXPECT_DOUBLE_EQ(j.at("dt").get<double>(), 0.002);
+  EXPECT_EQ(j.at("solver").at("iterations"), 10);
+  EXPECT_FALSE(j.at("solver").at("warm_starting").get<bool>());
+  EXPECT_TRUE(j.at("solver").at("randomize_order").get<bool>());
+  EXPECT_TRUE(j.at("solver").at("split_impulse").get<bool>());
+  EXPECT_NEAR(j.at("sim_time_s").get<double>(), 0.002 * j.at("steps").get<double>(), 1e-9);
+  EXPECT_TRUE(j.at("measured").contains("largest_relative_spin_rad_per_s"));
+  EXPECT_TRUE(j.at("measured").contains("largest_relative_speed_m_per_s"));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--iterations", "0"}, {"--dt", "1"}, {"--dt", ""},
+        {"--warm-starting", "maybe"}}) {
+    std::vector<std::string> args = {"simulate", "--scenario", "hold", "--fingertip", "hemisphere"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const CliResult e = run_softfinger(args);
+    EXPECT_EQ(e.exit_code, 2) << bad[0];
+    EXPECT_NE(e.err.find(bad[0]), std::string::npos) << e.err;
+  }
+}
+
 TEST(SimulateCli, ReleaseJsonHasTheContractFields) {
   TemporaryDirectory dir;
   const auto trace = dir.path() / "release.csv";

@@ -414,7 +414,7 @@ TEST(GripperHandle, WristFollowsLiftRollAndPitchAndTheFingersFollowTheWrist) {
 TEST(UrdfLoader, RegisterFingertipsHandsBothFingertipsToTheSolver) {
   World w;
   plugin::SoftFingerSolver solver;
-  w.world.setConstraintSolver(&solver);
+  solver.attach(w.world);
   const UrdfModel gripper =
       UrdfModel::load(kUrdfDir + "/gripper_hemicylinder.urdf", w.world, fixed_at({0, 0, 0.3}));
   gripper.register_fingertips(solver);

@@ -2,21 +2,26 @@
 // Bullet's sequential-impulse solver with soft-finger friction on fingertip contacts
 // (MODEL.md section 6; BULLET.md "A design that works with the solver").
 //
-// Use (an existing btDiscreteDynamicsWorld `world`, a fingertip body `tip`):
+// Use (an existing btDiscreteDynamicsWorld `world`, a fingertip body `tip` in it):
 //
 //   softfinger::plugin::SoftFingerSolver solver;            // outlives the world's use of it
-//   world.setConstraintSolver(&solver);
+//   solver.attach(world);                                   // world.setConstraintSolver(&solver)
 //   solver.register_fingertip(tip, softfinger::plugin::FingertipDescription{});  // defaults
 //   world.stepSimulation(dt, 0, dt);
 //   for (const auto& patch : solver.patch_reports()) { ... }  // one per fingertip contact
 //
+// State. Everything lives in the solver: no global callback, no process-wide registry. A body
+// registered with a solver is a fingertip only in the world that solver is attached to; another
+// world, or this world after another solver was set, sees an ordinary body. A registration lasts
+// while its body is in the world: at each step the solver drops the fingertips that are no
+// longer in the world's object array (removed, or removed and deleted: the pointer is searched
+// for in the array, never read), so a body later built at the same address is not mistaken for
+// the fingertip. A body removed and added again must be registered again.
+//
 // What happens per step.
-//   contact callback   gContactAddedCallback (chained to any callback installed before the
-//                      first SoftFingerSolver) sets lateral, rolling and spinning friction to 0 on
-//                      every point that touches a registered fingertip; registered bodies get
-//                      CF_CUSTOM_MATERIAL_CALLBACK so that Bullet calls it.
-//   convertContacts    Bullet converts every manifold as usual (fingertip points then carry only
-//                      their normal rows); the points between one fingertip and one other body
+//   convertContacts    Bullet converts every manifold as usual, with lateral, rolling and
+//                      spinning friction set to 0 on fingertip points for the conversion only (so
+//                      they carry only their normal rows, and the manifold keeps its values); the points between one fingertip and one other body
 //                      are gathered into one patch: mean normal, tangent t1 along the cylinder
 //                      axis, centre in the middle of the extent of the points in contact (within
 //                      1 % of R of the deepest), half length l (L/2 for a cylinder lying flat
@@ -75,10 +80,23 @@ struct PatchReport {
   btVector3 friction_force{0, 0, 0};  // N, world, tangential
   double friction_moment = 0.0;       // N m about the normal
   double utilisation = 0.0;  // sqrt((|f_t|/(mu N))^2 + (m_z/m_z,max)^2), 0 without normal force
+  // slip: the friction ended on the limit surface, or the patch is moving (sliding speed at the
+  // patch centre plus a times its spin above kStickSpeed) whatever the solver's last block said.
   PatchRegime regime = PatchRegime::stick;
   btVector3 slip_velocity{0, 0, 0};  // m/s, world, tangential
   double slip_spin = 0.0;            // rad/s about the normal
+  // The contact is outside what the model covers: the half-width a above a third of the
+  // fingertip radius (the small-contact assumption of Hertz's law and of the fits), or a point
+  // deeper than a fifth of the radius (interpenetration, for example a static or kinematic
+  // fingertip pushed into a body). The plugin still applies the law with that a; the flag says
+  // that the result is not the model's.
+  bool outside_model = false;
 };
+
+// Sliding speed (m/s) above which a patch is reported as slipping even if its last block solve
+// stuck: a converged stick leaves a twist of order 1e-7 m/s in float Bullet; the grasp scenarios
+// call 2e-4 m/s slip.
+inline constexpr double kStickSpeed = 1e-4;
 
 // Number of manifold points one patch holds (four manifolds of Bullet's four points). More
 // points between the same two bodies start a second patch.
@@ -91,13 +109,19 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   SoftFingerSolver(const SoftFingerSolver&) = delete;
   SoftFingerSolver& operator=(const SoftFingerSolver&) = delete;
 
+  // Makes this the world's constraint solver (world.setConstraintSolver(this)) and the world
+  // whose bodies can be registered. Throws std::logic_error if already attached to another
+  // world. A solver that is stepped by a world other than its own throws std::logic_error from
+  // that step (prepareSolve) rather than solving it silently without its fingertips.
+  void attach(btDiscreteDynamicsWorld& world);
+  btDiscreteDynamicsWorld* world() const { return world_; }
+
   // Makes body a fingertip (validates the description; throws std::invalid_argument naming the
-  // field). Registering the same body again replaces its description. Returns its index.
+  // field, or if the body is not in the attached world; std::logic_error if the solver is not
+  // attached). Registering the same body again replaces its description. Returns its index.
   int register_fingertip(btRigidBody& body, const FingertipDescription& fingertip);
-  // Returns false if the body was not registered. Clears the body's
-  // CF_CUSTOM_MATERIAL_CALLBACK flag unless it had it before registration. The destructor
-  // forgets all fingertips without touching them (bodies may be destroyed first).
-  bool unregister_fingertip(btRigidBody& body);
+  // Returns false if the body was not registered. The body is not read (it may be deleted).
+  bool unregister_fingertip(const btCollisionObject& body);
   // nullptr if the body is not a registered fingertip.
   const FingertipDescription* fingertip_description(const btCollisionObject& body) const;
   int fingertip_count() const { return static_cast<int>(fingertips_.size()); }
@@ -107,6 +131,11 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
 
   // btConstraintSolver: called once per step by btDiscreteDynamicsWorld before the islands.
   void prepareSolve(int numBodies, int numManifolds) override;
+  // Checks that the island comes from the attached world (its dispatcher), then Bullet's.
+  btScalar solveGroup(btCollisionObject** bodies, int numBodies, btPersistentManifold** manifolds,
+                      int numManifolds, btTypedConstraint** constraints, int numConstraints,
+                      const btContactSolverInfo& info, btIDebugDraw* debugDrawer,
+                      btDispatcher* dispatcher) override;
 
  protected:
   void convertContacts(btPersistentManifold** manifolds, int numManifolds,
@@ -120,9 +149,10 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
 
  private:
   struct Fingertip {
-    btRigidBody* body = nullptr;
+    btRigidBody* body = nullptr;  // read only while it is in world_'s object array
     FingertipDescription description;
-    bool had_custom_callback_flag = false;
+    int world_index = -1;  // where it was last found in world_'s object array
+    int proxy_id = -1;     // its broadphase proxy's id when registered
     double c = 0.0, gamma = 0.0;   // a = c N^gamma
     bool cylinder = true;
     btVector3 axis_local{0, 0, 1};  // unit, body frame
@@ -172,6 +202,10 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   };
 
   int fingertip_index(const btCollisionObject* body) const;
+  // Index of body in world_'s object array (hint: where it was last), -1 if not there.
+  int world_index(const btCollisionObject* body, int hint) const;
+  void forget_fingertip(int index);
+  void drop_fingertips_not_in_world();
   Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
@@ -181,14 +215,12 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
 
+  btDiscreteDynamicsWorld* world_ = nullptr;
   std::vector<Fingertip> fingertips_;
   std::unordered_map<const btCollisionObject*, int> index_of_;
   std::vector<Patch> patches_;             // this solveGroup call; capacity kept across steps
   std::vector<PatchReport> reports_;       // this step
   std::vector<WarmStart> warm_previous_, warm_next_;
 };
-
-// True if some SoftFingerSolver has registered this body (what the contact callback checks).
-bool is_registered_fingertip(const btCollisionObject* body);
 
 }  // namespace softfinger::plugin

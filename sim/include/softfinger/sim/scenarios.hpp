@@ -50,6 +50,7 @@ namespace softfinger::sim {
 enum class Scenario { hold, release, pivot, wrist_rotate, lift };
 enum class GraspObject { box, cylinder, bar };
 
+
 std::string_view to_string(
     Scenario scenario);  // "hold", "release", "pivot", "wrist-rotate", "lift"
 std::string_view to_string(GraspObject object);  // "box", "cylinder", "bar"
@@ -76,11 +77,16 @@ struct ScenarioOptions {
   std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
   std::optional<double> offset;        // m, bar only: centre of mass from the grip point
   double time_step = 1e-3;             // s
-  // Bullet's solver iterations. 100, not Bullet's 10: with 10 (and still with 60) the gripper's
-  // finger joints and the two patches settle into a limit cycle in which the fingers and the
-  // held object rock about the grip axis at about 30 Hz and +-0.9 rad/s (measured), far above the
-  // onset thresholds; at 100 the held object is still to 1e-5 m/s and 1e-4 rad/s.
+  // Bullet's solver settings (btContactSolverInfo). Bullet's own defaults are 10 iterations,
+  // warm starting on, split impulse on, the rows in their given order. The scenarios use 100
+  // iterations: at 10 the sequential-impulse solution of the gripper (two force-controlled
+  // fingers on prismatic joints, fingertips on fixed joints, the object closing the loop) has
+  // not converged, and the held object creeps in the grasp at up to 3e-3 rad/s and slips early
+  // in wrist-rotate (tests/sim/settings_matrix.cpp measures every setting).
   int solver_iterations = 100;
+  bool warm_starting = true;
+  bool randomize_order = false;  // SOLVER_RANDMIZE_ORDER
+  bool split_impulse = true;
   bool record_trace = false;
 };
 
@@ -91,6 +97,7 @@ struct TracePatch {
   double moment = 0.0;            // m_z about the patch normal (N m)
   double utilisation = 0.0;
   bool slipping = false;
+  bool outside_model = false;  // PatchReport::outside_model
   double centre_offset[3] = {0, 0, 0};  // patch centre minus the grip centre, world (m)
 };
 struct TraceSample {
@@ -113,6 +120,10 @@ struct ScenarioResult {
   double mass = 0.0;                       // kg
   double offset = 0.0;                     // m
   double grip_force = 0.0;                 // N, the set or starting grip force
+  // The simulation settings it ran with (ScenarioOptions).
+  int solver_iterations = 10;
+  double time_step = 1e-3;  // s
+  bool warm_starting = true, randomize_order = false, split_impulse = true;
   NamedValues predicted;
   NamedValues measured;
   // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for
