@@ -440,8 +440,12 @@ TEST(SoftFingerSolver, ReportsSlidingAndOutOfModelPatchesHonestly) {
       }
     }
     EXPECT_GT(reports, 0);
-    if (mu > 0.1) EXPECT_EQ(outside, reports);  // held in the interference: thousands of newtons
-    if (mu < 0.01) EXPECT_GT(moving, 0);  // the box does slide out
+    if (mu > 0.1) {
+      EXPECT_EQ(outside, reports);  // held in the interference: thousands of newtons
+    }
+    if (mu < 0.01) {
+      EXPECT_GT(moving, 0);  // the box does slide out
+    }
   }
 }
 
