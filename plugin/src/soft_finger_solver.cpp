@@ -30,6 +30,14 @@ int proxy_id(const btCollisionObject& body) {
   return proxy == nullptr ? -1 : proxy->m_uniqueId;
 }
 
+// Sharing a solver between worlds would mix their warm starts and reports, and the other world's
+// fingertips would not be its fingertips: refused on the step.
+[[noreturn]] void refuse_foreign_world() {
+  throw std::logic_error(
+      "SoftFingerSolver: stepped by a world it is not attached to; use solver.attach(world) for "
+      "the world that steps it (one solver per world)");
+}
+
 Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
 btVector3 to_bullet(const Eigen::Vector3d& v) {
   return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
@@ -148,10 +156,8 @@ int SoftFingerSolver::fingertip_index(const btCollisionObject* body) const {
 }
 
 void SoftFingerSolver::prepareSolve(int numBodies, int numManifolds) {
-  if (world_ != nullptr && world_->getConstraintSolver() != this)
-    throw std::logic_error(
-        "SoftFingerSolver: stepped by a world it is not attached to (its world uses another "
-        "solver); use solver.attach(world) for the world that steps it");
+  // Called, yet the attached world uses another solver: the caller is another world.
+  if (world_ != nullptr && world_->getConstraintSolver() != this) refuse_foreign_world();
   btSequentialImpulseConstraintSolver::prepareSolve(numBodies, numManifolds);
   if (world_ != nullptr) drop_fingertips_not_in_world();
   reports_.clear();
@@ -164,10 +170,7 @@ btScalar SoftFingerSolver::solveGroup(btCollisionObject** bodies, int numBodies,
                                       btTypedConstraint** constraints, int numConstraints,
                                       const btContactSolverInfo& info, btIDebugDraw* debugDrawer,
                                       btDispatcher* dispatcher) {
-  if (world_ != nullptr && dispatcher != world_->getDispatcher())
-    throw std::logic_error(
-        "SoftFingerSolver: stepped by a world it is not attached to; use solver.attach(world) "
-        "for the world that steps it (one solver per world)");
+  if (world_ != nullptr && dispatcher != world_->getDispatcher()) refuse_foreign_world();
   return btSequentialImpulseConstraintSolver::solveGroup(bodies, numBodies, manifolds, numManifolds,
                                                          constraints, numConstraints, info, debugDrawer,
                                                          dispatcher);

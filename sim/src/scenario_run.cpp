@@ -18,7 +18,6 @@ constexpr std::string_view kObjectNames[] = {"box", "cylinder", "bar"};
 std::string_view to_string(Scenario scenario) { return kScenarioNames[int(scenario)]; }
 std::string_view to_string(GraspObject object) { return kObjectNames[int(object)]; }
 
-
 Scenario parse_scenario(std::string_view name, std::string_view option) {
   for (int i = 0; i < 5; ++i)
     if (name == kScenarioNames[i]) return Scenario(i);

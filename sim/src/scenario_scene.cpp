@@ -27,6 +27,9 @@ constexpr double kMaxBarOffset = 0.14;
 
 std::string object_file(GraspObject object) { return std::string(to_string(object)) + ".urdf"; }
 
+// v without its component along the unit (or zero) vector axis.
+btVector3 across(const btVector3& axis, const btVector3& v) { return v - axis * axis.dot(v); }
+
 btVector3 point_velocity(const btRigidBody& body, const btVector3& point) {
   return body.getLinearVelocity() +
          body.getAngularVelocity().cross(point - body.getCenterOfMassPosition());
@@ -228,31 +231,21 @@ void ScenarioScene::grasp(double grip_force) {
   reference_in_tip_ = tips_[0]->getWorldTransform().inverse() * object_body_->getWorldTransform();
 }
 
-btVector3 ScenarioScene::across_grip_axis(const btVector3& v) const {
-  btVector3 axis = tips_[1]->getCenterOfMassPosition() - tips_[0]->getCenterOfMassPosition();
-  if (axis.length2() <= btScalar(0)) return v;
-  axis.normalize();
-  return v - axis * axis.dot(v);
+btVector3 ScenarioScene::grip_axis() const {
+  const btVector3 axis = tips_[1]->getCenterOfMassPosition() - tips_[0]->getCenterOfMassPosition();
+  return axis.length2() > btScalar(0) ? axis.normalized() : btVector3(0, 0, 0);
 }
 
 RelativeMotion ScenarioScene::relative_motion() const {
-  RelativeMotion m;
+  RelativeMotion m = relative_motion(FingerSide::left);
   const btTransform& object_pose = object_body_->getWorldTransform();
-  const btVector3 point = object_pose * grip_centre_in_object_;
-  m.speed = double(
-      across_grip_axis(point_velocity(*object_body_, point) - point_velocity(*tips_[0], point))
-          .length());
-  m.spin = double((object_body_->getAngularVelocity() - tips_[0]->getAngularVelocity()).length());
   const btTransform now_in_tip = tips_[0]->getWorldTransform().inverse() * object_pose;
-  // The slide in the tip's frame; its component along the grip axis (the tip's own axis at the
-  // reference: the fingertips close along it) is the fingertip's indentation changing with the
-  // grip force, not slip.
+  // The slide in the tip's frame without its component along the grip axis: that is the
+  // fingertip's indentation changing with the grip force, not slip.
   const btVector3 moved =
       now_in_tip * grip_centre_in_object_ - reference_in_tip_ * grip_centre_in_object_;
-  const btVector3 axis_in_tip =
-      tips_[0]->getWorldTransform().getBasis().transpose() *
-      (tips_[1]->getCenterOfMassPosition() - tips_[0]->getCenterOfMassPosition()).normalized();
-  m.slide = double((moved - axis_in_tip * axis_in_tip.dot(moved)).length());
+  m.slide = double(
+      across(tips_[0]->getWorldTransform().getBasis().transpose() * grip_axis(), moved).length());
   // Rotation angle 2 atan2(|v|, |w|) of the relative quaternion: accurate near 0, unlike
   // Bullet's float acos (resolution ~1e-3 rad there).
   const btQuaternion turn = now_in_tip.getRotation() * reference_in_tip_.getRotation().inverse();
@@ -267,7 +260,7 @@ RelativeMotion ScenarioScene::relative_motion(FingerSide side) const {
   const btVector3 point = object_body_->getWorldTransform() * grip_centre_in_object_;
   RelativeMotion m;
   m.speed = double(
-      across_grip_axis(point_velocity(*object_body_, point) - point_velocity(tip, point)).length());
+      across(grip_axis(), point_velocity(*object_body_, point) - point_velocity(tip, point)).length());
   m.spin = double((object_body_->getAngularVelocity() - tip.getAngularVelocity()).length());
   return m;
 }

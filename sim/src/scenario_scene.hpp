@@ -83,9 +83,10 @@ class ScenarioScene {
 
  private:
   void record_trace();
-  // v without its component along the grip axis (the line through both fingertips): motion
-  // along it is the fingertips' indentation changing, not slip.
-  btVector3 across_grip_axis(const btVector3& v) const;
+  // Unit vector along the line through both fingertips (zero if they coincide). Relative motion
+  // along it is the fingertips' indentation changing, not slip, and is left out of speed and
+  // slide.
+  btVector3 grip_axis() const;
 
   ResolvedScenario scenario_;
   double dt_;

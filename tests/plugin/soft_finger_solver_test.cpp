@@ -298,8 +298,7 @@ TEST(SoftFingerSolver, RegistrationBelongsToTheSolversOwnWorld) {
   double plain = 0.0;
   {
     World w;
-    w.world.setConstraintSolver(nullptr);  // Bullet's own solver
-    btSequentialImpulseConstraintSolver bullet;
+    btSequentialImpulseConstraintSolver bullet;  // Bullet's own solver, nothing registered
     w.world.setConstraintSolver(&bullet);
     plain = pushed_box_slide(w, box_on_ground(w));
   }
@@ -331,12 +330,12 @@ TEST(SoftFingerSolver, RegistrationBelongsToTheSolversOwnWorld) {
 }
 
 // A fingertip removed from the world and deleted without unregistering leaves no registration
-// behind, and a plain body built later at the very same address keeps Bullet's friction. (Run
-// under AddressSanitizer by CI's sanitizer build: the solver must not read the deleted body.)
+// behind, and a plain body built later at the very same address (placement new into the same
+// storage) keeps Bullet's friction. A second fingertip is deleted from the heap: a solver that
+// read it would be a heap-use-after-free under AddressSanitizer.
 TEST(SoftFingerSolver, RegistrationEndsWhenTheBodyLeavesTheWorld) {
   World w;
-  btRigidBody& ground = w.ground();
-  (void)ground;
+  w.ground();
   btBoxShape shape(btVector3(0.02f, 0.02f, 0.02f));
   shape.setMargin(0.0005f);
   btVector3 inertia;
@@ -351,10 +350,16 @@ TEST(SoftFingerSolver, RegistrationEndsWhenTheBodyLeavesTheWorld) {
   FingertipDescription slippery = hemisphere();
   slippery.mu = 0.0;
   w.solver.register_fingertip(*fingertip, slippery);
+  btSphereShape sphere(0.01f);
+  auto* on_heap = new btRigidBody(1.0f, nullptr, &sphere);
+  w.world.addRigidBody(on_heap);
+  w.solver.register_fingertip(*on_heap, slippery);
   w.step(1e-3);
-  EXPECT_EQ(w.solver.fingertip_count(), 1);
+  EXPECT_EQ(w.solver.fingertip_count(), 2);
   w.world.removeRigidBody(fingertip);
   fingertip->~btRigidBody();  // deleted, never unregistered
+  w.world.removeRigidBody(on_heap);
+  delete on_heap;  // likewise
 
   state.setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.02f)));
   auto* plain = new (storage) btRigidBody(info);  // the same address

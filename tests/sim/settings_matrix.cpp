@@ -5,8 +5,8 @@
 // 2 %) and, for hold, the largest velocity of the object relative to the fingertips once the
 // grasp has settled (limits 1e-3 rad/s and 1e-4 m/s).
 //
-// Not part of ctest (the whole matrix is 480 runs, ~10 min on two cores); CI tests a subset in
-// tests/sim/scenario_settings_test.cpp. Run:
+// Not part of ctest: the scenarios are not yet within tolerance below 100 iterations, and the
+// whole matrix (480 runs) takes about 30 s on two threads. Run:
 //   build/tests/settings_matrix [--jobs 2] [--scenario hold --fingertip hemisphere ...]
 // Exit code 1 if any run is outside its tolerance.
 #include <CLI/CLI.hpp>

@@ -20,9 +20,9 @@
 //
 // What happens per step.
 //   convertContacts    Bullet converts every manifold as usual, with lateral, rolling and
-//                      spinning friction set to 0 on fingertip points for the conversion only (so
-//                      they carry only their normal rows, and the manifold keeps its values); the points between one fingertip and one other body
-//                      are gathered into one patch: mean normal, tangent t1 along the cylinder
+//                      spinning friction set to 0 on fingertip points for the conversion only
+//                      (they carry only their normal rows; the manifold keeps its values). The
+//                      points between one fingertip and one other body are gathered into one patch: mean normal, tangent t1 along the cylinder
 //                      axis, centre in the middle of the extent of the points in contact (within
 //                      1 % of R of the deepest), half length l (L/2 for a cylinder lying flat
 //                      within 1 degree, else half the points' extent), effective mass; warm start
@@ -112,7 +112,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   // Makes this the world's constraint solver (world.setConstraintSolver(this)) and the world
   // whose bodies can be registered. Throws std::logic_error if already attached to another
   // world. A solver that is stepped by a world other than its own throws std::logic_error from
-  // that step (prepareSolve) rather than solving it silently without its fingertips.
+  // that step (prepareSolve or solveGroup) rather than solving it silently.
   void attach(btDiscreteDynamicsWorld& world);
   btDiscreteDynamicsWorld* world() const { return world_; }
 

@@ -121,7 +121,7 @@ struct ScenarioResult {
   double offset = 0.0;                     // m
   double grip_force = 0.0;                 // N, the set or starting grip force
   // The simulation settings it ran with (ScenarioOptions).
-  int solver_iterations = 10;
+  int solver_iterations = 100;
   double time_step = 1e-3;  // s
   bool warm_starting = true, randomize_order = false, split_impulse = true;
   NamedValues predicted;
