@@ -28,6 +28,15 @@ Eigen::Matrix3d body_term(const PatchFrame& f, const BodyAtPatch& b) {
 }
 }  // namespace
 
+Eigen::Matrix3d patch_coupling_mass(const PatchFrame& frame_i, const Eigen::Vector3d& arm_i,
+                                    const PatchFrame& frame_j, const Eigen::Vector3d& arm_j,
+                                    const BodyAtPatch& body) {
+  Eigen::Matrix<double, 6, 6> W = Eigen::Matrix<double, 6, 6>::Zero();
+  W.block<3, 3>(0, 0) = body.inverse_mass.asDiagonal();
+  W.block<3, 3>(3, 3) = body.inverse_inertia;
+  return patch_jacobian(frame_i, arm_i) * W * patch_jacobian(frame_j, arm_j).transpose();
+}
+
 Eigen::Matrix3d patch_effective_mass(const PatchFrame& f, const BodyAtPatch& object,
                                      const BodyAtPatch& fingertip) {
   const Eigen::Matrix3d K = body_term(f, object) + body_term(f, fingertip);

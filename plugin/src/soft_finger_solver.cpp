@@ -256,6 +256,106 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     }
   }
   for (Patch& patch : patches_) prepare_patch(patch, info);
+  prepare_grasps(info);
+}
+
+void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
+  grasps_.clear();
+  if (!joint_coupling_) return;
+  for (int i = 0; i < int(patches_.size()); ++i) {
+    const Patch& patch = patches_[i];
+    if (!patch.block.active || m_tmpSolverBodyPool[patch.solver_body_object].m_originalBody == nullptr) continue;
+    Grasp* grasp = nullptr;
+    for (Grasp& g : grasps_)
+      if (g.solver_body_object == patch.solver_body_object) grasp = &g;
+    if (grasp == nullptr) {
+      grasp = &grasps_.emplace_back();
+      grasp->solver_body_object = patch.solver_body_object;
+      grasp->patch_count = 0;
+    }
+    if (grasp->patch_count < kMaxGraspPatches) grasp->patches[grasp->patch_count++] = i;
+  }
+  // One patch on an object is already solved exactly by its own block.
+  std::erase_if(grasps_, [](const Grasp& g) { return g.patch_count < 2; });
+  for (Grasp& grasp : grasps_) {
+    const int k = grasp.patch_count;
+    int tips[kMaxGraspPatches];
+    for (int i = 0; i < k; ++i) tips[i] = patches_[grasp.patches[i]].solver_body_fingertip;
+    grasp.chain.gather(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, tips, k, grasp.solver_body_object);
+    // H: each patch's K, the patches' coupling through the object (and through a fingertip they
+    // share), less the chain's Schur term G A^-1 G^T.
+    GraspBlock::Matrix H = GraspBlock::Matrix::Zero(3 * k, 3 * k);
+    GraspBlock::Vector scale(3 * k);
+    for (int i = 0; i < k; ++i) {
+      const Patch& pi = patches_[grasp.patches[i]];
+      for (int j = 0; j < k; ++j) {
+        const Patch& pj = patches_[grasp.patches[j]];
+        Eigen::Matrix3d block =
+            patch_coupling_mass(pi.frame, pi.object_mass.arm, pj.frame, pj.object_mass.arm, pi.object_mass);
+        if (pi.solver_body_fingertip == pj.solver_body_fingertip)
+          block += patch_coupling_mass(pi.frame, pi.fingertip_mass.arm, pj.frame, pj.fingertip_mass.arm,
+                                       pi.fingertip_mass);
+        H.block<3, 3>(3 * i, 3 * j) = block;
+      }
+    }
+    if (grasp.chain.count > 0) {
+      grasp.coupling.resize(3 * k, grasp.chain.count);
+      for (int i = 0; i < k; ++i) {
+        const Patch& p = patches_[grasp.patches[i]];
+        grasp.coupling.middleRows<3>(3 * i) =
+            grasp.chain.coupling(p.solver_body_fingertip, p.fast.t1, p.fast.t2, p.fast.n, p.fast.arm_fingertip);
+      }
+      grasp.response = grasp.coupling * grasp.chain.inverse;
+      H -= grasp.response * grasp.coupling.transpose();
+    }
+    // The even share is weighted by the limits at the step's start (warm-started normal impulse);
+    // without a normal impulse yet, any positive weights do: no patch can stick then.
+    for (int i = 0; i < k; ++i) {
+      Patch& p = patches_[grasp.patches[i]];
+      const double impulse = normal_impulse(p);
+      double force = 1.0, moment = 0.3 * fingertips_[p.fingertip].description.radius;
+      if (impulse > 0.0) {
+        force = p.mu * impulse;
+        moment = torsion_per_impulse(p, impulse, info.m_timeStep) * impulse;
+      }
+      scale.segment<3>(3 * i) << force, force, moment;
+    }
+    grasp.block.prepare(0.5 * (H + H.transpose()), scale);
+  }
+}
+
+bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
+  const int k = grasp.patch_count;
+  const SupportChain::Vector chain_error =
+      grasp.chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+  GraspBlock::Vector twists(3 * k), impulses(3 * k);
+  for (int i = 0; i < k; ++i) {
+    const Patch& p = patches_[grasp.patches[i]];
+    twists.segment<3>(3 * i) = twist(p);
+    impulses.segment<3>(3 * i) = p.block.impulse;
+  }
+  if (grasp.chain.count > 0) twists.noalias() -= grasp.response * chain_error;
+  const GraspBlock::Vector next = grasp.block.stick(impulses, twists);
+  for (int i = 0; i < k; ++i) {
+    Patch& p = patches_[grasp.patches[i]];
+    const double impulse = normal_impulse(p);
+    if (!(impulse > 0.0)) return false;
+    const double moment_limit = torsion_per_impulse(p, impulse, dt) * impulse;
+    if (limit_ellipsoid_level(next.segment<3>(3 * i), p.mu * impulse, moment_limit) > 1.0) return false;
+  }
+  const GraspBlock::Vector change = next - impulses;
+  for (int i = 0; i < k; ++i) {
+    Patch& p = patches_[grasp.patches[i]];
+    apply(p, change.segment<3>(3 * i));
+    p.block.impulse = next.segment<3>(3 * i);
+    p.block.clamped = false;
+  }
+  if (grasp.chain.count > 0) {
+    SupportChain::Vector load = chain_error;
+    load.noalias() += grasp.coupling.transpose() * change;
+    grasp.chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
+  }
+  return true;
 }
 
 void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& info) {
@@ -329,7 +429,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   const btSolverBody& fingertip = m_tmpSolverBodyPool[patch.solver_body_fingertip];
   patch.object_mass = body_at_patch(object, patch.frame.centre);
   patch.fingertip_mass = body_at_patch(fingertip, patch.frame.centre);
-  patch.block.prepare(patch_effective_mass(patch.frame, patch.object_mass, patch.fingertip_mass));
+  Eigen::Matrix3d effective_mass = patch_effective_mass(patch.frame, patch.object_mass, patch.fingertip_mass);
   const auto matrix = [](const Eigen::Matrix3d& m) {
     return btMatrix3x3(btScalar(m(0, 0)), btScalar(m(0, 1)), btScalar(m(0, 2)), btScalar(m(1, 0)), btScalar(m(1, 1)),
                        btScalar(m(1, 2)), btScalar(m(2, 0)), btScalar(m(2, 1)), btScalar(m(2, 2)));
@@ -338,6 +438,13 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
                 to_bullet(patch.object_mass.arm), to_bullet(patch.fingertip_mass.arm),
                 to_bullet(patch.object_mass.inverse_mass), to_bullet(patch.fingertip_mass.inverse_mass),
                 matrix(patch.object_mass.inverse_inertia), matrix(patch.fingertip_mass.inverse_inertia)};
+  // The fingertip as its joints hold it (support_chain.hpp): K' = K - G A^-1 G^T.
+  patch.support.chain.count = 0;
+  if (joint_coupling_)
+    effective_mass -= patch.support.prepare(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool,
+                                          patch.solver_body_fingertip, patch.solver_body_object, t1, t2, n,
+                                          patch.fast.arm_fingertip);
+  patch.block.prepare(0.5 * (effective_mass + effective_mass.transpose()));
 
   // Warm start from the same pair's impulse of the previous step, in the new frame.
   patch.block.impulse.setZero();
@@ -357,7 +464,13 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     const double impulse = normal_impulse(patch);
     if (impulse > 0.0) {
       const double moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
-      apply(patch, patch.block.warm_start(previous, patch.mu * impulse, moment_limit));
+      const Eigen::Vector3d start = patch.block.warm_start(previous, patch.mu * impulse, moment_limit);
+      apply(patch, start);
+      // The joints take the warm start over at once (they have none of their own).
+      if (patch.support.chain.count > 0) {
+        const SupportChain::Vector load = patch.support.coupling.transpose() * start;
+        patch.support.chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
+      }
     }
     break;
   }
@@ -461,20 +574,34 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
                                                 const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   double residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
       iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+  for (Patch& patch : patches_) patch.held = false;
+  for (Grasp& grasp : grasps_) {
+    if (!solve_grasp(grasp, info.m_timeStep)) continue;
+    for (int i = 0; i < grasp.patch_count; ++i) patches_[grasp.patches[i]].held = true;
+  }
   for (Patch& patch : patches_) {
-    if (!patch.block.active) continue;
+    if (!patch.block.active || patch.held) continue;
     const double impulse = normal_impulse(patch);
     double force_limit = 0.0, moment_limit = 0.0;
     if (impulse > 0.0) {
       force_limit = patch.mu * impulse;
       moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
     }
-    const Eigen::Vector3d delta = patch.block.solve(twist(patch), force_limit, moment_limit);
+    const SupportChain& chain = patch.support.chain;
+    const SupportChain::Vector chain_error = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+    Eigen::Vector3d twist_seen = twist(patch);
+    if (chain.count > 0) twist_seen -= patch.support.response * chain_error;
+    const Eigen::Vector3d delta = patch.block.solve(twist_seen, force_limit, moment_limit);
     // A change below 1e-9 of the limits does nothing a float (or double) body would notice,
     // and applying it would push denormal numbers through Bullet's float arithmetic (slow).
     if (std::abs(delta.x()) + std::abs(delta.y()) <= 1e-9 * force_limit && std::abs(delta.z()) <= 1e-9 * moment_limit)
       continue;
     apply(patch, delta);
+    if (chain.count > 0) {
+      SupportChain::Vector load = chain_error;
+      load.noalias() += patch.support.coupling.transpose() * delta;
+      chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
+    }
     // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
     residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
   }
@@ -523,6 +650,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
                           patch.log_half_length});
   }
   patches_.clear();
+  grasps_.clear();
   return btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, info);
 }
 

@@ -1,4 +1,4 @@
-// `softfinger pinch`: the canonical pinch scene of issue 3 (sim/pinch_scene.hpp): slip onset of
+// `softfinger pinch`: the canonical pinch scene (sim/pinch_scene.hpp): slip onset of
 // a box held between two fingertips under a combined tangential force and torque, creep at 90 %
 // of capacity, and the sliding direction; with the soft-finger plugin or Bullet's own friction.
 #include <iostream>

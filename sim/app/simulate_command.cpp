@@ -1,4 +1,4 @@
-// `softfinger simulate`: one headless grasp scenario of issue 4 (sim/scenarios.hpp) with its
+// `softfinger simulate`: one headless grasp scenario (sim/scenarios.hpp) with its
 // model prediction and its measurement, as text or JSON, and optionally the time series as CSV.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -24,7 +24,7 @@ struct SimulateCommandOptions {
   std::string trace;
   int iterations = 100;
   double dt = 1e-3;
-  std::string warm_starting = "on", split_impulse = "on";
+  std::string warm_starting = "on", split_impulse = "on", joint_coupling = "off";
   bool randomize_order = false;
 };
 
@@ -47,6 +47,7 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.warm_starting = o.warm_starting == "on";
   s.split_impulse = o.split_impulse == "on";
   s.randomize_order = o.randomize_order;
+  s.joint_coupling = o.joint_coupling == "on";
   return s;
 }
 
@@ -96,6 +97,11 @@ void setup_simulate(CLI::App& parent) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   command->add_option("--split-impulse", options->split_impulse, "Bullet's split impulse")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  command->add_option("--joint-coupling", options->joint_coupling,
+                      "Solve each patch with the joint rows behind its fingertip, and the patches "
+                      "on one object together while they stick")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   command->add_flag("--randomize-order", options->randomize_order,

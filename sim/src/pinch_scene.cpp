@@ -200,7 +200,7 @@ double PinchScene::spin_between(const Pose& from, const Pose& to) {
 namespace {
 
 // Angle between the box's slip twist (v, rho omega) and the normalised friction (or load)
-// direction, in degrees (issue 3, "Sliding direction").
+// direction, in degrees ("Sliding direction").
 double normality_angle(PinchScene& scene) {
   const PinchCapacity& cap = scene.capacity();
   const double vz = scene.box().getLinearVelocity().z();

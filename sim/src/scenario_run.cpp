@@ -78,6 +78,7 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.warm_starting = options.warm_starting;
   result.randomize_order = options.randomize_order;
   result.split_impulse = options.split_impulse;
+  result.joint_coupling = options.joint_coupling;
   switch (options.scenario) {
     case Scenario::hold:
       detail::run_hold(scene, grip_force, result);
@@ -128,7 +129,8 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"dt", json_number(r.time_step)},
                    {"warm_starting", r.warm_starting},
                    {"split_impulse", r.split_impulse},
-                   {"randomize_order", r.randomize_order}};
+                   {"randomize_order", r.randomize_order},
+                   {"joint_coupling", r.joint_coupling}};
   out["predicted"] = values_json(r.predicted);
   out["measured"] = values_json(r.measured);
   out["ratio"] = r.ratio ? json_number(*r.ratio) : nlohmann::json(nullptr);
@@ -153,7 +155,8 @@ std::string scenario_text(const ScenarioResult& r) {
                      exact_number(r.time_step) + " s, warm starting " +
                      (r.warm_starting ? "on" : "off") + ", split impulse " +
                      (r.split_impulse ? "on" : "off") +
-                     (r.randomize_order ? ", randomized order" : ""));
+                     (r.randomize_order ? ", randomized order" : "") +
+                     (r.joint_coupling ? ", joint coupling on" : ""));
   for (const auto& [name, value] : r.predicted) line("predicted " + name, exact_number(value));
   for (const auto& [name, value] : r.measured) line("measured " + name, exact_number(value));
   line("ratio", r.ratio ? exact_number(*r.ratio) : "none");

@@ -86,6 +86,7 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                      solver_.get(), collision_configuration_.get());
   solver_->attach(*world_);
+  solver_->set_joint_coupling(scenario_.options.joint_coupling);
   world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = scenario_.options.solver_iterations;

@@ -1,4 +1,4 @@
-// pinch_step: steps per second of the pinch scene (issue 3), soft-finger plugin against Bullet's
+// pinch_step: steps per second of the pinch scene, soft-finger plugin against Bullet's
 // own friction in the same run, at 10 and 50 solver iterations. Also counts heap allocations
 // per step in steady state (a replaced global operator new), reported as allocs_per_step.
 //

@@ -27,7 +27,7 @@ void check_OnsetsAgreeWithTheModels() {
   for (const sim::ShapeComparison& s : compare_result().shapes) {
     SCOPED_TRACE(std::string(models::to_string(s.shape)));
     ASSERT_TRUE(s.release_force.measured && s.pivot_force.measured);
-    // Issue 4: release and pivot within 1 % (margins: see scenario_release/pivot_test.cpp).
+    // Release and pivot within 1 % (margins: see scenario_release/pivot_test.cpp).
     EXPECT_NEAR(*s.release_force.measured / *s.release_force.predicted, 1.0, 0.01);
     EXPECT_NEAR(*s.pivot_force.measured / *s.pivot_force.predicted, 1.0, 0.01);
     ASSERT_TRUE(s.wrist_angle.predicted && s.wrist_angle.measured);
@@ -86,7 +86,7 @@ void check_SlipAngleMeasuredPointsLieOnTheModelCurves() {
       const auto predicted = sim::wrist_rotate_onset_angle(
           s.fingertip, s.contact_length, r.mass * sim::kGravity, 1e-3 * e_mm, r.options.grip_force);
       ASSERT_TRUE(predicted);
-      // Issue 4: wrist-rotate within 2 % (scenario_wrist_rotate_test.cpp has the margins).
+      // Wrist-rotate within 2 % (scenario_wrist_rotate_test.cpp has the margins).
       EXPECT_NEAR(degrees * std::numbers::pi / 180.0 / *predicted, 1.0, 0.02)
           << measured.title << " at e = " << e_mm << " mm";
     }

@@ -21,7 +21,7 @@ namespace softfinger::test {
 namespace {
 
 const std::string kGoldenFile = std::string(SOFTFINGER_TEST_DATA_DIR) + "/golden_onsets.json";
-// 0.1 % (issue 4). The runs are deterministic (same binary: bit-identical, tested in
+// 0.1 %. The runs are deterministic (same binary: bit-identical, tested in
 // scenario_release_test), so anything above rounding is a change of behaviour.
 constexpr double kTolerance = 1e-3;
 

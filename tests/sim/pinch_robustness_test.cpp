@@ -1,5 +1,5 @@
 // The pinch scene at the ends of the force and time-step ranges: no NaN, no explosion, no lost
-// contact, and the load held below onset (issue 3, "Robust").
+// contact, and the load held below onset ("Robust").
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Slip onset, force dependence and sliding direction in the pinch scene (issue 3 requirements).
+// Slip onset, force dependence and sliding direction in the pinch scene.
 #include <gtest/gtest.h>
 
 #include <cmath>

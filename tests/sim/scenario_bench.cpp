@@ -1,4 +1,4 @@
-// Performance of the grasp scenarios (issue 4), measured, never asserted:
+// Performance of the grasp scenarios, measured, never asserted:
 //   BM_Hold/iterations:N  the hold scenario at dt = 1 ms; counter real_time_factor = simulated
 //                         seconds per wall second. N = 100 is what the scenarios use; N = 10
 //                         (Bullet's default) is the baseline in the same run, so the cost of the

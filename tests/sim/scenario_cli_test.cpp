@@ -14,6 +14,16 @@ namespace {
 
 // The solver settings are options, and the report says what it ran with. The hold at 10
 // iterations and 2 ms steps takes 1.1 s of simulated time in fewer steps than at 1 ms.
+TEST(SimulateCli, JointCouplingIsAnOptionAndReported) {
+  const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere",
+                                      "--iterations", "10", "--joint-coupling", "on", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("solver").at("joint_coupling").get<bool>());
+  // The coupled solver holds at 10 iterations (scenario_joint_coupling_test.cpp has the numbers).
+  EXPECT_LT(j.at("measured").at("largest_relative_spin_rad_per_s").get<double>(), 1e-5);
+}
+
 TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
   const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere",
                                       "--iterations", "10", "--dt", "0.002", "--warm-starting",
@@ -26,12 +36,13 @@ TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
   EXPECT_FALSE(j.at("solver").at("warm_starting").get<bool>());
   EXPECT_TRUE(j.at("solver").at("randomize_order").get<bool>());
   EXPECT_TRUE(j.at("solver").at("split_impulse").get<bool>());
+  EXPECT_FALSE(j.at("solver").at("joint_coupling").get<bool>());  // off unless asked for
   EXPECT_NEAR(j.at("sim_time_s").get<double>(), 0.002 * j.at("steps").get<double>(), 1e-9);
   EXPECT_TRUE(j.at("measured").contains("largest_relative_spin_rad_per_s"));
   EXPECT_TRUE(j.at("measured").contains("largest_relative_speed_m_per_s"));
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"--iterations", "0"}, {"--dt", "1"}, {"--dt", ""},
-        {"--warm-starting", "maybe"}}) {
+        {"--warm-starting", "maybe"}, {"--joint-coupling", "yes"}}) {
     std::vector<std::string> args = {"simulate", "--scenario", "hold", "--fingertip", "hemisphere"};
     args.insert(args.end(), bad.begin(), bad.end());
     const CliResult e = run_softfinger(args);

@@ -1,5 +1,5 @@
 // pivot: grip force at which the offset bar starts to move in the grasp against the ellipse
-// prediction with both loads (issue 4: within 1 %), both shapes, two offsets; and the
+// prediction with both loads (within 1 %), both shapes, two offsets; and the
 // hemicylinder's advantage over the hemisphere as the model predicts it (within 2 %).
 #include <gtest/gtest.h>
 
@@ -26,7 +26,7 @@ TEST_P(PivotOnset, GripForceAtOnsetWithinOnePercentOfEllipse) {
   const double W = r.mass * sim::kGravity;
   EXPECT_NEAR(sim::ellipse_utilisation(cap, 0.5 * W, 0.5 * W * offset), 1.0, 1e-9);
   const double measured = value(r.measured, "onset_grip_force");
-  // Issue 4: pivot within 1 %. Measured: hemicylinder -0.5 % (20 and 30 mm), hemisphere -0.65 %
+  // Pivot within 1 %. Measured: hemicylinder -0.5 % (20 and 30 mm), hemisphere -0.65 %
   // (20 mm), -0.6 % (30 mm): the bar holds on slightly longer than the model says.
   EXPECT_NEAR(measured / predicted, 1.0, 0.01)
       << "measured " << measured << " N, predicted " << predicted << " N";
@@ -44,7 +44,7 @@ TEST(Pivot, HemicylinderHoldsTheBarAtLowerGripForceByTheModelsFactor) {
   const double measured =
       value(cyl.measured, "onset_grip_force") / value(sph.measured, "onset_grip_force");
   EXPECT_LT(measured, 1.0);
-  // Issue 4: within 2 %.
+  // Within 2 %.
   EXPECT_NEAR(measured / predicted, 1.0, 0.02)
       << "measured ratio " << measured << ", predicted " << predicted;
 }

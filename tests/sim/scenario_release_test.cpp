@@ -1,4 +1,4 @@
-// release: grip force at slip onset against m g / (2 mu) (issue 4: within 1 %), both shapes, two
+// release: grip force at slip onset against m g / (2 mu) (within 1 %), both shapes, two
 // masses; determinism; bad input.
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ TEST_P(ReleaseOnset, GripForceAtSlipWithinOnePercentOfModel) {
   // The prediction, recomputed here from the definition: m g / (2 mu).
   EXPECT_NEAR(predicted, mass * sim::kGravity / (2.0 * r.fingertip.mu), 1e-6 * predicted);
   const double measured = value(r.measured, "onset_grip_force");
-  // Issue 4: release within 1 %. Measured (100 solver iterations, dt 1 ms): hemicylinder
+  // Release within 1 %. Measured (100 solver iterations, dt 1 ms): hemicylinder
   // +0.13 % (0.15 kg), +0.18 % (0.3 kg); hemisphere +0.04 %, +0.06 %; the detection lag of the
   // ramp is ~0.1 % (scenario_scene.hpp).
   EXPECT_NEAR(measured / predicted, 1.0, 0.01)

@@ -7,7 +7,7 @@
 //
 // Not part of ctest: the scenarios are not yet within tolerance below 100 iterations, and the
 // whole matrix (480 runs) takes about 30 s on two threads. Run:
-//   build/tests/settings_matrix [--jobs 2] [--scenario hold --fingertip hemisphere ...]
+//   build/tests/settings_matrix [--jobs 2] [--joint-coupling on] [--scenario hold ...]
 // Exit code 1 if any run is outside its tolerance.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -90,6 +90,10 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rates, "Steps per second (dt = 1 / rate)")->capture_default_str();
   app.add_option("--variant", variants, "default, no-warm-start, randomize-order, no-split-impulse")
       ->capture_default_str();
+  std::string joint_coupling = "off";
+  app.add_option("--joint-coupling", joint_coupling, "SoftFingerSolver::set_joint_coupling")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app.add_option("--jobs", jobs, "Threads")->check(CLI::PositiveNumber)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -122,6 +126,7 @@ int main(int argc, char** argv) {
             o.warm_starting = v.warm_starting;
             o.randomize_order = v.randomize_order;
             o.split_impulse = v.split_impulse;
+            o.joint_coupling = joint_coupling == "on";
             runs.push_back(run);
           }
   }

@@ -48,6 +48,12 @@ Eigen::Matrix<double, 3, 6> patch_jacobian(const PatchFrame& frame, const Eigen:
 Eigen::Matrix3d patch_effective_mass(const PatchFrame& frame, const BodyAtPatch& object,
                                      const BodyAtPatch& fingertip);
 
+// J_i W J_j^T for two patches on the same body: how patch j's impulse changes patch i's twist
+// through that body.
+Eigen::Matrix3d patch_coupling_mass(const PatchFrame& frame_i, const Eigen::Vector3d& arm_i,
+                                    const PatchFrame& frame_j, const Eigen::Vector3d& arm_j,
+                                    const BodyAtPatch& body);
+
 struct PatchBlock {
   Eigen::Matrix3d effective_mass = Eigen::Matrix3d::Zero();          // K
   Eigen::Matrix3d inverse_effective_mass = Eigen::Matrix3d::Zero();  // K^-1 (regularised)

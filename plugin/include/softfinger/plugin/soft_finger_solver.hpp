@@ -54,7 +54,9 @@
 #include <vector>
 
 #include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/plugin/grasp_block.hpp"
 #include "softfinger/plugin/patch_block.hpp"
+#include "softfinger/plugin/support_chain.hpp"
 
 namespace softfinger::plugin {
 
@@ -126,6 +128,14 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   const FingertipDescription* fingertip_description(const btCollisionObject& body) const;
   int fingertip_count() const { return static_cast<int>(fingertips_.size()); }
 
+  // Joint coupling (off by default): each patch is solved together with the joint rows that hold
+  // its fingertip (support_chain.hpp), and the patches on one object together while they all
+  // stick (grasp_block.hpp). It makes a gripper's grasp converge at Bullet's default 10
+  // iterations, where one row after another leaves the grasp creeping and the patches' shares of
+  // the load undetermined. Off, the patches are solved as independent blocks.
+  void set_joint_coupling(bool on) { joint_coupling_ = on; }
+  bool joint_coupling() const { return joint_coupling_; }
+
   // One report per fingertip patch solved in the last step (see the conventions above).
   const std::vector<PatchReport>& patch_reports() const { return reports_; }
 
@@ -184,9 +194,23 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double log_c = 0.0, log_half_length = 0.0, log_disc_pitch = 0.0;  // logarithms of the above
     const PitchTable* pitch_table = nullptr;
     PatchBlock block;
+    PatchSupport support;  // the fingertip's joint rows, solved with the block
+    bool held = false;     // solved with its grasp in this iteration
     // lambda a mu at normal impulse cached_impulse and its exponent e = d ln(lambda a)/d ln N,
     // for the iterations (see torsion_per_impulse).
     double cached_impulse = -1.0, cached_torsion = 0.0, cached_exponent = 0.0;
+  };
+
+  // The patches on one object and the joint rows behind their fingertips (grasp_block.hpp).
+  struct Grasp {
+    using Coupling = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, GraspBlock::kMaxRows, kMaxSupportRows>;
+    int solver_body_object = -1;
+    int patch_count = 0;
+    int patches[kMaxGraspPatches];  // indices into patches_
+    SupportChain chain;
+    Coupling coupling;  // G, stacked for the patches
+    Coupling response;  // G A^-1
+    GraspBlock block;
   };
 
   struct Limits {
@@ -214,11 +238,15 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
+  void prepare_grasps(const btContactSolverInfo& info);
+  bool solve_grasp(Grasp& grasp, double time_step);
 
   btDiscreteDynamicsWorld* world_ = nullptr;
+  bool joint_coupling_ = false;
   std::vector<Fingertip> fingertips_;
   std::unordered_map<const btCollisionObject*, int> index_of_;
   std::vector<Patch> patches_;             // this solveGroup call; capacity kept across steps
+  std::vector<Grasp> grasps_;              // this solveGroup call
   std::vector<PatchReport> reports_;       // this step
   std::vector<WarmStart> warm_previous_, warm_next_;
 };

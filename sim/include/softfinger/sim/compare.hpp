@@ -1,5 +1,5 @@
 #pragma once
-// `softfinger compare` (issue 4): the hemicylinder against the hemisphere at equal radius,
+// `softfinger compare`: the hemicylinder against the hemisphere at equal radius,
 // material (the gripper URDFs' fingertips, same silicone) and grip force, through the release,
 // pivot and wrist-rotate scenarios (scenarios.hpp), predicted and measured side by side; the
 // normalised comparison of the paper (beta = 1, same a) next to the physical one (MODEL.md

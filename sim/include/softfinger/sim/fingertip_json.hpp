@@ -1,5 +1,5 @@
 #pragma once
-// The fingertip object every `softfinger` command that reports a fingertip writes (issue 3):
+// The fingertip object every `softfinger` command that reports a fingertip writes:
 //
 //   {"shape": "hemicylinder" | "hemisphere", "radius": R (m), "length": L (m, null for a
 //    hemisphere), "mu": mu, "k": k (number or "inf"), "c": c (m / N^gamma), "gamma": gamma}

@@ -1,5 +1,5 @@
 #pragma once
-// The canonical pinch scene (issue 3): a free box squeezed along x between two fingertips, then
+// The canonical pinch scene: a free box squeezed along x between two fingertips, then
 // loaded along z (tangential) and about x (the patch normal) in the direction theta of the
 // normalised limit-surface plane,
 //

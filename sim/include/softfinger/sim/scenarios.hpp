@@ -1,5 +1,5 @@
 #pragma once
-// Headless grasp scenarios of issue 4: the gripper of urdf/gripper_<shape>.urdf holds an object
+// Headless grasp scenarios: the gripper of urdf/gripper_<shape>.urdf holds an object
 // of urdf/ under gravity (z down, 9.81 m/s^2), with the soft-finger plugin on both fingertips.
 // Each scenario computes a model prediction from models/ (MODEL.md sections 3, 5 and 6; never
 // from the plugin) and measures the same quantity in the simulation.
@@ -87,6 +87,7 @@ struct ScenarioOptions {
   bool warm_starting = true;
   bool randomize_order = false;  // SOLVER_RANDMIZE_ORDER
   bool split_impulse = true;
+  bool joint_coupling = false;  // plugin::SoftFingerSolver::set_joint_coupling
   bool record_trace = false;
 };
 
@@ -124,6 +125,7 @@ struct ScenarioResult {
   int solver_iterations = 100;
   double time_step = 1e-3;  // s
   bool warm_starting = true, randomize_order = false, split_impulse = true;
+  bool joint_coupling = false;
   NamedValues predicted;
   NamedValues measured;
   // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for

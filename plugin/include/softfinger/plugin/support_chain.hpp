@@ -1,0 +1,90 @@
+#pragma once
+// The joint rows that hold a fingertip: solved together with its patch.
+//
+// Why. A fingertip is usually a light link on a finger on a palm. The moment and the tangential
+// force a patch takes from the object have to reach the palm through the fingertip's and the
+// finger's joint rows. Solved one row after another (Gauss-Seidel), each iteration passes on
+// only part of it: for an object of inertia I_o on a link of inertia I_l fixed to the palm, the
+// error left after one sweep is I_o / (I_o + I_l) of the error before it (0.87 for the prepared
+// grippers' box on its finger, 0.997 on the fingertip link alone), so at Bullet's default 10
+// iterations the grasp creeps and rocks, and a warm start that the patch takes over from the
+// previous step is not carried by the joints, which have none (Bullet never warm-starts joint
+// rows).
+//
+// What. The support chain of a patch is the set of bilateral joint rows (bounds +-infinity: the
+// locked directions of joints; not motors or limits) reachable from the fingertip through
+// movable bodies, stopping at static or kinematic bodies and never entering the object. With
+// those rows c and the patch rows p as one block, and the joint rows solved exactly (A dl_c =
+// -r_c - G^T dp), the patch sees the effective mass and twist
+//
+//     K' = K - G A^-1 G^T,   w' = w - G A^-1 r_c,
+//
+// (the Schur complement of A, the rows' Delassus matrix plus their CFM), and each patch change dp
+// comes with the joint impulses dl_c = -A^-1 (r_c + G^T dp) that keep the chain's rows satisfied.
+// G = J_p M^-1 J_c^T couples the patch's rows with the chain's through the bodies they share.
+#include <BulletDynamics/ConstraintSolver/btSolverBody.h>
+#include <BulletDynamics/ConstraintSolver/btSolverConstraint.h>
+
+#include <Eigen/Core>
+
+namespace softfinger::plugin {
+
+// Largest number of joint rows in one chain; beyond it the nearest rows (breadth first from the
+// fingertip) are kept, which still is a valid block of the Gauss-Seidel sweep.
+inline constexpr int kMaxSupportRows = 40;
+
+// One side of a joint row: its Jacobian J_b and the velocity change per unit impulse M_b^-1 J_b^T
+// exactly as Bullet applies it.
+struct JointRowSide {
+  int body = -1;
+  Eigen::Matrix<double, 6, 1> jacobian = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> response = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+struct SupportChain {
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSupportRows, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSupportRows, kMaxSupportRows>;
+  using Coupling = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSupportRows>;
+
+  int count = 0;
+  int rows[kMaxSupportRows];  // indices into Bullet's non-contact row pool
+  JointRowSide sides[kMaxSupportRows][2];
+  Matrix inverse;             // A^-1
+
+  // Finds the chain of the fingertips' solver bodies (never crossing the object's) among
+  // Bullet's joint rows of this solve, breadth first from the fingertips, and factorises A.
+  void gather(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
+              const btAlignedObjectArray<btSolverBody>& bodies, const int* fingertip_bodies,
+              int fingertip_count, int object_body);
+
+  // G for the patch rows of one fingertip: rows t1, t2 (linear t_k, angular arm x t_k) and spin
+  // (angular n), entered with the sign they have in the patch twist (fingertip side: minus).
+  Coupling coupling(int fingertip_body, const btVector3& t1, const btVector3& t2, const btVector3& n,
+                    const btVector3& arm_fingertip) const;
+
+  // r_c: each row's velocity error (m/s or rad/s along its Jacobian) at the bodies' current
+  // velocities, including its bias and CFM (zero when Bullet's own row solve would change
+  // nothing).
+  Vector residual(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
+                  const btAlignedObjectArray<btSolverBody>& bodies) const;
+
+  // Applies dl_c = -A^-1 load to the rows (their accumulated impulses) and bodies; load is
+  // r_c + G^T dp for a patch change dp.
+  void carry(btAlignedObjectArray<btSolverConstraint>& joint_rows, btAlignedObjectArray<btSolverBody>& bodies,
+             const Vector& load) const;
+};
+
+// One patch with its own chain: G, G A^-1 and the Schur term G A^-1 G^T.
+struct PatchSupport {
+  SupportChain chain;
+  SupportChain::Coupling coupling;  // G
+  SupportChain::Coupling response;  // G A^-1
+
+  // Returns G A^-1 G^T (zero without a chain).
+  Eigen::Matrix3d prepare(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
+                          const btAlignedObjectArray<btSolverBody>& bodies, int fingertip_body, int object_body,
+                          const btVector3& t1, const btVector3& t2, const btVector3& n,
+                          const btVector3& arm_fingertip);
+};
+
+}  // namespace softfinger::plugin
