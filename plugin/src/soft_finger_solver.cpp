@@ -255,16 +255,19 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
       ++patch.row_count;
     }
   }
+  gather_grasps();
   for (Patch& patch : patches_) prepare_patch(patch, info);
   prepare_grasps(info);
 }
 
-void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
+// The patches that share a movable object, and the joint rows behind their fingertips.
+void SoftFingerSolver::gather_grasps() {
   grasps_.clear();
+  for (Patch& patch : patches_) patch.grasp = -1;
   if (!joint_coupling_) return;
   for (int i = 0; i < int(patches_.size()); ++i) {
     const Patch& patch = patches_[i];
-    if (!patch.block.active || m_tmpSolverBodyPool[patch.solver_body_object].m_originalBody == nullptr) continue;
+    if (m_tmpSolverBodyPool[patch.solver_body_object].m_originalBody == nullptr) continue;
     Grasp* grasp = nullptr;
     for (Grasp& g : grasps_)
       if (g.solver_body_object == patch.solver_body_object) grasp = &g;
@@ -277,11 +280,22 @@ void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
   }
   // One patch on an object is already solved exactly by its own block.
   std::erase_if(grasps_, [](const Grasp& g) { return g.patch_count < 2; });
+  for (int g = 0; g < int(grasps_.size()); ++g) {
+    Grasp& grasp = grasps_[g];
+    int tips[kMaxGraspPatches] = {};
+    for (int i = 0; i < grasp.patch_count; ++i) {
+      patches_[grasp.patches[i]].grasp = g;
+      tips[i] = patches_[grasp.patches[i]].solver_body_fingertip;
+    }
+    grasp.chain.gather(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, tips, grasp.patch_count,
+                       grasp.solver_body_object);
+  }
+}
+
+// The grasps' joint block H and its even-share weights, once their patches are prepared.
+void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
   for (Grasp& grasp : grasps_) {
     const int k = grasp.patch_count;
-    int tips[kMaxGraspPatches];
-    for (int i = 0; i < k; ++i) tips[i] = patches_[grasp.patches[i]].solver_body_fingertip;
-    grasp.chain.gather(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, tips, k, grasp.solver_body_object);
     // H: each patch's K, the patches' coupling through the object (and through a fingertip they
     // share), less the chain's Schur term G A^-1 G^T.
     GraspBlock::Matrix H = GraspBlock::Matrix::Zero(3 * k, 3 * k);
@@ -439,9 +453,11 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
                 to_bullet(patch.object_mass.inverse_mass), to_bullet(patch.fingertip_mass.inverse_mass),
                 matrix(patch.object_mass.inverse_inertia), matrix(patch.fingertip_mass.inverse_inertia)};
   // The fingertip as its joints hold it (support_chain.hpp): K' = K - G A^-1 G^T.
-  patch.support.chain.count = 0;
+  patch.support.own.count = 0;
+  patch.support.shared = nullptr;
   if (joint_coupling_)
     effective_mass -= patch.support.prepare(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool,
+                                            patch.grasp >= 0 ? &grasps_[patch.grasp].chain : nullptr,
                                           patch.solver_body_fingertip, patch.solver_body_object, t1, t2, n,
                                           patch.fast.arm_fingertip);
   patch.block.prepare(0.5 * (effective_mass + effective_mass.transpose()));
@@ -467,9 +483,9 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
       const Eigen::Vector3d start = patch.block.warm_start(previous, patch.mu * impulse, moment_limit);
       apply(patch, start);
       // The joints take the warm start over at once (they have none of their own).
-      if (patch.support.chain.count > 0) {
+      if (patch.support.chain().count > 0) {
         const SupportChain::Vector load = patch.support.coupling.transpose() * start;
-        patch.support.chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
+        patch.support.chain().carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
       }
     }
     break;
@@ -587,7 +603,7 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
       force_limit = patch.mu * impulse;
       moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
     }
-    const SupportChain& chain = patch.support.chain;
+    const SupportChain& chain = patch.support.chain();
     const SupportChain::Vector chain_error = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
     Eigen::Vector3d twist_seen = twist(patch);
     if (chain.count > 0) twist_seen -= patch.support.response * chain_error;

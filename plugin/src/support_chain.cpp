@@ -30,8 +30,10 @@ bool bilateral(const btSolverConstraint& row) {
   return row.m_lowerLimit <= -BT_LARGE_FLOAT && row.m_upperLimit >= BT_LARGE_FLOAT && row.m_jacDiagABInv != 0;
 }
 
-JointRowSide side(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, bool a) {
-  JointRowSide s;
+}  // namespace
+
+RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, bool a) {
+  RowSide s;
   s.body = a ? row.m_solverBodyIdA : row.m_solverBodyIdB;
   const btSolverBody& b = bodies[s.body];
   if (b.m_originalBody == nullptr) return s;  // the fixed body: no velocity, no response
@@ -45,7 +47,33 @@ JointRowSide side(const btSolverConstraint& row, const btAlignedObjectArray<btSo
   return s;
 }
 
-}  // namespace
+double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies) {
+  const btSolverBody& a = bodies[row.m_solverBodyIdA];
+  const btSolverBody& b = bodies[row.m_solverBodyIdB];
+  // Bullet's rows see only the velocity change of this solve (the rest is in m_rhs).
+  const btScalar velocity = row.m_contactNormal1.dot(a.m_deltaLinearVelocity) +
+                            row.m_relpos1CrossNormal.dot(a.m_deltaAngularVelocity) +
+                            row.m_contactNormal2.dot(b.m_deltaLinearVelocity) +
+                            row.m_relpos2CrossNormal.dot(b.m_deltaAngularVelocity);
+  return double(velocity) +
+         (double(row.m_cfm) * double(row.m_appliedImpulse) - double(row.m_rhs)) / double(row.m_jacDiagABInv);
+}
+
+void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse) {
+  row.m_appliedImpulse += impulse;
+  btSolverBody& a = bodies[row.m_solverBodyIdA];
+  btSolverBody& b = bodies[row.m_solverBodyIdB];
+  a.internalApplyImpulse(row.m_contactNormal1 * a.internalGetInvMass(), row.m_angularComponentA, impulse);
+  b.internalApplyImpulse(row.m_contactNormal2 * b.internalGetInvMass(), row.m_angularComponentB, impulse);
+}
+
+double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
+  double sum = 0.0;
+  for (const RowSide& si : i)
+    for (const RowSide& sj : j)
+      if (si.body == sj.body && si.body >= 0) sum += si.jacobian.dot(sj.response);
+  return sum;
+}
 
 void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
                           const btAlignedObjectArray<btSolverBody>& bodies, const int* fingertip_bodies,
@@ -80,18 +108,15 @@ void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_
   if (count == 0) return;
 
   for (int i = 0; i < count; ++i) {
-    sides[i][0] = side(joint_rows[rows[i]], bodies, true);
-    sides[i][1] = side(joint_rows[rows[i]], bodies, false);
+    sides[i][0] = row_side(joint_rows[rows[i]], bodies, true);
+    sides[i][1] = row_side(joint_rows[rows[i]], bodies, false);
   }
   // A = J_c M^-1 J_c^T + diag(c): rows couple through the bodies they share. Bullet's fixed
   // point of a row, rhs = lambda cfm + (J dv) jacDiagABInv, is J dv + (cfm / jacDiagABInv)
   // lambda = rhs / jacDiagABInv: the CFM term c.
   Matrix A = Matrix::Zero(count, count);
   for (int i = 0; i < count; ++i) {
-    for (int j = 0; j < count; ++j)
-      for (const JointRowSide& si : sides[i])
-        for (const JointRowSide& sj : sides[j])
-          if (si.body == sj.body) A(i, j) += si.jacobian.dot(sj.response);
+    for (int j = 0; j < count; ++j) A(i, j) = row_coupling(sides[i], sides[j]);
     const btSolverConstraint& row = joint_rows[rows[i]];
     A(i, i) += double(row.m_cfm) / double(row.m_jacDiagABInv);
   }
@@ -122,38 +147,31 @@ SupportChain::Coupling SupportChain::coupling(int fingertip_body, const btVector
                                  -stack(btVector3(0, 0, 0), n)};
   Coupling G = Coupling::Zero(3, count);
   for (int j = 0; j < count; ++j)
-    for (const JointRowSide& sj : sides[j])
+    for (const RowSide& sj : sides[j])
       if (sj.body == fingertip_body)
         for (int k = 0; k < 3; ++k) G(k, j) += patch_rows[k].dot(sj.response);
   return G;
 }
 
 Eigen::Matrix3d PatchSupport::prepare(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
-                                      const btAlignedObjectArray<btSolverBody>& bodies, int fingertip_body,
-                                      int object_body, const btVector3& t1, const btVector3& t2,
-                                      const btVector3& n, const btVector3& arm_fingertip) {
-  chain.gather(joint_rows, bodies, &fingertip_body, 1, object_body);
-  if (chain.count == 0) return Eigen::Matrix3d::Zero();
-  coupling = chain.coupling(fingertip_body, t1, t2, n, arm_fingertip);
-  response = coupling * chain.inverse;
+                                      const btAlignedObjectArray<btSolverBody>& bodies,
+                                      const SupportChain* shared_chain, int fingertip_body, int object_body,
+                                      const btVector3& t1, const btVector3& t2, const btVector3& n,
+                                      const btVector3& arm_fingertip) {
+  shared = shared_chain;
+  own.count = 0;
+  if (shared == nullptr) own.gather(joint_rows, bodies, &fingertip_body, 1, object_body);
+  const SupportChain& c = chain();
+  if (c.count == 0) return Eigen::Matrix3d::Zero();
+  coupling = c.coupling(fingertip_body, t1, t2, n, arm_fingertip);
+  response = coupling * c.inverse;
   return response * coupling.transpose();
 }
 
 SupportChain::Vector SupportChain::residual(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
                                             const btAlignedObjectArray<btSolverBody>& bodies) const {
   Vector r(count);
-  for (int i = 0; i < count; ++i) {
-    const btSolverConstraint& row = joint_rows[rows[i]];
-    const btSolverBody& a = bodies[row.m_solverBodyIdA];
-    const btSolverBody& b = bodies[row.m_solverBodyIdB];
-    // Bullet's rows see only the velocity change of this solve (the rest is in m_rhs).
-    const btScalar velocity = row.m_contactNormal1.dot(a.m_deltaLinearVelocity) +
-                              row.m_relpos1CrossNormal.dot(a.m_deltaAngularVelocity) +
-                              row.m_contactNormal2.dot(b.m_deltaLinearVelocity) +
-                              row.m_relpos2CrossNormal.dot(b.m_deltaAngularVelocity);
-    r(i) = double(velocity) +
-           (double(row.m_cfm) * double(row.m_appliedImpulse) - double(row.m_rhs)) / double(row.m_jacDiagABInv);
-  }
+  for (int i = 0; i < count; ++i) r(i) = row_velocity_error(joint_rows[rows[i]], bodies);
   return r;
 }
 
@@ -162,15 +180,7 @@ void SupportChain::carry(btAlignedObjectArray<btSolverConstraint>& joint_rows,
   if (count == 0) return;
   Vector change(count);
   change.noalias() = -(inverse * load);
-  for (int i = 0; i < count; ++i) {
-    btSolverConstraint& row = joint_rows[rows[i]];
-    const btScalar impulse = btScalar(change(i));
-    row.m_appliedImpulse += impulse;
-    btSolverBody& a = bodies[row.m_solverBodyIdA];
-    btSolverBody& b = bodies[row.m_solverBodyIdB];
-    a.internalApplyImpulse(row.m_contactNormal1 * a.internalGetInvMass(), row.m_angularComponentA, impulse);
-    b.internalApplyImpulse(row.m_contactNormal2 * b.internalGetInvMass(), row.m_angularComponentB, impulse);
-  }
+  for (int i = 0; i < count; ++i) apply_row_impulse(joint_rows[rows[i]], bodies, btScalar(change(i)));
 }
 
 }  // namespace softfinger::plugin

@@ -50,6 +50,9 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   scene.grasp(grip_force);
 
   const double start_pitch = scene.wrist_pitch();  // pi/2: hanging
+  const btVector3 start_axis = scene.object_link_pose().getBasis().getColumn(0);
+  const double start_bar_angle =
+      std::atan2(std::hypot(double(start_axis.x()), double(start_axis.y())), -double(start_axis.z()));
   const double dt = scene.time_step();
   OnsetDetector detector;
   double theta = 0.0, rate = 0.0, t = 0.0;
@@ -72,6 +75,7 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
     const double bar_angle =
         std::atan2(std::hypot(double(axis.x()), double(axis.y())), -double(axis.z()));
     result.measured = {{"onset_angle_rad", bar_angle},
+                       {"bar_angle_at_start_rad", start_bar_angle},
                        {"wrist_angle_at_motion_start_rad", *detector.onset()},
                        {"onset_time_s", detector.onset_time()}};
     if (predicted && *predicted > 0.0) result.ratio = bar_angle / *predicted;

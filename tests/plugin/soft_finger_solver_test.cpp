@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -373,6 +374,49 @@ TEST(SoftFingerSolver, RegistrationEndsWhenTheBodyLeavesTheWorld) {
   EXPECT_LT(slide, 1e-4);  // with the fingertip's mu 0 it would have slid 0.25 m
   w.world.removeRigidBody(plain);
   plain->~btRigidBody();
+}
+
+// The joint coupling: a light fingertip (5 g, 2e-7 kg m^2) fixed by a joint to a static palm
+// carries a box (200 g) pressed on it at 2 N and twisted at half the patch's moment limit. The
+// twist has to pass through the fingertip and its joint; row after row, each iteration passes on
+// I_tip / (I_tip + I_box) of it, so at Bullet's 10 iterations the box creeps. With the joint
+// coupling the patch is solved with the joint's rows and the box holds.
+double twisted_box_spin(bool joint_coupling) {
+  World w;
+  w.world.getSolverInfo().m_numIterations = 10;
+  w.solver.set_joint_coupling(joint_coupling);
+  btRigidBody& palm = w.add(std::make_unique<btBoxShape>(btVector3(0.01, 0.01, 0.01)), 0.0, btVector3(0.5, 0, 0));
+  btRigidBody& tip = w.add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.005, btVector3(0, 0, 0));
+  btRigidBody& box = w.add(std::make_unique<btBoxShape>(btVector3(0.03, 0.03, 0.01)), 0.2, btVector3(0, 0, 0.02));
+  box.setLinearFactor(btVector3(0, 0, 1));  // it can press down and spin about z, nothing else
+  box.setAngularFactor(btVector3(0, 0, 1));
+  btFixedConstraint joint(palm, tip, btTransform(btQuaternion::getIdentity(), btVector3(-0.5, 0, 0)),
+                          btTransform::getIdentity());
+  w.world.addConstraint(&joint, /*disableCollisionsBetweenLinkedBodies=*/true);
+  w.solver.register_fingertip(tip, hemisphere());
+  const double dt = 1e-3, N = 2.0;
+  double torque = 0.0;
+  double spin = 0.0;
+  for (int i = 0; i < 1500; ++i) {
+    box.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+    box.applyTorque(btVector3(0, 0, btScalar(torque)));
+    w.step(dt);
+    const PatchReport* r = report_for(w.solver, &tip);
+    if (i == 300 && r != nullptr) torque = 0.5 * r->moment_limit;  // from here on: half the limit
+    if (i >= 1000) spin = std::max(spin, std::abs(double(box.getAngularVelocity().z())));
+  }
+  w.world.removeConstraint(&joint);
+  EXPECT_GT(torque, 0.0);
+  return spin;
+}
+
+TEST(SoftFingerSolver, JointCouplingCarriesTheTwistThroughTheFingertipsJoint) {
+  const double uncoupled = twisted_box_spin(false);
+  const double coupled = twisted_box_spin(true);
+  // Measured: 0 rad/s coupled; 0.195 rad/s without the coupling (the mechanism: the same scene,
+  // solved row by row, creeps).
+  EXPECT_LT(coupled, 1e-5) << "uncoupled " << uncoupled;
+  EXPECT_GT(uncoupled, 1e-2);
 }
 
 TEST(SoftFingerSolver, RefusesMisuseWithAClearError) {

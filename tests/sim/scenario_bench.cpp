@@ -1,8 +1,10 @@
 // Performance of the grasp scenarios, measured, never asserted:
-//   BM_Hold/iterations:N  the hold scenario at dt = 1 ms; counter real_time_factor = simulated
-//                         seconds per wall second. N = 100 is what the scenarios use; N = 10
-//                         (Bullet's default) is the baseline in the same run, so the cost of the
-//                         iterations shows as a ratio (scenarios.hpp explains why 100).
+//   BM_Hold/iterations:N/coupling:C  the hold scenario at dt = 1 ms; counter real_time_factor
+//                         = simulated seconds per wall second. N = 100 is what the scenarios use;
+//                         N = 10 (Bullet's default) is the baseline in the same run, so the cost
+//                         of the iterations shows as a ratio (scenarios.hpp explains why 100).
+//                         C = 1: the solver's joint coupling on (accurate at 10 iterations), to
+//                         be read against 100 iterations without it.
 //   BM_Compare            the wall time of `softfinger compare`'s computation (target < 60 s on
 //                         one core); counter simulations.
 // Run: ./tests/scenario_bench  (Release build; the machine's other load shows in the numbers).
@@ -23,6 +25,7 @@ void BM_Hold(benchmark::State& state) {
   o.shape = softfinger::models::FingertipShape::hemicylinder;
   o.urdf_dir = softfinger::sim::urdf_directory();
   o.solver_iterations = int(state.range(0));
+  o.joint_coupling = state.range(1) != 0;
   double simulated = 0.0, wall = 0.0;
   long steps = 0;
   for (auto _ : state) {
@@ -35,7 +38,12 @@ void BM_Hold(benchmark::State& state) {
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["us_per_step"] = 1e6 * wall / double(steps);
 }
-BENCHMARK(BM_Hold)->ArgName("iterations")->Arg(100)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hold)
+    ->ArgNames({"iterations", "coupling"})
+    ->Args({100, 0})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Compare(benchmark::State& state) {
   softfinger::sim::CompareOptions o;

@@ -196,6 +196,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block
     bool held = false;     // solved with its grasp in this iteration
+    int grasp = -1;        // index into grasps_ if its object is held by several patches
     // lambda a mu at normal impulse cached_impulse and its exponent e = d ln(lambda a)/d ln N,
     // for the iterations (see torsion_per_impulse).
     double cached_impulse = -1.0, cached_torsion = 0.0, cached_exponent = 0.0;
@@ -238,6 +239,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
+  void gather_grasps();
   void prepare_grasps(const btContactSolverInfo& info);
   bool solve_grasp(Grasp& grasp, double time_step);
 

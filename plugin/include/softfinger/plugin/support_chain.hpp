@@ -33,13 +33,28 @@ namespace softfinger::plugin {
 // fingertip) are kept, which still is a valid block of the Gauss-Seidel sweep.
 inline constexpr int kMaxSupportRows = 40;
 
-// One side of a joint row: its Jacobian J_b and the velocity change per unit impulse M_b^-1 J_b^T
-// exactly as Bullet applies it.
-struct JointRowSide {
+// One side of a solver row (a joint's, a contact's or a patch's): its Jacobian J_b on one body
+// and the velocity change per unit impulse M_b^-1 J_b^T exactly as Bullet applies it. body is
+// the solver body's index; a side on Bullet's fixed body has zero Jacobian and response.
+struct RowSide {
   int body = -1;
   Eigen::Matrix<double, 6, 1> jacobian = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> response = Eigen::Matrix<double, 6, 1>::Zero();
 };
+
+// Side A (a = true) or B of one of Bullet's rows.
+RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, bool a);
+
+// A Bullet row's velocity error along its Jacobian at the bodies' current velocities, with its
+// bias and CFM: Bullet's fixed point rhs = lambda cfm + (J dv) jacDiagABInv, written as
+// J dv + (cfm lambda - rhs) / jacDiagABInv (zero when Bullet's own row solve changes nothing).
+double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies);
+
+// Adds impulse to a Bullet row's accumulated impulse and applies it to its bodies as Bullet does.
+void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse);
+
+// sum over the sides of two rows that act on the same body of J_i . M^-1 J_j^T.
+double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]);
 
 struct SupportChain {
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSupportRows, 1>;
@@ -48,7 +63,7 @@ struct SupportChain {
 
   int count = 0;
   int rows[kMaxSupportRows];  // indices into Bullet's non-contact row pool
-  JointRowSide sides[kMaxSupportRows][2];
+  RowSide sides[kMaxSupportRows][2];
   Matrix inverse;             // A^-1
 
   // Finds the chain of the fingertips' solver bodies (never crossing the object's) among
@@ -74,17 +89,22 @@ struct SupportChain {
              const Vector& load) const;
 };
 
-// One patch with its own chain: G, G A^-1 and the Schur term G A^-1 G^T.
+// One patch with its chain: G, G A^-1 and the Schur term G A^-1 G^T. The chain is its own, or
+// that of the grasp the patch belongs to (the rows behind all of the grasp's fingertips: a
+// larger block, as exact, and factorised once for all its patches).
 struct PatchSupport {
-  SupportChain chain;
+  SupportChain own;
+  const SupportChain* shared = nullptr;
   SupportChain::Coupling coupling;  // G
   SupportChain::Coupling response;  // G A^-1
 
-  // Returns G A^-1 G^T (zero without a chain).
+  const SupportChain& chain() const { return shared != nullptr ? *shared : own; }
+
+  // With shared == nullptr gathers the patch's own chain. Returns G A^-1 G^T (zero without one).
   Eigen::Matrix3d prepare(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
-                          const btAlignedObjectArray<btSolverBody>& bodies, int fingertip_body, int object_body,
-                          const btVector3& t1, const btVector3& t2, const btVector3& n,
-                          const btVector3& arm_fingertip);
+                          const btAlignedObjectArray<btSolverBody>& bodies, const SupportChain* shared_chain,
+                          int fingertip_body, int object_body, const btVector3& t1, const btVector3& t2,
+                          const btVector3& n, const btVector3& arm_fingertip);
 };
 
 }  // namespace softfinger::plugin
