@@ -21,19 +21,19 @@
 namespace softfinger::sim::detail {
 namespace {
 
-// The turn: spin-up to kFastWristRate over kWristBlendS, fast while the mean patch utilisation is
-// below kSlowRampUtilisation, then a smooth blend over kWristBlendS to kSlowWristRate. The
-// blends' angular accelerations (<= 0.3 rad/s^2, I alpha <= 5e-4 N m for the default bar) stay
-// well inside the moment capacity. The slow rate sets the overshoot of the bar past theta* (see
-// above): omega / sqrt(W e cos(theta*) / I), 0.4 % for the default bar at theta* = 66 degrees.
-constexpr double kFastWristRate = 0.3;   // rad/s
-constexpr double kSlowWristRate = 0.02;  // rad/s
-constexpr double kWristBlendS = 1.0;     // s
-
-double blend(double from, double to, double fraction) {
-  const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * std::clamp(fraction, 0.0, 1.0));
-  return from + (to - from) * s;
-}
+// The turn. The wrist's rate follows a target that falls from kFastWristRate to kSlowWristRate
+// over the last kWristSlowingWidth of the mean patch utilisation (a speed choice only: the onset
+// is detected from motion), and never changes faster than kWristAcceleration. The bound on the
+// angular acceleration matters as soon as the grasp is stiff: the fingertips have to turn the bar
+// with the wrist, and the moment I alpha that takes comes off (or on top of) the gravity moment
+// the patches hold. A wrist that brakes hard just before theta* carries the bar past it on the
+// moment its own braking takes off the patches, and the bar slips late (measured +4 % for the
+// hemisphere at e = 30 mm with a 0.1 s braking from 0.3 rad/s). The slow rate sets the overshoot
+// of the bar past theta* (see above): omega / sqrt(W e cos(theta*) / I).
+constexpr double kFastWristRate = 0.1;       // rad/s
+constexpr double kSlowWristRate = 0.02;      // rad/s
+constexpr double kWristAcceleration = 0.1;   // rad/s^2, largest change of the rate
+constexpr double kWristSlowingWidth = 0.35;  // of the utilisation, below 1
 
 }  // namespace
 
@@ -55,15 +55,13 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
       std::atan2(std::hypot(double(start_axis.x()), double(start_axis.y())), -double(start_axis.z()));
   const double dt = scene.time_step();
   OnsetDetector detector;
-  double theta = 0.0, rate = 0.0, t = 0.0;
-  std::optional<double> slow_from;  // time the blend to the slow rate began
+  double theta = 0.0, rate = 0.0;
   bool found = false;
   while (!found && theta < 0.5 * std::numbers::pi) {
-    t += dt;
-    if (!slow_from && snapshot(scene).mean_utilisation >= kSlowRampUtilisation) slow_from = t;
-    rate = slow_from ? blend(std::min(kFastWristRate, rate), kSlowWristRate,
-                             (t - *slow_from) / kWristBlendS)
-                     : blend(0.0, kFastWristRate, t / kWristBlendS);
+    const double margin =
+        std::clamp((1.0 - snapshot(scene).mean_utilisation) / kWristSlowingWidth, 0.0, 1.0);
+    const double target = kSlowWristRate + (kFastWristRate - kSlowWristRate) * margin;
+    rate = std::clamp(target, rate - kWristAcceleration * dt, rate + kWristAcceleration * dt);
     theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
     scene.set_wrist_pitch(start_pitch - theta);
     scene.step();

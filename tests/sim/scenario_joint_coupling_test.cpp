@@ -49,8 +49,8 @@ TEST_P(JointCoupling, WristRotateOnsetAtTenIterations) {
   if (GetParam() == models::FingertipShape::hemicylinder) o.grip_force = 4.0;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.ratio);
-  // Measured: -0.04 % (hemicylinder, 4 N), +0.34 % (hemisphere); without the coupling the bar
-  // slips at 0.034 and 0.023 of the predicted angle.
+  // Measured: -0.02 % (hemicylinder, 4 N), +0.35 % (hemisphere); without the coupling the bar
+  // slips at 0.08 and 0.05 of the predicted angle.
   EXPECT_NEAR(*r.ratio, 1.0, 0.01);
 }
 

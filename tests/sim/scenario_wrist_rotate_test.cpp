@@ -21,9 +21,9 @@ TEST_P(WristRotateOnset, AngleWithinTwoPercentOfEllipse) {
   const double predicted = value(r.predicted, "onset_angle_rad");
   const double measured = value(r.measured, "onset_angle_rad");
   EXPECT_LT(measured, 0.5 * std::numbers::pi);
-  // Within 2 %. Measured (slow final turn at 0.02 rad/s): hemicylinder -0.1 % (3 N),
-  // +0.3 % (4 N); hemisphere -0.8 % (4 N), +0.2 % (8 N). The remaining error is the bar's
-  // overshoot past theta* and the grasp's vibration at small angles (scenario_wrist_rotate.cpp).
+  // Within 2 %. Measured (slow final turn at 0.02 rad/s, the wrist's angular acceleration
+  // bounded): hemicylinder -0.4 % (3 N), -0.2 % (4 N); hemisphere -0.5 % (4 N), -0.2 % (8 N).
+  // The remaining error is the bar's overshoot past theta* (scenario_wrist_rotate.cpp).
   EXPECT_NEAR(measured / predicted, 1.0, 0.02)
       << "measured " << measured << " rad, predicted " << predicted << " rad";
 }
