@@ -658,7 +658,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     const double radius = fingertips_[patch.fingertip].description.radius;
     double deepest = 0.0;
     for (int i = 0; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
-    r.outside_model = l.half_width > radius / 3.0 || -deepest > radius / 5.0;
+    r.outside_model = l.half_width > radius / 2.0 || -deepest > radius / 5.0;
     reports_.push_back(r);
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),

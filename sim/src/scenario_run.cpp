@@ -97,6 +97,7 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
       break;
   }
   result.steps = scene.steps();
+  result.steps_outside_model = scene.steps_outside_model();
   result.sim_time_s = scene.time();
   result.trace = std::move(scene.trace());
   result.wall_s =
@@ -137,6 +138,8 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
   out["slipped"] = r.slipped;
   out["sim_time_s"] = json_number(r.sim_time_s);
   out["steps"] = r.steps;
+  out["outside_model"] = r.steps_outside_model > 0;
+  out["steps_outside_model"] = r.steps_outside_model;
   out["wall_s"] = json_number(r.wall_s);
   return out;
 }
@@ -163,6 +166,7 @@ std::string scenario_text(const ScenarioResult& r) {
   line("slipped", r.slipped ? "yes" : "no");
   line("sim time (s)", exact_number(r.sim_time_s));
   line("steps", std::to_string(r.steps));
+  line("steps outside the model", std::to_string(r.steps_outside_model));
   line("wall (s)", exact_number(r.wall_s));
   return text;
 }

@@ -193,6 +193,11 @@ void ScenarioScene::set_lift(double z) { handle_->set_lift(z); }
 void ScenarioScene::step() {
   world_->stepSimulation(btScalar(dt_), 0, btScalar(dt_));
   ++steps_;
+  for (const plugin::PatchReport& r : solver_->patch_reports())
+    if (r.outside_model) {
+      ++steps_outside_model_;
+      break;
+    }
   if (scenario_.options.record_trace) record_trace();
 }
 

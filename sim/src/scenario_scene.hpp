@@ -60,6 +60,8 @@ class ScenarioScene {
   double time_step() const { return dt_; }
   double time() const { return double(steps_) * dt_; }
   long steps() const { return steps_; }
+  // Steps in which a fingertip patch was outside the model (PatchReport::outside_model).
+  long steps_outside_model() const { return steps_outside_model_; }
   double mass() const { return mass_; }
   double weight() const { return mass_ * kGravity; }
   const plugin::FingertipDescription& fingertip() const { return fingertip_; }
@@ -108,6 +110,7 @@ class ScenarioScene {
   btTransform reference_in_tip_ = btTransform::getIdentity();  // object in the left tip frame
   btVector3 grip_centre_in_object_{0, 0, 0};                   // object frame
   long steps_ = 0;
+  long steps_outside_model_ = 0;
   std::vector<TraceSample> trace_;
 };
 

@@ -87,8 +87,9 @@ struct PatchReport {
   PatchRegime regime = PatchRegime::stick;
   btVector3 slip_velocity{0, 0, 0};  // m/s, world, tangential
   double slip_spin = 0.0;            // rad/s about the normal
-  // The contact is outside what the model covers: the half-width a above a third of the
-  // fingertip radius (the small-contact assumption of Hertz's law and of the fits), or a point
+  // The contact is outside what the model covers: the half-width a above half the fingertip
+  // radius (Hertz's law and the fits assume a small against R; the grippers of urdf/ stay below
+  // R/2 up to their largest grip force, 21 N: a = 4.9 mm for R = 10 mm), or a point
   // deeper than a fifth of the radius (interpenetration, for example a static or kinematic
   // fingertip pushed into a body). The plugin still applies the law with that a; the flag says
   // that the result is not the model's.

@@ -126,6 +126,10 @@ struct ScenarioResult {
   double time_step = 1e-3;  // s
   bool warm_starting = true, randomize_order = false, split_impulse = true;
   bool joint_coupling = false;
+  // Steps in which a fingertip patch was outside the model (its half-width above R/3 or a point
+  // deeper than R/5: interference, not a soft contact); the JSON's "outside_model" is their
+  // number > 0.
+  long steps_outside_model = 0;
   NamedValues predicted;
   NamedValues measured;
   // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for
