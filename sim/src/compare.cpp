@@ -39,6 +39,8 @@ class Runner {
     o.urdf_dir = options_.urdf_dir;
     o.grip_force = grip;
     o.offset = offset;
+    o.solver_iterations = options_.solver_iterations;
+    o.joint_coupling = options_.joint_coupling;
     return run_scenario(o);
   }
   int done() const { return done_; }
@@ -278,6 +280,7 @@ nlohmann::json compare_json(const CompareResult& r) {
   nlohmann::json out;
   out["grip_force"] = json_number(r.options.grip_force);
   out["offset"] = json_number(r.options.offset);
+  out["solver"] = {{"iterations", r.options.solver_iterations}, {"joint_coupling", r.options.joint_coupling}};
   out["bar_mass"] = json_number(r.mass);
   for (const ShapeComparison& s : r.shapes) {
     nlohmann::json shape;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <numbers>
 
@@ -123,10 +125,35 @@ TEST(CompareCli, WritesTheTableWithProgressOnStderr) {
 }
 
 TEST(CompareCli, RefusesBadArguments) {
-  const CliResult r = run_softfinger({"compare", "--offset", "-0.01"});
-  EXPECT_EQ(r.exit_code, 2);
-  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
-  EXPECT_NE(r.err.find("--offset"), std::string::npos);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--offset", "-0.01"}, {"--iterations", "0"}, {"--joint-coupling", "maybe"}}) {
+    std::vector<std::string> args = {"compare"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const CliResult r = run_softfinger(args);
+    EXPECT_EQ(r.exit_code, 2) << bad[0];
+    ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+    EXPECT_NE(r.err.find(bad[0]), std::string::npos) << r.err;
+  }
+}
+
+// At Bullet's default 10 iterations with the solver's joint coupling every onset of the table
+// stays within 1 % of the model (measured: release -0.11 %, pivot +0.19 % and -0.19 %,
+// wrist-rotate -0.02 % and +0.62 %), and the JSON says what it ran with.
+TEST(CompareCli, AtTenIterationsWithTheJointCoupling) {
+  const CliResult r =
+      run_softfinger({"compare", "--iterations", "10", "--joint-coupling", "on", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("solver").at("iterations"), 10);
+  EXPECT_TRUE(j.at("solver").at("joint_coupling").get<bool>());
+  int ratios = 0;
+  for (const auto& [shape, rows] : j.at("shapes").items())
+    for (const auto& [name, row] : rows.items())
+      if (row.is_object() && row.contains("ratio") && row.at("ratio").is_number()) {
+        ++ratios;
+        EXPECT_NEAR(row.at("ratio").get<double>(), 1.0, 0.01) << shape << " " << name;
+      }
+  EXPECT_EQ(ratios, 6);
 }
 
 }  // namespace

@@ -5,8 +5,9 @@
 //                         of the iterations shows as a ratio (scenarios.hpp explains why 100).
 //                         C = 1: the solver's joint coupling on (accurate at 10 iterations), to
 //                         be read against 100 iterations without it.
-//   BM_Compare            the wall time of `softfinger compare`'s computation (target < 60 s on
-//                         one core); counter simulations.
+//   BM_Compare/iterations:N/coupling:C  the wall time of `softfinger compare`'s computation
+//                         (target < 60 s on one core) at the scenarios' 100 iterations and at 10
+//                         with the joint coupling; counter simulations.
 // Run: ./tests/scenario_bench  (Release build; the machine's other load shows in the numbers).
 #include <benchmark/benchmark.h>
 
@@ -48,6 +49,8 @@ BENCHMARK(BM_Hold)
 void BM_Compare(benchmark::State& state) {
   softfinger::sim::CompareOptions o;
   o.urdf_dir = softfinger::sim::urdf_directory();
+  o.solver_iterations = int(state.range(0));
+  o.joint_coupling = state.range(1) != 0;
   int simulations = 0;
   for (auto _ : state) {
     const softfinger::sim::CompareResult r = softfinger::sim::run_compare(o);
@@ -55,6 +58,11 @@ void BM_Compare(benchmark::State& state) {
   }
   state.counters["simulations"] = simulations;
 }
-BENCHMARK(BM_Compare)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_Compare)
+    ->ArgNames({"iterations", "coupling"})
+    ->Args({100, 0})
+    ->Args({10, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace

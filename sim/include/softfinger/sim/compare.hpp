@@ -29,6 +29,9 @@ struct CompareOptions {
   // Offsets (m) of the measured points of the figures (the table's offset is added).
   std::vector<double> pivot_offsets = {0.01, 0.03};
   std::vector<double> wrist_offsets = {0.025, 0.03};
+  // The scenarios' solver settings (ScenarioOptions).
+  int solver_iterations = ScenarioOptions{}.solver_iterations;
+  bool joint_coupling = ScenarioOptions{}.joint_coupling;
   // Called before each simulation with (index from 1, count, what).
   std::function<void(int, int, const std::string&)> progress;
 };
