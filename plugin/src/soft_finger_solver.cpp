@@ -420,6 +420,17 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     // fingertip body's origin (the cylinder is centred on it): Bullet's cylinder reports a rim
     // point at one end, which would put the patch centre L/2 off.
     centre += t1 * (tip.body->getWorldTransform().getOrigin() - centre).dot(t1);
+    // In a grasp the normal force of a flat cylinder acts at the patch centre, as the model's
+    // pressure (symmetric along the length) says. Left at Bullet's points along the line, the
+    // normal rows and the opposed patches' tangential forces could both hold the object's tilt
+    // about t2, a share the rigid model cannot decide: solved row by row it came out at 1.4 and
+    // 0.5 N of tangential force for a 1.96 N bar, and the more loaded patch slipped early. With
+    // the points at the centre the tilt goes to the tangential forces alone, shared by the
+    // object's balance. A lone fingertip keeps the line's resistance to tilt.
+    if (joint_coupling_ && patch.grasp >= 0)
+      for (int i = 0; i < patch.row_count; ++i)
+        if (patch.distances[i] <= in_contact)
+          move_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], t1 * (centre - patch.points[i]).dot(t1));
   }
   patch.frame.centre = to_eigen(centre);
   patch.frame.normal = to_eigen(n);
@@ -490,6 +501,57 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     }
     break;
   }
+}
+
+// Moves a Bullet contact row's point by shift (world), as if Bullet had found it there: its lever
+// arms, angular components and effective mass at the new point (btSequentialImpulseConstraintSolver
+// ::setupContactConstraint), its velocity target for the same distance, and its warm start
+// (already applied to the bodies at the old point) moved with it.
+void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3& shift) {
+  btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
+  btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
+  const btRigidBody* rb_a = btRigidBody::upcast(a.m_originalBody);
+  const btRigidBody* rb_b = btRigidBody::upcast(b.m_originalBody);
+  const auto normal_velocity = [&] {
+    btScalar v = 0;
+    if (rb_a)
+      v += row.m_contactNormal1.dot(rb_a->getLinearVelocity() + a.m_externalForceImpulse) +
+           row.m_relpos1CrossNormal.dot(rb_a->getAngularVelocity() + a.m_externalTorqueImpulse);
+    if (rb_b)
+      v += row.m_contactNormal2.dot(rb_b->getLinearVelocity() + b.m_externalForceImpulse) +
+           row.m_relpos2CrossNormal.dot(rb_b->getAngularVelocity() + b.m_externalTorqueImpulse);
+    return v;
+  };
+  const auto inverse_effective_mass = [&] {
+    btScalar w = 0;
+    if (rb_a) w += rb_a->getInvMass() + row.m_angularComponentA.dot(row.m_relpos1CrossNormal);
+    if (rb_b) w += rb_b->getInvMass() + row.m_angularComponentB.dot(row.m_relpos2CrossNormal);
+    return w;
+  };
+  const btScalar warm = row.m_appliedImpulse;
+  if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, -warm);
+  const btScalar old_jac = row.m_jacDiagABInv;
+  const btScalar relaxation = old_jac * inverse_effective_mass();
+  const btScalar old_velocity = normal_velocity();
+  const btVector3 n = row.m_contactNormal1.length2() > 0 ? row.m_contactNormal1 : -row.m_contactNormal2;
+  if (rb_a) {
+    row.m_relpos1CrossNormal += shift.cross(n);
+    row.m_angularComponentA = rb_a->getInvInertiaTensorWorld() * row.m_relpos1CrossNormal * rb_a->getAngularFactor();
+  }
+  if (rb_b) {
+    row.m_relpos2CrossNormal -= shift.cross(n);
+    row.m_angularComponentB = rb_b->getInvInertiaTensorWorld() * row.m_relpos2CrossNormal * rb_b->getAngularFactor();
+  }
+  const btScalar w = inverse_effective_mass();
+  if (!(w > 0) || !(old_jac > 0)) return;
+  const btScalar jac = relaxation / w;
+  // rhs / jacDiagABInv = (position target) - (normal velocity at the point): the same distance,
+  // the velocity of the new point.
+  row.m_rhs = (row.m_rhs / old_jac + old_velocity - normal_velocity()) * jac;
+  row.m_rhsPenetration = row.m_rhsPenetration / old_jac * jac;
+  row.m_cfm = row.m_cfm / old_jac * jac;
+  row.m_jacDiagABInv = jac;
+  if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, warm);
 }
 
 double SoftFingerSolver::normal_impulse(const Patch& patch) const {

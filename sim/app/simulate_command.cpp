@@ -22,9 +22,9 @@ struct SimulateCommandOptions {
   std::optional<double> grip_force, mu, k, mass, offset;
   std::string format = "text";
   std::string trace;
-  int iterations = 100;
+  int iterations = 10;
   double dt = 1e-3;
-  std::string warm_starting = "on", split_impulse = "on", joint_coupling = "off";
+  std::string warm_starting = "on", split_impulse = "on", joint_coupling = "on";
   bool randomize_order = false;
 };
 
@@ -86,8 +86,7 @@ void setup_simulate(CLI::App& parent) {
       ->capture_default_str();
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
   command->add_option("--iterations", options->iterations,
-                      "Bullet solver iterations, 1 to 10000 (Bullet's default is 10; below 100 the "
-                      "gripper's solution has not converged)")
+                      "Bullet solver iterations, 1 to 10000 (Bullet's default)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   command->add_option("--dt", options->dt, "Time step (s), 1e-5 to 0.02")

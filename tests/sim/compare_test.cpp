@@ -136,16 +136,16 @@ TEST(CompareCli, RefusesBadArguments) {
   }
 }
 
-// At Bullet's default 10 iterations with the solver's joint coupling every onset of the table
-// stays within 1 % of the model (measured: release -0.11 %, pivot +0.19 % and -0.19 %,
-// wrist-rotate -0.02 % and +0.62 %), and the JSON says what it ran with.
-TEST(CompareCli, AtTenIterationsWithTheJointCoupling) {
+// The settings before the joint coupling (100 iterations, patches solved alone) stay within 1 %
+// of the model too (measured: release +0.13 % and +0.04 %, pivot -0.51 % and -0.65 %,
+// wrist-rotate -0.19 % and -0.47 %), and the JSON says what it ran with.
+TEST(CompareCli, AtHundredIterationsWithoutTheJointCoupling) {
   const CliResult r =
-      run_softfinger({"compare", "--iterations", "10", "--joint-coupling", "on", "--format", "json"});
+      run_softfinger({"compare", "--iterations", "100", "--joint-coupling", "off", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j.at("solver").at("iterations"), 10);
-  EXPECT_TRUE(j.at("solver").at("joint_coupling").get<bool>());
+  EXPECT_EQ(j.at("solver").at("iterations"), 100);
+  EXPECT_FALSE(j.at("solver").at("joint_coupling").get<bool>());
   int ratios = 0;
   for (const auto& [shape, rows] : j.at("shapes").items())
     for (const auto& [name, row] : rows.items())

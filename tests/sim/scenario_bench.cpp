@@ -1,10 +1,9 @@
 // Performance of the grasp scenarios, measured, never asserted:
 //   BM_Hold/iterations:N/coupling:C  the hold scenario at dt = 1 ms; counter real_time_factor
-//                         = simulated seconds per wall second. N = 100 is what the scenarios use;
-//                         N = 10 (Bullet's default) is the baseline in the same run, so the cost
-//                         of the iterations shows as a ratio (scenarios.hpp explains why 100).
-//                         C = 1: the solver's joint coupling on (accurate at 10 iterations), to
-//                         be read against 100 iterations without it.
+//                         = simulated seconds per wall second. N = 10 with C = 1 is what the
+//                         scenarios use (Bullet's default iterations, the solver's joint
+//                         coupling); N = 10 without the coupling is the baseline in the same run,
+//                         and N = 100 without it the setting the coupling replaces.
 //   BM_Compare/iterations:N/coupling:C  the wall time of `softfinger compare`'s computation
 //                         (target < 60 s on one core) at the scenarios' 100 iterations and at 10
 //                         with the joint coupling; counter simulations.

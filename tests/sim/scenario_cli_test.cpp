@@ -16,12 +16,11 @@ namespace {
 // iterations and 2 ms steps takes 1.1 s of simulated time in fewer steps than at 1 ms.
 TEST(SimulateCli, JointCouplingIsAnOptionAndReported) {
   const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere",
-                                      "--iterations", "10", "--joint-coupling", "on", "--format", "json"});
+                                      "--joint-coupling", "off", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j.at("solver").at("joint_coupling").get<bool>());
-  // The coupled solver holds at 10 iterations (scenario_joint_coupling_test.cpp has the numbers).
-  EXPECT_LT(j.at("measured").at("largest_relative_spin_rad_per_s").get<double>(), 1e-5);
+  EXPECT_FALSE(j.at("solver").at("joint_coupling").get<bool>());
+  EXPECT_EQ(j.at("solver").at("iterations"), 10);  // Bullet's default
 }
 
 TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
@@ -36,7 +35,7 @@ TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
   EXPECT_FALSE(j.at("solver").at("warm_starting").get<bool>());
   EXPECT_TRUE(j.at("solver").at("randomize_order").get<bool>());
   EXPECT_TRUE(j.at("solver").at("split_impulse").get<bool>());
-  EXPECT_FALSE(j.at("solver").at("joint_coupling").get<bool>());  // off unless asked for
+  EXPECT_TRUE(j.at("solver").at("joint_coupling").get<bool>());  // on unless switched off
   EXPECT_NEAR(j.at("sim_time_s").get<double>(), 0.002 * j.at("steps").get<double>(), 1e-9);
   // A soft grasp at 5 N: no patch is ever outside the model (a << R/3, shallow points).
   EXPECT_FALSE(j.at("outside_model").get<bool>());

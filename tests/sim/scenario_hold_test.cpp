@@ -36,7 +36,7 @@ TEST_P(HoldUtilisation, MatchesTheModelWithinTwoPercent) {
   sim::ScenarioOptions o = scenario(kind, shape);
   o.grip_force = grip;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  // Within 2 %. Measured: below +0.01 % for both shapes, hold and lift, 2 and 5 N.
+  // Within 2 %. Measured: within 0.02 % for both shapes, hold and lift, 2 and 5 N.
   EXPECT_NEAR(value(r.measured, "utilisation") / value(r.predicted, "utilisation"), 1.0, 0.02);
 }
 

@@ -26,8 +26,9 @@ TEST_P(PivotOnset, GripForceAtOnsetWithinOnePercentOfEllipse) {
   const double W = r.mass * sim::kGravity;
   EXPECT_NEAR(sim::ellipse_utilisation(cap, 0.5 * W, 0.5 * W * offset), 1.0, 1e-9);
   const double measured = value(r.measured, "onset_grip_force");
-  // Pivot within 1 %. Measured: hemicylinder -0.5 % (20 and 30 mm), hemisphere -0.65 %
-  // (20 mm), -0.6 % (30 mm): the bar holds on slightly longer than the model says.
+  // Pivot within 1 %. Measured (10 iterations with the joint coupling): hemicylinder -0.21 %
+  // (20 mm), -0.17 % (30 mm), hemisphere -0.19 % (20 mm), -0.14 % (30 mm): the bar holds on
+  // slightly longer than the model says (at 100 iterations without the coupling -0.5 to -0.65 %).
   EXPECT_NEAR(measured / predicted, 1.0, 0.01)
       << "measured " << measured << " N, predicted " << predicted << " N";
 }

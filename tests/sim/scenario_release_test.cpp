@@ -21,9 +21,9 @@ TEST_P(ReleaseOnset, GripForceAtSlipWithinOnePercentOfModel) {
   // The prediction, recomputed here from the definition: m g / (2 mu).
   EXPECT_NEAR(predicted, mass * sim::kGravity / (2.0 * r.fingertip.mu), 1e-6 * predicted);
   const double measured = value(r.measured, "onset_grip_force");
-  // Release within 1 %. Measured (100 solver iterations, dt 1 ms): hemicylinder
-  // +0.13 % (0.15 kg), +0.18 % (0.3 kg); hemisphere +0.04 %, +0.06 %; the detection lag of the
-  // ramp is ~0.1 % (scenario_scene.hpp).
+  // Release within 1 %. Measured (10 solver iterations with the joint coupling, dt 1 ms): -0.11 %
+  // for both shapes and masses; the detection lag of the ramp is ~0.1 % (scenario_scene.hpp).
+  // At 100 iterations without the coupling it was +0.04 to +0.18 %.
   EXPECT_NEAR(measured / predicted, 1.0, 0.01)
       << "measured " << measured << " N, predicted " << predicted << " N";
 }

@@ -22,7 +22,8 @@ TEST_P(WristRotateOnset, AngleWithinTwoPercentOfEllipse) {
   const double measured = value(r.measured, "onset_angle_rad");
   EXPECT_LT(measured, 0.5 * std::numbers::pi);
   // Within 2 %. Measured (slow final turn at 0.02 rad/s, the wrist's angular acceleration
-  // bounded): hemicylinder -0.4 % (3 N), -0.2 % (4 N); hemisphere -0.5 % (4 N), -0.2 % (8 N).
+  // bounded; 10 iterations with the joint coupling): hemicylinder +0.37 % (3 N), +0.37 % (4 N);
+  // hemisphere +0.62 % (4 N), +0.35 % (8 N).
   // The remaining error is the bar's overshoot past theta* (scenario_wrist_rotate.cpp).
   EXPECT_NEAR(measured / predicted, 1.0, 0.02)
       << "measured " << measured << " rad, predicted " << predicted << " rad";

@@ -5,9 +5,10 @@
 // 2 %) and, for hold, the largest velocity of the object relative to the fingertips once the
 // grasp has settled (limits 1e-3 rad/s and 1e-4 m/s).
 //
-// Not part of ctest: the scenarios are not yet within tolerance below 100 iterations, and the
-// whole matrix (480 runs) takes about 30 s on two threads. Run:
-//   build/tests/settings_matrix [--jobs 2] [--joint-coupling on] [--scenario hold ...]
+// Not part of ctest: not every setting is within tolerance yet (dt 1/240 s at 10 iterations,
+// warm starting off or randomized order below 50), and the whole matrix (480 runs) takes about
+// two minutes on two threads. Run:
+//   build/tests/settings_matrix [--jobs 2] [--joint-coupling off] [--scenario hold ...]
 // Exit code 1 if any run is outside its tolerance.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rates, "Steps per second (dt = 1 / rate)")->capture_default_str();
   app.add_option("--variant", variants, "default, no-warm-start, randomize-order, no-split-impulse")
       ->capture_default_str();
-  std::string joint_coupling = "off";
+  std::string joint_coupling = "on";
   app.add_option("--joint-coupling", joint_coupling, "SoftFingerSolver::set_joint_coupling")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();

@@ -129,11 +129,12 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   const FingertipDescription* fingertip_description(const btCollisionObject& body) const;
   int fingertip_count() const { return static_cast<int>(fingertips_.size()); }
 
-  // Joint coupling (off by default): each patch is solved together with the joint rows that hold
+  // Joint coupling (on by default): each patch is solved together with the joint rows that hold
   // its fingertip (support_chain.hpp), and the patches on one object together while they all
-  // stick (grasp_block.hpp). It makes a gripper's grasp converge at Bullet's default 10
-  // iterations, where one row after another leaves the grasp creeping and the patches' shares of
-  // the load undetermined. Off, the patches are solved as independent blocks.
+  // stick (grasp_block.hpp); in such a grasp a flat cylinder's normal rows act at its patch
+  // centre. It makes a gripper's grasp converge at Bullet's default 10 iterations, where one row
+  // after another leaves the grasp creeping and the patches' shares of the load undetermined.
+  // Off, the patches are solved as independent blocks and Bullet's points are left as they are.
   void set_joint_coupling(bool on) { joint_coupling_ = on; }
   bool joint_coupling() const { return joint_coupling_; }
 
@@ -235,6 +236,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
+  void move_contact_row(btSolverConstraint& row, const btVector3& shift);
   Limits limits(const Patch& patch, double time_step) const;
   double normal_impulse(const Patch& patch) const;
   static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
@@ -245,7 +247,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   bool solve_grasp(Grasp& grasp, double time_step);
 
   btDiscreteDynamicsWorld* world_ = nullptr;
-  bool joint_coupling_ = false;
+  bool joint_coupling_ = true;
   std::vector<Fingertip> fingertips_;
   std::unordered_map<const btCollisionObject*, int> index_of_;
   std::vector<Patch> patches_;             // this solveGroup call; capacity kept across steps

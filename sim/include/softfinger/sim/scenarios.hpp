@@ -77,17 +77,17 @@ struct ScenarioOptions {
   std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
   std::optional<double> offset;        // m, bar only: centre of mass from the grip point
   double time_step = 1e-3;             // s
-  // Bullet's solver settings (btContactSolverInfo). Bullet's own defaults are 10 iterations,
-  // warm starting on, split impulse on, the rows in their given order. The scenarios use 100
-  // iterations: at 10 the sequential-impulse solution of the gripper (two force-controlled
-  // fingers on prismatic joints, fingertips on fixed joints, the object closing the loop) has
-  // not converged, and the held object creeps in the grasp at up to 3e-3 rad/s and slips early
-  // in wrist-rotate (tests/sim/settings_matrix.cpp measures every setting).
-  int solver_iterations = 100;
+  // Bullet's solver settings (btContactSolverInfo), at Bullet's own defaults: 10 iterations,
+  // warm starting on, split impulse on, the rows in their given order; and the solver's joint
+  // coupling, without which the sequential-impulse solution of the gripper (fingertips on fixed
+  // joints on force-controlled fingers, the object closing the loop) has not converged at 10
+  // iterations (the held object creeps and slips early). tests/sim/settings_matrix.cpp measures
+  // every setting.
+  int solver_iterations = 10;
   bool warm_starting = true;
   bool randomize_order = false;  // SOLVER_RANDMIZE_ORDER
   bool split_impulse = true;
-  bool joint_coupling = false;  // plugin::SoftFingerSolver::set_joint_coupling
+  bool joint_coupling = true;   // plugin::SoftFingerSolver::set_joint_coupling
   bool record_trace = false;
 };
 
