@@ -18,15 +18,6 @@ Eigen::Matrix<double, 3, 6> patch_jacobian(const PatchFrame& f, const Eigen::Vec
   return J;
 }
 
-namespace {
-Eigen::Matrix3d body_term(const PatchFrame& f, const BodyAtPatch& b) {
-  const Eigen::Matrix<double, 3, 6> J = patch_jacobian(f, b.arm);
-  Eigen::Matrix<double, 6, 6> W = Eigen::Matrix<double, 6, 6>::Zero();
-  W.block<3, 3>(0, 0) = b.inverse_mass.asDiagonal();
-  W.block<3, 3>(3, 3) = b.inverse_inertia;
-  return J * W * J.transpose();
-}
-}  // namespace
 
 Eigen::Matrix3d patch_coupling_mass(const PatchFrame& frame_i, const Eigen::Vector3d& arm_i,
                                     const PatchFrame& frame_j, const Eigen::Vector3d& arm_j,
@@ -39,7 +30,8 @@ Eigen::Matrix3d patch_coupling_mass(const PatchFrame& frame_i, const Eigen::Vect
 
 Eigen::Matrix3d patch_effective_mass(const PatchFrame& f, const BodyAtPatch& object,
                                      const BodyAtPatch& fingertip) {
-  const Eigen::Matrix3d K = body_term(f, object) + body_term(f, fingertip);
+  const Eigen::Matrix3d K = patch_coupling_mass(f, object.arm, f, object.arm, object) +
+                            patch_coupling_mass(f, fingertip.arm, f, fingertip.arm, fingertip);
   return 0.5 * (K + K.transpose());
 }
 

@@ -316,8 +316,7 @@ void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
       grasp.coupling.resize(3 * k, grasp.chain.count);
       for (int i = 0; i < k; ++i) {
         const Patch& p = patches_[grasp.patches[i]];
-        grasp.coupling.middleRows<3>(3 * i) =
-            grasp.chain.coupling(p.solver_body_fingertip, p.fast.t1, p.fast.t2, p.fast.n, p.fast.arm_fingertip);
+        grasp.coupling.middleRows<3>(3 * i) = grasp.chain.coupling(p.solver_body_fingertip, fingertip_jacobian(p));
       }
       grasp.response = grasp.coupling * grasp.chain.inverse;
       H -= grasp.response * grasp.coupling.transpose();
@@ -469,8 +468,8 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   if (joint_coupling_)
     effective_mass -= patch.support.prepare(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool,
                                             patch.grasp >= 0 ? &grasps_[patch.grasp].chain : nullptr,
-                                          patch.solver_body_fingertip, patch.solver_body_object, t1, t2, n,
-                                          patch.fast.arm_fingertip);
+                                            patch.solver_body_fingertip, patch.solver_body_object,
+                                            fingertip_jacobian(patch));
   patch.block.prepare(0.5 * (effective_mass + effective_mass.transpose()));
 
   // Warm start from the same pair's impulse of the previous step, in the new frame.
@@ -501,6 +500,11 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     }
     break;
   }
+}
+
+// The patch's Jacobian on the fingertip, with the arm the block applies impulses at.
+Eigen::Matrix<double, 3, 6> SoftFingerSolver::fingertip_jacobian(const Patch& patch) {
+  return patch_jacobian(patch.frame, to_eigen(patch.fast.arm_fingertip));
 }
 
 // Moves a Bullet contact row's point by shift (world), as if Bullet had found it there: its lever

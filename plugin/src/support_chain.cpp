@@ -30,8 +30,7 @@ bool bilateral(const btSolverConstraint& row) {
   return row.m_lowerLimit <= -BT_LARGE_FLOAT && row.m_upperLimit >= BT_LARGE_FLOAT && row.m_jacDiagABInv != 0;
 }
 
-}  // namespace
-
+// Side A (a = true) or B of one of Bullet's rows.
 RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, bool a) {
   RowSide s;
   s.body = a ? row.m_solverBodyIdA : row.m_solverBodyIdB;
@@ -47,6 +46,9 @@ RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSol
   return s;
 }
 
+// A Bullet row's velocity error along its Jacobian at the bodies' current velocities, with its
+// bias and CFM: Bullet's fixed point rhs = lambda cfm + (J dv) jacDiagABInv, written as
+// J dv + (cfm lambda - rhs) / jacDiagABInv (zero when Bullet's own row solve changes nothing).
 double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies) {
   const btSolverBody& a = bodies[row.m_solverBodyIdA];
   const btSolverBody& b = bodies[row.m_solverBodyIdB];
@@ -59,20 +61,23 @@ double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectAr
          (double(row.m_cfm) * double(row.m_appliedImpulse) - double(row.m_rhs)) / double(row.m_jacDiagABInv);
 }
 
-void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse) {
-  row.m_appliedImpulse += impulse;
-  btSolverBody& a = bodies[row.m_solverBodyIdA];
-  btSolverBody& b = bodies[row.m_solverBodyIdB];
-  a.internalApplyImpulse(row.m_contactNormal1 * a.internalGetInvMass(), row.m_angularComponentA, impulse);
-  b.internalApplyImpulse(row.m_contactNormal2 * b.internalGetInvMass(), row.m_angularComponentB, impulse);
-}
-
+// sum over the sides of two rows that act on the same body of J_i . M^-1 J_j^T.
 double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
   double sum = 0.0;
   for (const RowSide& si : i)
     for (const RowSide& sj : j)
       if (si.body == sj.body && si.body >= 0) sum += si.jacobian.dot(sj.response);
   return sum;
+}
+
+}  // namespace
+
+void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse) {
+  row.m_appliedImpulse += impulse;
+  btSolverBody& a = bodies[row.m_solverBodyIdA];
+  btSolverBody& b = bodies[row.m_solverBodyIdB];
+  a.internalApplyImpulse(row.m_contactNormal1 * a.internalGetInvMass(), row.m_angularComponentA, impulse);
+  b.internalApplyImpulse(row.m_contactNormal2 * b.internalGetInvMass(), row.m_angularComponentB, impulse);
 }
 
 void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
@@ -140,30 +145,25 @@ void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_
   inverse = factor.transpositionsP().transpose() * x;
 }
 
-SupportChain::Coupling SupportChain::coupling(int fingertip_body, const btVector3& t1, const btVector3& t2,
-                                              const btVector3& n, const btVector3& arm_fingertip) const {
-  // The patch rows on the fingertip, with the minus sign of the twist (object minus fingertip).
-  const Vector6 patch_rows[3] = {-stack(t1, arm_fingertip.cross(t1)), -stack(t2, arm_fingertip.cross(t2)),
-                                 -stack(btVector3(0, 0, 0), n)};
+SupportChain::Coupling SupportChain::coupling(int fingertip_body,
+                                              const Eigen::Matrix<double, 3, 6>& fingertip_jacobian) const {
   Coupling G = Coupling::Zero(3, count);
   for (int j = 0; j < count; ++j)
     for (const RowSide& sj : sides[j])
-      if (sj.body == fingertip_body)
-        for (int k = 0; k < 3; ++k) G(k, j) += patch_rows[k].dot(sj.response);
+      if (sj.body == fingertip_body) G.col(j) -= fingertip_jacobian * sj.response;
   return G;
 }
 
 Eigen::Matrix3d PatchSupport::prepare(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
                                       const btAlignedObjectArray<btSolverBody>& bodies,
                                       const SupportChain* shared_chain, int fingertip_body, int object_body,
-                                      const btVector3& t1, const btVector3& t2, const btVector3& n,
-                                      const btVector3& arm_fingertip) {
+                                      const Eigen::Matrix<double, 3, 6>& fingertip_jacobian) {
   shared = shared_chain;
   own.count = 0;
   if (shared == nullptr) own.gather(joint_rows, bodies, &fingertip_body, 1, object_body);
   const SupportChain& c = chain();
   if (c.count == 0) return Eigen::Matrix3d::Zero();
-  coupling = c.coupling(fingertip_body, t1, t2, n, arm_fingertip);
+  coupling = c.coupling(fingertip_body, fingertip_jacobian);
   response = coupling * c.inverse;
   return response * coupling.transpose();
 }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "solver_options.hpp"
 #include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/compare.hpp"
 #include "softfinger/sim/figures.hpp"
@@ -23,8 +24,7 @@ struct CompareCommandOptions {
   std::string format = "text";
   std::string figures;  // directory; empty: no figures
   std::string figure_format = "svg";
-  int iterations = softfinger::sim::ScenarioOptions{}.solver_iterations;
-  std::string joint_coupling = softfinger::sim::ScenarioOptions{}.joint_coupling ? "on" : "off";
+  softfinger::app::SolverOptions solver;  // --iterations, --joint-coupling
 };
 
 void run(const CompareCommandOptions& options) {
@@ -36,8 +36,8 @@ void run(const CompareCommandOptions& options) {
   o.urdf_dir = softfinger::sim::urdf_directory();
   o.grip_force = options.grip_force;
   o.offset = options.offset;
-  o.solver_iterations = options.iterations;
-  o.joint_coupling = options.joint_coupling == "on";
+  o.solver_iterations = options.solver.iterations;
+  o.joint_coupling = options.solver.joint_coupling == "on";
   // On a terminal one line rewritten in place; into a file or pipe one line per simulation.
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   o.progress = [terminal](int done, int total, const std::string& what) {
@@ -70,14 +70,7 @@ void setup_compare(CLI::App& parent) {
       ->capture_default_str();
   command->add_option("--offset", options->offset, "Bar centre-of-mass offset of the table (m)")
       ->capture_default_str();
-  command->add_option("--iterations", options->iterations, "Bullet solver iterations, 1 to 10000")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
-  command
-      ->add_option("--joint-coupling", options->joint_coupling,
-                   "Solve each patch with the joint rows behind its fingertip (simulate --help)")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
+  softfinger::app::add_solver_options(*command, options->solver);
   command->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "solver_options.hpp"
 #include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/scenarios.hpp"
@@ -22,9 +23,9 @@ struct SimulateCommandOptions {
   std::optional<double> grip_force, mu, k, mass, offset;
   std::string format = "text";
   std::string trace;
-  int iterations = 10;
   double dt = 1e-3;
-  std::string warm_starting = "on", split_impulse = "on", joint_coupling = "on";
+  softfinger::app::SolverOptions solver;  // --iterations, --joint-coupling
+  std::string warm_starting = "on", split_impulse = "on";
   bool randomize_order = false;
 };
 
@@ -42,12 +43,12 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.mass = o.mass;
   s.offset = o.offset;
   s.record_trace = !o.trace.empty();
-  s.solver_iterations = o.iterations;
+  s.solver_iterations = o.solver.iterations;
   s.time_step = o.dt;
   s.warm_starting = o.warm_starting == "on";
   s.split_impulse = o.split_impulse == "on";
   s.randomize_order = o.randomize_order;
-  s.joint_coupling = o.joint_coupling == "on";
+  s.joint_coupling = o.solver.joint_coupling == "on";
   return s;
 }
 
@@ -85,10 +86,7 @@ void setup_simulate(CLI::App& parent) {
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
-  command->add_option("--iterations", options->iterations,
-                      "Bullet solver iterations, 1 to 10000 (Bullet's default)")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
+  softfinger::app::add_solver_options(*command, options->solver);
   command->add_option("--dt", options->dt, "Time step (s), 1e-5 to 0.02")
       ->check(CLI::Range(1e-5, 0.02))
       ->capture_default_str();
@@ -96,11 +94,6 @@ void setup_simulate(CLI::App& parent) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   command->add_option("--split-impulse", options->split_impulse, "Bullet's split impulse")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  command->add_option("--joint-coupling", options->joint_coupling,
-                      "Solve each patch with the joint rows behind its fingertip, and the patches "
-                      "on one object together while they stick")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   command->add_flag("--randomize-order", options->randomize_order,

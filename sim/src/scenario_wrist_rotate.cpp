@@ -35,6 +35,12 @@ constexpr double kSlowWristRate = 0.02;      // rad/s
 constexpr double kWristAcceleration = 0.1;   // rad/s^2, largest change of the rate
 constexpr double kWristSlowingWidth = 0.35;  // of the utilisation, below 1
 
+// The bar's angle from hanging: its axis against the vertical, in the world.
+double bar_angle(const ScenarioScene& scene) {
+  const btVector3 axis = scene.object_link_pose().getBasis().getColumn(0);
+  return std::atan2(std::hypot(double(axis.x()), double(axis.y())), -double(axis.z()));
+}
+
 }  // namespace
 
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
@@ -50,9 +56,7 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   scene.grasp(grip_force);
 
   const double start_pitch = scene.wrist_pitch();  // pi/2: hanging
-  const btVector3 start_axis = scene.object_link_pose().getBasis().getColumn(0);
-  const double start_bar_angle =
-      std::atan2(std::hypot(double(start_axis.x()), double(start_axis.y())), -double(start_axis.z()));
+  const double start_bar_angle = bar_angle(scene);
   const double dt = scene.time_step();
   OnsetDetector detector;
   double theta = 0.0, rate = 0.0;
@@ -69,14 +73,12 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   }
   result.slipped = found;
   if (found) {
-    const btVector3 axis = scene.object_link_pose().getBasis().getColumn(0);  // bar axis, world
-    const double bar_angle =
-        std::atan2(std::hypot(double(axis.x()), double(axis.y())), -double(axis.z()));
-    result.measured = {{"onset_angle_rad", bar_angle},
+    const double bar_angle_now = bar_angle(scene);
+    result.measured = {{"onset_angle_rad", bar_angle_now},
                        {"bar_angle_at_start_rad", start_bar_angle},
                        {"wrist_angle_at_motion_start_rad", *detector.onset()},
                        {"onset_time_s", detector.onset_time()}};
-    if (predicted && *predicted > 0.0) result.ratio = bar_angle / *predicted;
+    if (predicted && *predicted > 0.0) result.ratio = bar_angle_now / *predicted;
   }
   // The wrist turns on for a while so that the trace shows the slip.
   for (int i = 0; found && i < 500 && theta < 0.5 * std::numbers::pi; ++i) {

@@ -237,6 +237,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
+  static Eigen::Matrix<double, 3, 6> fingertip_jacobian(const Patch& patch);
   Limits limits(const Patch& patch, double time_step) const;
   double normal_impulse(const Patch& patch) const;
   static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);

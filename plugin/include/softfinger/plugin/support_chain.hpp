@@ -42,19 +42,8 @@ struct RowSide {
   Eigen::Matrix<double, 6, 1> response = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
-// Side A (a = true) or B of one of Bullet's rows.
-RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, bool a);
-
-// A Bullet row's velocity error along its Jacobian at the bodies' current velocities, with its
-// bias and CFM: Bullet's fixed point rhs = lambda cfm + (J dv) jacDiagABInv, written as
-// J dv + (cfm lambda - rhs) / jacDiagABInv (zero when Bullet's own row solve changes nothing).
-double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies);
-
 // Adds impulse to a Bullet row's accumulated impulse and applies it to its bodies as Bullet does.
 void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse);
-
-// sum over the sides of two rows that act on the same body of J_i . M^-1 J_j^T.
-double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]);
 
 struct SupportChain {
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSupportRows, 1>;
@@ -72,10 +61,9 @@ struct SupportChain {
               const btAlignedObjectArray<btSolverBody>& bodies, const int* fingertip_bodies,
               int fingertip_count, int object_body);
 
-  // G for the patch rows of one fingertip: rows t1, t2 (linear t_k, angular arm x t_k) and spin
-  // (angular n), entered with the sign they have in the patch twist (fingertip side: minus).
-  Coupling coupling(int fingertip_body, const btVector3& t1, const btVector3& t2, const btVector3& n,
-                    const btVector3& arm_fingertip) const;
+  // G for the patch rows of one fingertip, from the patch's Jacobian on the fingertip J_f
+  // (patch_jacobian, patch_block.hpp), entered with the sign it has in the patch twist: minus.
+  Coupling coupling(int fingertip_body, const Eigen::Matrix<double, 3, 6>& fingertip_jacobian) const;
 
   // r_c: each row's velocity error (m/s or rad/s along its Jacobian) at the bodies' current
   // velocities, including its bias and CFM (zero when Bullet's own row solve would change
@@ -103,8 +91,8 @@ struct PatchSupport {
   // With shared == nullptr gathers the patch's own chain. Returns G A^-1 G^T (zero without one).
   Eigen::Matrix3d prepare(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
                           const btAlignedObjectArray<btSolverBody>& bodies, const SupportChain* shared_chain,
-                          int fingertip_body, int object_body, const btVector3& t1, const btVector3& t2,
-                          const btVector3& n, const btVector3& arm_fingertip);
+                          int fingertip_body, int object_body,
+                          const Eigen::Matrix<double, 3, 6>& fingertip_jacobian);
 };
 
 }  // namespace softfinger::plugin

@@ -1,0 +1,28 @@
+#pragma once
+// The solver options `simulate` and `compare` share: one definition of their names, ranges and
+// defaults (ScenarioOptions').
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "softfinger/sim/scenarios.hpp"
+
+namespace softfinger::app {
+
+struct SolverOptions {
+  int iterations = sim::ScenarioOptions{}.solver_iterations;
+  std::string joint_coupling = sim::ScenarioOptions{}.joint_coupling ? "on" : "off";
+};
+
+inline void add_solver_options(CLI::App& command, SolverOptions& options) {
+  command.add_option("--iterations", options.iterations, "Bullet solver iterations, 1 to 10000 (Bullet's default)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  command
+      .add_option("--joint-coupling", options.joint_coupling,
+                  "Solve each patch with the joint rows behind its fingertip, and the patches on one "
+                  "object together while they stick")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+}
+
+}  // namespace softfinger::app
