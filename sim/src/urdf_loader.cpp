@@ -18,6 +18,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "softfinger/plugin/soft_finger_solver.hpp"
+#include "effort_drive.hpp"
 #include "prismatic_coupling.hpp"
 #include "urdf_extension.hpp"
 
@@ -166,9 +167,8 @@ struct JointRecord {
   btTransform frame_in_child = btTransform::getIdentity();
   std::unique_ptr<btTypedConstraint> constraint;
   std::unique_ptr<detail::PrismaticCoupling> coupling;  // a mimic's, owned by the follower
+  std::unique_ptr<detail::EffortDrive> effort_drive;     // effort drives
   btGeneric6DofSpring2Constraint* six_dof = nullptr;    // revolute, continuous, prismatic
-
-  int motor_index() const { return type == JointType::prismatic ? 0 : 3; }
 };
 
 }  // namespace urdf_loading
@@ -195,6 +195,7 @@ struct UrdfModel::Impl {
     if (world == nullptr) return;
     for (auto& joint : joints) {
       if (joint.coupling) world->removeConstraint(joint.coupling.get());
+      if (joint.effort_drive) world->removeConstraint(joint.effort_drive.get());
       if (joint.constraint) world->removeConstraint(joint.constraint.get());
     }
     for (auto& link : links)
@@ -611,6 +612,10 @@ void UrdfModel::Impl::create_constraints() {
       }
       joint.six_dof = six_dof.get();
       joint.constraint = std::move(six_dof);
+      if (joint.drive == JointDrive::effort)
+        joint.effort_drive = std::make_unique<detail::EffortDrive>(
+            *parent.body, *child.body, frame_in_parent, frame_in_child,
+            joint.type == JointType::prismatic, joint.velocity_limit);
     }
   }
 }
@@ -751,6 +756,7 @@ UrdfModel UrdfModel::load(const std::string& path, btDiscreteDynamicsWorld& worl
   for (auto& link : impl->links) world.addRigidBody(link.body.get());
   for (auto& joint : impl->joints) {
     if (joint.constraint) world.addConstraint(joint.constraint.get(), /*disableCollisions=*/true);
+    if (joint.effort_drive) world.addConstraint(joint.effort_drive.get(), true);
     if (joint.coupling) world.addConstraint(joint.coupling.get(), /*disableCollisions=*/true);
   }
   return UrdfModel(std::move(impl));
@@ -831,17 +837,9 @@ void UrdfModel::set_joint_effort(std::string_view joint, double effort) {
   if (!(std::abs(effort) <= record.effort_limit))
     impl_->fail_joint(record.name, "effort " + number_text(effort) + " is beyond <limit effort> " +
                                        number_text(record.effort_limit));
+  if (!record.effort_drive) impl_->fail_joint(record.name, "the effort drive has no moving child");
   record.effort = effort;
-  const int axis = record.motor_index();
-  // A velocity motor bounded by |effort|: while the joint is blocked it never reaches the target
-  // velocity, so Bullet clamps its impulse at |effort| * dt every step (btGeneric6DofSpring2
-  // bounds motor rows by m_maxMotorForce / fps) and the joint pushes with exactly |effort|.
-  // btGeneric6DofSpring2's motor rows have Jacobians +x on A and -x on B, so a positive target
-  // velocity moves the child (B) towards -q, linear and angular alike: the target goes in negated.
-  record.six_dof->enableMotor(axis, effort != 0.0);
-  record.six_dof->setMaxMotorForce(axis, btScalar(std::abs(effort)));
-  record.six_dof->setTargetVelocity(
-      axis, btScalar(effort >= 0 ? -record.velocity_limit : record.velocity_limit));
+  record.effort_drive->set_effort(effort);  // exact effort, speed-limited (effort_drive.hpp)
 }
 
 double UrdfModel::joint_effort(std::string_view joint) const { return impl_->joint(joint).effort; }

@@ -6,9 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -34,12 +36,15 @@ struct World {
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
 
-  explicit World(int solver_iterations = 10) {  // 10: Bullet's default
+  double dt;
+
+  explicit World(int solver_iterations = 10, double time_step = kDt)  // 10: Bullet's default
+      : dt(time_step) {
     world.setGravity(btVector3(0, 0, btScalar(-kGravity)));
     world.getSolverInfo().m_numIterations = solver_iterations;
   }
   void step(int steps) {
-    for (int i = 0; i < steps; ++i) world.stepSimulation(btScalar(kDt), 0, btScalar(kDt));
+    for (int i = 0; i < steps; ++i) world.stepSimulation(btScalar(dt), 0, btScalar(dt));
   }
 };
 
@@ -66,7 +71,7 @@ std::string load_error(const std::string& path,
 
 // Total contact force (normal and friction, N, world) between two bodies in the last step.
 btVector3 contact_force(btDiscreteDynamicsWorld& world, const btCollisionObject* a,
-                        const btCollisionObject* b) {
+                        const btCollisionObject* b, double dt = kDt) {
   btVector3 impulse(0, 0, 0);
   btDispatcher* dispatcher = world.getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
@@ -84,7 +89,7 @@ btVector3 contact_force(btDiscreteDynamicsWorld& world, const btCollisionObject*
                          p.m_lateralFrictionDir2 * p.m_appliedImpulseLateral2);
     }
   }
-  return impulse / btScalar(kDt);
+  return impulse / btScalar(dt);
 }
 
 // ---- every file in urdf/ -----------------------------------------------------------------------
@@ -266,10 +271,16 @@ TEST(UrdfLoader, EffortDrivenFingersCloseToTheirLimitAndOpenAgain) {
 
 // Fingertips close on a box (bolted to the world, or free in a world without gravity); the force
 // each fingertip puts on the box along the grip axis (world y, from the fingertip into the box),
-// averaged over 1 s after 1 s of closing (35 mm at 0.05 m/s) and settling. {left, right}.
-std::array<double, 2> mean_grip_force(const std::string& gripper_file, double setpoint,
-                                      bool fixed_box, bool coupled) {
-  World w;
+// averaged over 1 s after `settle_s` of closing (35 mm at 0.05 m/s) and settling, and the largest
+// deviation of a single step's force from the setpoint in that second.
+struct GripForce {
+  std::array<double, 2> mean = {0.0, 0.0};  // {left, right}
+  double largest_step_deviation = 0.0;
+};
+GripForce grip_force(const std::string& gripper_file, double setpoint, bool fixed_box,
+                     bool coupled, int solver_iterations = 10, double dt = kDt,
+                     double settle_s = 1.0) {
+  World w(solver_iterations, dt);
   if (!fixed_box) {
     w.world.setGravity(btVector3(0, 0, 0));
     // Bullet's default single friction direction per point leaves the other tangent frictionless,
@@ -287,20 +298,31 @@ std::array<double, 2> mean_grip_force(const std::string& gripper_file, double se
   GripperHandle handle(gripper);
   handle.set_finger_coupling(coupled);
   handle.set_grip_force(setpoint);
-  w.step(1000);
-  std::array<double, 2> sum = {0.0, 0.0};
-  const int samples = 1000;
-  for (int i = 0; i < samples; ++i) {
+  const int steps_per_second = int(std::lround(1.0 / dt));
+  w.step(int(std::lround(settle_s / dt)));
+  GripForce result;
+  for (int i = 0; i < steps_per_second; ++i) {
     w.step(1);
-    sum[0] -= contact_force(w.world, handle.fingertip(FingerSide::left).body, &box.body("box")).y();
-    sum[1] +=
-        contact_force(w.world, handle.fingertip(FingerSide::right).body, &box.body("box")).y();
+    const double left =
+        -contact_force(w.world, handle.fingertip(FingerSide::left).body, &box.body("box"), dt).y();
+    const double right =
+        contact_force(w.world, handle.fingertip(FingerSide::right).body, &box.body("box"), dt).y();
+    result.mean[0] += left / steps_per_second;
+    result.mean[1] += right / steps_per_second;
+    result.largest_step_deviation =
+        std::max({result.largest_step_deviation, std::abs(left - setpoint),
+                  std::abs(right - setpoint)});
   }
-  return {sum[0] / samples, sum[1] / samples};
+  return result;
+}
+
+std::array<double, 2> mean_grip_force(const std::string& gripper_file, double setpoint,
+                                      bool fixed_box, bool coupled) {
+  return grip_force(gripper_file, setpoint, fixed_box, coupled).mean;
 }
 
 // Along the grip axis only the motor (exactly setpoint * dt per step while the finger is blocked:
-// btGeneric6DofSpring2 clamps its row there), the contact and, when on, the coupling act on a
+// the effort drive's row has bounds lo = hi = setpoint * dt), the contact and, when on, the coupling act on a
 // finger with its fingertip. So the mean contact force is set by impulse balance, up to the
 // finger's momentum change over the window divided by it: the residual vibration (< 3e-4 m/s on
 // 0.05 kg) bounds that by 3e-5 N; float sums of 1000 impulses add ~1e-6 relative.
@@ -334,6 +356,61 @@ TEST(GripperHandle, EachFingertipPressesWithTheGripForceOnAFreeObjectWhenCoupled
       EXPECT_NEAR(right, setpoint, grip_tolerance(setpoint)) << file << " " << setpoint << " N";
     }
   }
+}
+
+// At Bullet's default 10 iterations and the largest common step (1/240 s) too: the effort is
+// delivered by a row whose impulse bounds are both setpoint * dt, so the mean, and each step's
+// force, follow from impulse balance alone and do not depend on how far the solver converges.
+// 2 s of settling: at 20 N and 1/240 s, Bullet's own solver passes the finger's push through the
+// fixed joint to the light fingertip only partly in 10 iterations, the fingertip sinks about
+// 10 mm into the box on impact and split impulse takes 0.3 s to push it out again.
+TEST(GripperHandle, TheGripForceIsTheSetpointAtEveryStepAtTenIterationsAndLargeSteps) {
+  for (const double dt : {1.0 / 240, 1.0 / 500}) {
+    for (const double setpoint : {4.0, 20.0}) {
+      const GripForce f = grip_force("gripper_hemisphere.urdf", setpoint, /*fixed_box=*/true,
+                                     /*coupled=*/false, 10, dt, /*settle_s=*/2.0);
+      EXPECT_NEAR(f.mean[0], setpoint, grip_tolerance(setpoint)) << setpoint << " N, dt " << dt;
+      EXPECT_NEAR(f.mean[1], setpoint, grip_tolerance(setpoint)) << setpoint << " N, dt " << dt;
+      // Measured: every step within 1.4e-5 N.
+      EXPECT_LT(f.largest_step_deviation, grip_tolerance(setpoint)) << setpoint << " N, dt " << dt;
+    }
+  }
+}
+
+// Through free space the drive moves at <limit velocity> (0.05 m/s), from the first step after it
+// is switched on or reversed: then and while the joint moves at half the limit or more, its speed
+// row brakes the effort (20 N on 50 g would otherwise reach 1.7 m/s in one 1/240 s step).
+TEST(UrdfLoader, AnEffortDriveMovesAtItsVelocityLimitFromTheFirstStep) {
+  constexpr double kLimit = 0.05;  // <limit velocity> of the fingers, m/s
+  World w(10, 1.0 / 240);
+  UrdfModel gripper =
+      UrdfModel::load(kUrdfDir + "/gripper_hemisphere.urdf", w.world, fixed_at({0, 0, 0.5}));
+  GripperHandle handle(gripper);
+  handle.set_finger_coupling(false);
+  // {slowest, fastest} finger speed along +q over `steps` steps.
+  const auto speed_range = [&](int steps) {
+    double previous = handle.finger_position(FingerSide::left);
+    std::array<double, 2> range = {std::numeric_limits<double>::infinity(),
+                                   -std::numeric_limits<double>::infinity()};
+    for (int step = 0; step < steps; ++step) {
+      w.step(1);
+      const double position = handle.finger_position(FingerSide::left);
+      const double speed = (position - previous) / w.dt;
+      previous = position;
+      range = {std::min(range[0], speed), std::max(range[1], speed)};
+    }
+    return range;
+  };
+  handle.set_grip_force(20.0);
+  const auto closing = speed_range(240);  // 1 s: 50 mm of the 58 mm stroke
+  handle.open(20.0);
+  const auto opening = speed_range(240);
+  // Measured within 3.6e-5 relative (float positions differenced over one step); the velocity
+  // motor bounded by the effort overshot by 3.3e-3.
+  EXPECT_NEAR(closing[0], kLimit, 2e-4 * kLimit);
+  EXPECT_NEAR(closing[1], kLimit, 2e-4 * kLimit);
+  EXPECT_NEAR(opening[0], -kLimit, 2e-4 * kLimit);
+  EXPECT_NEAR(opening[1], -kLimit, 2e-4 * kLimit);
 }
 
 // ---- the coupled fingers (right_finger mimics left_finger) ------------------------------------

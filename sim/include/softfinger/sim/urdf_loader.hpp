@@ -32,9 +32,10 @@
 //     kinematic: the simulation sets the joint position (set_joint_position); the child link is
 //                a kinematic body, so the parent must be kinematic too (fixed base).
 //     effort:    a motor whose force (prismatic, N) or torque (revolute, N m) is a setpoint
-//                (set_joint_effort); it drives at <limit velocity> towards the sign of the
-//                setpoint and is bounded by the setpoint, so whenever the joint is blocked (a
-//                finger pressing on an object) it pushes with exactly the setpoint.
+//                (set_joint_effort), with <limit velocity> as its speed limit. While the joint
+//                moves slower than half that limit (a finger pressing on an object) it applies
+//                exactly the setpoint, at any iteration count and time step; moving freely it
+//                runs at the limit, braking with at most the setpoint (sim/src/effort_drive.hpp).
 //     passive:   the default; limits only.
 //
 // Errors: std::invalid_argument "<file>: <what> '<name>': <what is wrong>", for example
