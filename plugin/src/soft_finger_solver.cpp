@@ -213,12 +213,13 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     }
     // The patch belongs to the fingertip registered first (tip-on-tip contacts).
     const bool tip_is_body0 = tip0 >= 0 && (tip1 < 0 || tip0 < tip1);
+    const bool native = friction_ == ContactFriction::native;
     // Bullet's point friction off for the conversion only: the patch block owns all friction of
     // this contact. The points get their values back at once, so nothing of this outlives the
     // call (the manifold may be solved by another solver next step, or the body unregistered).
     btScalar saved[MANIFOLD_CACHE_SIZE][3];
     const int points = manifold->getNumContacts();
-    for (int j = 0; j < points; ++j) {
+    for (int j = 0; j < points && !native; ++j) {
       btManifoldPoint& cp = manifold->getContactPoint(j);
       saved[j][0] = cp.m_combinedFriction;
       saved[j][1] = cp.m_combinedRollingFriction;
@@ -230,7 +231,7 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     const int first_row = m_tmpSolverContactConstraintPool.size();
     convertContact(manifold, info);  // normal rows (and friction rows bounded by 0)
     const int end_row = m_tmpSolverContactConstraintPool.size();
-    for (int j = 0; j < points; ++j) {
+    for (int j = 0; j < points && !native; ++j) {
       btManifoldPoint& cp = manifold->getContactPoint(j);
       cp.m_combinedFriction = saved[j][0];
       cp.m_combinedRollingFriction = saved[j][1];
@@ -264,7 +265,7 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
 void SoftFingerSolver::gather_grasps() {
   grasps_.clear();
   for (Patch& patch : patches_) patch.grasp = -1;
-  if (!joint_coupling_) return;
+  if (!joint_coupling_ || friction_ == ContactFriction::native) return;
   for (int i = 0; i < int(patches_.size()); ++i) {
     const Patch& patch = patches_[i];
     if (m_tmpSolverBodyPool[patch.solver_body_object].m_originalBody == nullptr) continue;
@@ -465,6 +466,11 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   // The fingertip as its joints hold it (support_chain.hpp): K' = K - G A^-1 G^T.
   patch.support.own.count = 0;
   patch.support.shared = nullptr;
+  if (friction_ == ContactFriction::native) {  // reported only: Bullet's rows do the friction
+    patch.block.active = false;
+    patch.block.impulse.setZero();
+    return;
+  }
   if (joint_coupling_)
     effective_mass -= patch.support.prepare(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool,
                                             patch.grasp >= 0 ? &grasps_[patch.grasp].chain : nullptr,
@@ -690,12 +696,52 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
   return btScalar(residual);
 }
 
+Eigen::Vector3d SoftFingerSolver::native_friction_impulse(const Patch& patch, const btContactSolverInfo& info,
+                                                          bool& at_bound) const {
+  const btVector3 centre = to_bullet(patch.frame.centre);
+  btVector3 force(0, 0, 0), moment(0, 0, 0);  // impulses on the object; moment about the centre
+  at_bound = false;
+  // One row's impulse on the object: the row's Jacobian on the object's side times its impulse.
+  // Bullet leaves a static body's side of a row zero; then it is minus the fingertip's side.
+  const bool object_moves = m_tmpSolverBodyPool[patch.solver_body_object].m_originalBody != nullptr;
+  const int side_body = object_moves ? patch.solver_body_object : patch.solver_body_fingertip;
+  const btScalar side_sign = object_moves ? btScalar(1) : btScalar(-1);
+  const auto add_row = [&](const btSolverConstraint& row, const btVector3* point) {
+    const btScalar impulse = side_sign * row.m_appliedImpulse;
+    const bool side_is_a = row.m_solverBodyIdA == side_body;
+    const btVector3 linear = (side_is_a ? row.m_contactNormal1 : row.m_contactNormal2) * impulse;
+    force += linear;
+    if (point != nullptr)  // a friction row: its force acts at the point
+      moment += (*point - centre).cross(linear);
+    else  // a rolling or spinning row: a pure moment
+      moment += (side_is_a ? row.m_relpos1CrossNormal : row.m_relpos2CrossNormal) * impulse;
+    if (row.m_upperLimit > 0 && std::abs(row.m_appliedImpulse) >= row.m_upperLimit * btScalar(1 - 1e-5))
+      at_bound = true;
+  };
+  const int directions = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) ? 2 : 1;
+  for (int i = 0; i < patch.row_count; ++i) {
+    const btSolverConstraint& contact = m_tmpSolverContactConstraintPool[patch.rows[i]];
+    for (int d = 0; d < directions; ++d)
+      add_row(m_tmpSolverContactFrictionConstraintPool[contact.m_frictionIndex + d], &patch.points[i]);
+  }
+  // Rolling and spinning rows name their contact row by index (m_frictionIndex).
+  for (int j = 0; j < m_tmpSolverContactRollingFrictionConstraintPool.size(); ++j) {
+    const btSolverConstraint& row = m_tmpSolverContactRollingFrictionConstraintPool[j];
+    for (int i = 0; i < patch.row_count; ++i)
+      if (row.m_frictionIndex == patch.rows[i]) add_row(row, nullptr);
+  }
+  const Patch::Fast& f = patch.fast;
+  return {double(force.dot(f.t1)), double(force.dot(f.t2)), double(moment.dot(f.n))};
+}
+
 btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
                                                          const btContactSolverInfo& info) {
   const double dt = info.m_timeStep;
+  const bool native = friction_ == ContactFriction::native;
   for (const Patch& patch : patches_) {
     const Limits l = limits(patch, dt);
-    const Eigen::Vector3d p = patch.block.impulse;
+    bool on_bound = patch.block.clamped;
+    const Eigen::Vector3d p = native ? native_friction_impulse(patch, info, on_bound) : patch.block.impulse;
     const Eigen::Vector3d w = twist(patch);
     const PatchFrame& f = patch.frame;
     PatchReport r;
@@ -720,12 +766,13 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     r.slip_velocity = to_bullet(w.x() * f.tangent1 + w.y() * f.tangent2);
     r.slip_spin = w.z();
     const double sliding = std::hypot(w.x(), w.y()) + l.half_width * std::abs(w.z());
-    r.regime = patch.block.clamped || sliding > kStickSpeed ? PatchRegime::slip : PatchRegime::stick;
+    r.regime = on_bound || sliding > kStickSpeed ? PatchRegime::slip : PatchRegime::stick;
     const double radius = fingertips_[patch.fingertip].description.radius;
     double deepest = 0.0;
     for (int i = 0; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
     r.outside_model = l.half_width > radius / 2.0 || -deepest > radius / 5.0;
     reports_.push_back(r);
+    if (native) continue;
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
                           patch.cached_impulse, patch.cached_torsion, patch.cached_exponent,

@@ -27,6 +27,8 @@ struct SimulateCommandOptions {
   softfinger::app::SolverOptions solver;  // --iterations, --joint-coupling
   std::string warm_starting = "on", split_impulse = "on";
   bool randomize_order = false;
+  std::string friction = "soft";
+  std::optional<double> native_rolling_friction;
 };
 
 softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& o) {
@@ -49,6 +51,8 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.split_impulse = o.split_impulse == "on";
   s.randomize_order = o.randomize_order;
   s.joint_coupling = o.solver.joint_coupling == "on";
+  s.friction = o.friction == "native" ? plugin::ContactFriction::native : plugin::ContactFriction::soft;
+  s.native_rolling_friction = o.native_rolling_friction;
   return s;
 }
 
@@ -98,6 +102,15 @@ void setup_simulate(CLI::App& parent) {
       ->capture_default_str();
   command->add_flag("--randomize-order", options->randomize_order,
                     "Bullet's SOLVER_RANDMIZE_ORDER (rows in random order each iteration)");
+  command
+      ->add_option("--friction", options->friction,
+                   "soft (the plugin) or native (Bullet's own, spinning friction lambda a mu at "
+                   "the grip force, as pinch --friction native)")
+      ->check(CLI::IsMember({"soft", "native"}))
+      ->capture_default_str();
+  command->add_option("--native-rolling-friction", options->native_rolling_friction,
+                      "With --friction native: Bullet's rolling friction of the fingertips (m, "
+                      "default the spinning friction; > 0, Bullet's spinning rows need it)");
   softfinger::app::on_run(*command, [options] { run(*options); });
 }
 

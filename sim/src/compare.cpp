@@ -25,12 +25,14 @@ class Runner {
   Runner(const CompareOptions& options, int total) : options_(options), total_(total) {}
 
   ScenarioResult run(Scenario scenario, models::FingertipShape shape, std::optional<double> grip,
-                     std::optional<double> offset) {
+                     std::optional<double> offset,
+                     plugin::ContactFriction friction = plugin::ContactFriction::soft) {
     ++done_;
     if (options_.progress) {
       std::string what =
           std::string(to_string(scenario)) + " " + std::string(models::to_string(shape));
       if (offset) what += " e=" + fixed_number(*offset, 3) + " m";
+      if (friction == plugin::ContactFriction::native) what += " (Bullet's friction)";
       options_.progress(done_, total_, what);
     }
     ScenarioOptions o;
@@ -41,6 +43,7 @@ class Runner {
     o.offset = offset;
     o.solver_iterations = options_.solver_iterations;
     o.joint_coupling = options_.joint_coupling;
+    o.friction = friction;
     return run_scenario(o);
   }
   int done() const { return done_; }
@@ -57,8 +60,19 @@ std::optional<double> named(const NamedValues& values, const std::string& name) 
   return std::nullopt;
 }
 
+std::optional<double> measured(const ScenarioResult& r, const std::string& name) {
+  return r.slipped ? named(r.measured, name) : std::nullopt;
+}
+
 CompareEntry entry(const ScenarioResult& r, const std::string& name) {
-  return {named(r.predicted, name), r.slipped ? named(r.measured, name) : std::nullopt};
+  return {named(r.predicted, name), measured(r, name), std::nullopt, false};
+}
+
+// The grip-force ramps report a grasp that slips before they start as slipped_at_start_*.
+void set_native(CompareEntry& e, const ScenarioResult& native, const std::string& name) {
+  e.native = measured(native, name);
+  e.native_slipped_at_start = native.slipped && !e.native &&
+                              named(native.measured, "slipped_at_start_grip_force").has_value();
 }
 
 // Moment the pair holds with the weight shared as tangential load (MODEL.md section 6).
@@ -91,7 +105,7 @@ CompareResult run_compare(const CompareOptions& options) {
   wrist_offsets.push_back(options.offset);
   std::sort(pivot_offsets.begin(), pivot_offsets.end());
   std::sort(wrist_offsets.begin(), wrist_offsets.end());
-  const int total = 2 * int(1 + pivot_offsets.size() + wrist_offsets.size());
+  const int total = 2 * int(1 + pivot_offsets.size() + wrist_offsets.size() + 3);
   Runner runner(options, total);
 
   PlotPanel torque_panel;
@@ -114,6 +128,10 @@ CompareResult run_compare(const CompareOptions& options) {
     const ScenarioResult release =
         runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
     s.release_force = entry(release, "onset_grip_force");
+    set_native(s.release_force,
+               runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt,
+                          plugin::ContactFriction::native),
+               "onset_grip_force");
 
     PlotSeries torque_measured{shape_name(s.shape) + " measured (pivot onsets)",
                                SeriesStyle::integrated,
@@ -125,7 +143,13 @@ CompareResult run_compare(const CompareOptions& options) {
       s.contact_length = pivot.contact_length;
       result.mass = pivot.mass;
       weight = pivot.mass * kGravity;
-      if (e == options.offset) s.pivot_force = entry(pivot, "onset_grip_force");
+      if (e == options.offset) {
+        s.pivot_force = entry(pivot, "onset_grip_force");
+        set_native(s.pivot_force,
+                   runner.run(Scenario::pivot, s.shape, std::nullopt, e,
+                              plugin::ContactFriction::native),
+                   "onset_grip_force");
+      }
       if (const auto N = named(pivot.measured, "onset_grip_force"); N && pivot.slipped)
         torque_measured.points.push_back({*N, weight * e});
     }
@@ -135,7 +159,13 @@ CompareResult run_compare(const CompareOptions& options) {
     for (const double e : wrist_offsets) {
       const ScenarioResult wrist =
           runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e);
-      if (e == options.offset) s.wrist_angle = entry(wrist, "onset_angle_rad");
+      if (e == options.offset) {
+        s.wrist_angle = entry(wrist, "onset_angle_rad");
+        set_native(s.wrist_angle,
+                   runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e,
+                              plugin::ContactFriction::native),
+                   "onset_angle_rad");
+      }
       if (const auto angle = named(wrist.measured, "onset_angle_rad"); angle && wrist.slipped)
         angle_measured.points.push_back({1e3 * e, *angle / kDegree});
     }
@@ -194,10 +224,20 @@ std::string cell(const std::optional<double>& v, double scale, int decimals) {
   return v ? fixed_number(*v * scale, decimals) : "-";
 }
 
-std::string ratio_cell(const CompareEntry& e) {
-  return e.predicted && e.measured && *e.predicted != 0.0
-             ? fixed_number(*e.measured / *e.predicted, 4)
-             : "-";
+std::string native_cell(const CompareEntry& e, double scale, int decimals) {
+  return e.native_slipped_at_start ? "at once" : cell(e.native, scale, decimals);
+}
+
+std::string ratio_cell(const std::optional<double>& predicted,
+                       const std::optional<double>& measured) {
+  return predicted && measured && *predicted != 0.0 ? fixed_number(*measured / *predicted, 4)
+                                                    : "-";
+}
+
+nlohmann::json ratio_json(const std::optional<double>& predicted,
+                          const std::optional<double>& measured) {
+  return predicted && measured && *predicted != 0.0 ? json_number(*measured / *predicted)
+                                                    : nlohmann::json(nullptr);
 }
 
 nlohmann::json entry_json(const CompareEntry& e) {
@@ -205,9 +245,10 @@ nlohmann::json entry_json(const CompareEntry& e) {
     return v ? json_number(*v) : nlohmann::json(nullptr);
   };
   nlohmann::json out = {{"predicted", number(e.predicted)}, {"measured", number(e.measured)}};
-  out["ratio"] = e.predicted && e.measured && *e.predicted != 0.0
-                     ? json_number(*e.measured / *e.predicted)
-                     : nlohmann::json(nullptr);
+  out["ratio"] = ratio_json(e.predicted, e.measured);
+  out["native"] = number(e.native);
+  out["native_ratio"] = ratio_json(e.predicted, e.native);
+  out["native_slipped_at_start"] = e.native_slipped_at_start;
   return out;
 }
 
@@ -222,8 +263,10 @@ std::string compare_text(const CompareResult& r) {
     const CompareEntry& a = c.*field;
     const CompareEntry& b = s.*field;
     rows.push_back({what, cell(a.predicted, scale, decimals), cell(a.measured, scale, decimals),
-                    ratio_cell(a), cell(b.predicted, scale, decimals),
-                    cell(b.measured, scale, decimals), ratio_cell(b)});
+                    ratio_cell(a.predicted, a.measured), native_cell(a, scale, decimals),
+                    ratio_cell(a.predicted, a.native), cell(b.predicted, scale, decimals),
+                    cell(b.measured, scale, decimals), ratio_cell(b.predicted, b.measured),
+                    native_cell(b, scale, decimals), ratio_cell(b.predicted, b.native)});
   };
   add("release: grip force at slip (N)", &ShapeComparison::release_force, 1.0, 4);
   add("pivot e=" + fixed_number(1e3 * r.options.offset, 0) + " mm: grip force (N)",
@@ -232,8 +275,11 @@ std::string compare_text(const CompareResult& r) {
       &ShapeComparison::wrist_angle, 1.0 / kDegree, 2);
   std::string text = format_text_table(
       "Slip onsets, bar " + fixed_number(r.mass, 3) +
-          " kg (predicted from models/, measured in Bullet)",
-      {"scenario", "cyl pred", "cyl meas", "cyl ratio", "sph pred", "sph meas", "sph ratio"}, rows);
+          " kg (predicted from models/, measured in Bullet with the soft finger; native: with "
+          "Bullet's own friction; 'at once': slipping before the ramp began)",
+      {"scenario", "cyl pred", "cyl meas", "cyl ratio", "cyl native", "nat ratio", "sph pred",
+       "sph meas", "sph ratio", "sph native", "nat ratio"},
+      rows);
   text += "\n";
   const double area_c = std::numbers::pi * c.normalised_pitch / 4.0;
   const double area_s = std::numbers::pi * s.normalised_pitch / 4.0;

@@ -56,8 +56,7 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const detail::ResolvedScenario resolved = detail::resolve(options);
   detail::ScenarioScene scene(resolved);
-  const double grip_force =
-      options.grip_force.value_or(detail::default_grip_force(options.scenario));
+  const double grip_force = resolved.grip_force;
   const double largest =
       scene.gripper().model().joint_effort_limit(GripperHandle::kLeftFingerJoint);
   if (!(grip_force <= largest))
@@ -78,7 +77,11 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.warm_starting = options.warm_starting;
   result.randomize_order = options.randomize_order;
   result.split_impulse = options.split_impulse;
-  result.joint_coupling = options.joint_coupling;
+  // The coupling belongs to the soft finger: with Bullet's own friction nothing is coupled.
+  result.joint_coupling = options.joint_coupling && options.friction == plugin::ContactFriction::soft;
+  result.friction = options.friction;
+  result.native_spinning_friction = scene.native_spinning_friction();
+  result.native_rolling_friction = scene.native_rolling_friction();
   switch (options.scenario) {
     case Scenario::hold:
       detail::run_hold(scene, grip_force, result);
@@ -126,6 +129,11 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
   out["grip_force"] = json_number(r.grip_force);
   out["iterations"] = r.solver_iterations;
   out["dt"] = json_number(r.time_step);
+  out["friction"] = r.friction == plugin::ContactFriction::native ? "native" : "soft";
+  if (r.friction == plugin::ContactFriction::native) {
+    out["native_spinning_friction"] = json_number(r.native_spinning_friction);
+    out["native_rolling_friction"] = json_number(r.native_rolling_friction);
+  }
   out["solver"] = {{"iterations", r.solver_iterations},
                    {"dt", json_number(r.time_step)},
                    {"warm_starting", r.warm_starting},
@@ -154,6 +162,11 @@ std::string scenario_text(const ScenarioResult& r) {
   line("object", std::string(to_string(r.object)) + ", mass " + exact_number(r.mass) +
                      " kg, offset " + exact_number(r.offset) + " m");
   line("grip force (N)", exact_number(r.grip_force));
+  line("friction", r.friction == plugin::ContactFriction::native
+                       ? "native (Bullet's own; spinning friction " +
+                             exact_number(r.native_spinning_friction) + " m, rolling " +
+                             exact_number(r.native_rolling_friction) + " m)"
+                       : "soft (the plugin)");
   line("solver", std::to_string(r.solver_iterations) + " iterations, dt " +
                      exact_number(r.time_step) + " s, warm starting " +
                      (r.warm_starting ? "on" : "off") + ", split impulse " +

@@ -53,6 +53,11 @@ ResolvedScenario resolve(const ScenarioOptions& options) {
   if (options.mu) models::require_non_negative(*options.mu, "--mu");
   if (options.k) models::require_shape_factor(*options.k, "--k");
   if (options.mass) models::require_positive(*options.mass, "--mass");
+  if (options.native_rolling_friction) {
+    if (options.friction != plugin::ContactFriction::native)
+      throw std::invalid_argument("--native-rolling-friction: only with --friction native");
+    models::require_positive(*options.native_rolling_friction, "--native-rolling-friction");
+  }
   models::require_positive(options.time_step, "dt");
   if (options.solver_iterations < 1)
     throw std::invalid_argument("solver_iterations: must be >= 1 (got " +
@@ -71,6 +76,7 @@ ResolvedScenario resolve(const ScenarioOptions& options) {
                        : options.gripper_urdf;
   r.object_urdf = options.urdf_dir / object_file(r.object);
   r.table = s == Scenario::lift;
+  r.grip_force = options.grip_force.value_or(default_grip_force(s));
   // wrist-rotate starts with the bar hanging: pitch +90 degrees turns the gripper's x (the bar's
   // axis, centre of mass at +x) to -z. Turning back to 0 raises the bar to horizontal.
   r.pitch_start = s == Scenario::wrist_rotate ? 0.5 * std::numbers::pi : 0.0;
@@ -87,6 +93,7 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
                                                      solver_.get(), collision_configuration_.get());
   solver_->attach(*world_);
   solver_->set_joint_coupling(scenario_.options.joint_coupling);
+  solver_->set_contact_friction(scenario_.options.friction);
   world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = scenario_.options.solver_iterations;
@@ -96,6 +103,11 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   };
   set_mode(SOLVER_USE_WARMSTARTING, scenario_.options.warm_starting);
   set_mode(SOLVER_RANDMIZE_ORDER, scenario_.options.randomize_order);
+  // Bullet's own friction with one friction direction per point (Bullet's default) leaves the
+  // other tangent frictionless, and a held object slides out along it; grasping setups turn the
+  // second direction on (PyBullet does by default). The soft finger does not use Bullet's rows.
+  if (scenario_.options.friction == plugin::ContactFriction::native)
+    set_mode(SOLVER_USE_2_FRICTION_DIRECTIONS, true);
 
   UrdfLoadOptions gripper_options;
   gripper_options.fixed_base = true;
@@ -152,6 +164,7 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
                          std::abs(double(extent.z() * axis.z()));
     contact_length_ = std::min(fingertip_.length, along);
   }
+  if (scenario_.options.friction == plugin::ContactFriction::native) use_native_friction();
 
   // Relative motion until grasp() sets the real reference: the object in the left tip's frame now.
   grip_centre_in_object_ = object_body_->getWorldTransform().inverse() * grip_frame.getOrigin();
@@ -170,6 +183,23 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
     info.m_friction = btScalar(kTableFriction);
     table_ = std::make_unique<btRigidBody>(info);
     world_->addRigidBody(table_.get());
+  }
+}
+
+// Bullet's friction on the fingertips, as PinchScene sets it: the combined friction of two bodies
+// is the product of theirs (the object has 1: UrdfLoadOptions::friction), the combined spinning
+// friction spinning(tip) * friction(object) (btManifoldResult), and Bullet makes spinning rows
+// only where the rolling friction is > 0, so that gets the same value unless the options say
+// otherwise.
+void ScenarioScene::use_native_friction() {
+  const PatchCapacity capacity = patch_capacity(fingertip_, contact_length_, scenario_.grip_force);
+  native_spinning_friction_ = capacity.moment_limit / scenario_.grip_force;  // lambda a mu
+  native_rolling_friction_ =
+      scenario_.options.native_rolling_friction.value_or(native_spinning_friction_);
+  for (btRigidBody* tip : tips_) {
+    tip->setFriction(btScalar(fingertip_.mu));
+    tip->setSpinningFriction(btScalar(native_spinning_friction_));
+    tip->setRollingFriction(btScalar(native_rolling_friction_));
   }
 }
 

@@ -27,6 +27,7 @@ struct ResolvedScenario {
   GraspObject object = GraspObject::box;
   std::filesystem::path gripper_urdf, object_urdf;
   double offset = 0.0;  // m (bar)
+  double grip_force = 0.0;  // N: the set force, or where a ramp starts
   bool table = false;
   btTransform wrist_start = btTransform::getIdentity();  // base pose of the gripper
   double pitch_start = 0.0;                              // rad
@@ -66,6 +67,9 @@ class ScenarioScene {
   double weight() const { return mass_ * kGravity; }
   const plugin::FingertipDescription& fingertip() const { return fingertip_; }
   double contact_length() const { return contact_length_; }
+  // Bullet's spinning friction set on the fingertips (m), 0 unless the friction is native.
+  double native_spinning_friction() const { return native_spinning_friction_; }
+  double native_rolling_friction() const { return native_rolling_friction_; }
   double wrist_pitch() const { return pitch_; }
   void set_wrist_pitch(double pitch);
   void set_lift(double z);
@@ -85,6 +89,7 @@ class ScenarioScene {
 
  private:
   void record_trace();
+  void use_native_friction();
   // Unit vector along the line through both fingertips (zero if they coincide). Relative motion
   // along it is the fingertips' indentation changing, not slip, and is left out of speed and
   // slide.
@@ -105,6 +110,7 @@ class ScenarioScene {
   btRigidBody* tips_[2] = {nullptr, nullptr};
   plugin::FingertipDescription fingertip_;
   double contact_length_ = 0.0;
+  double native_spinning_friction_ = 0.0, native_rolling_friction_ = 0.0;
   double mass_ = 0.0;
   double pitch_ = 0.0;
   btTransform reference_in_tip_ = btTransform::getIdentity();  // object in the left tip frame

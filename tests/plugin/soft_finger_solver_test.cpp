@@ -134,6 +134,66 @@ TEST(SoftFingerSolver, SlidesAtTheModelsLimitNotBullets) {
   EXPECT_NEAR(w.solver.patch_reports().at(0).utilisation, 1.0, 1e-3);
 }
 
+// ContactFriction::native: Bullet's own friction acts (Coulomb at the bodies' combined friction,
+// spinning friction as a moment limit of spinning * N per point), and the patch reports say what
+// it applied. A sphere fingertip that may only spin about the normal, on the ground (friction 1):
+// combined friction 0.5, spinning friction 0.002 m, so limits 1 N and 4e-3 N m at N = 2 N.
+TEST(SoftFingerSolver, NativeFrictionIsBulletsOwnAndIsReported) {
+  const double dt = 1e-3, N = 2.0, mu = 0.5, spinning = 0.002;
+  struct Load {
+    double force, torque;  // applied to the fingertip along x and about z
+  };
+  const auto run = [&](Load load, double& speed, double& spin) {
+    World w;
+    w.ground();
+    btRigidBody& tip = w.sphere(0, 0);
+    tip.setAngularFactor(btVector3(0, 0, 1));
+    tip.setFriction(btScalar(mu));
+    tip.setSpinningFriction(btScalar(spinning));
+    tip.setRollingFriction(btScalar(spinning));  // Bullet makes spinning rows only with rolling > 0
+    FingertipDescription f = hemisphere();
+    f.mu = 0.8;  // the soft-finger limits of the report; not applied in native mode
+    w.solver.register_fingertip(tip, f);
+    w.solver.set_contact_friction(ContactFriction::native);
+    for (int i = 0; i < 300; ++i) {
+      tip.applyCentralForce(btVector3(btScalar(i >= 100 ? load.force : 0.0), 0, btScalar(-N)));
+      tip.applyTorque(btVector3(0, 0, btScalar(i >= 100 ? load.torque : 0.0)));
+      w.step(dt);
+    }
+    speed = tip.getLinearVelocity().x();
+    spin = tip.getAngularVelocity().z();
+    EXPECT_EQ(w.solver.patch_reports().size(), 1u);
+    return w.solver.patch_reports().at(0);
+  };
+  double speed = 0, spin = 0;
+  const double mass = 0.05, inertia = 0.4 * mass * 0.01 * 0.01;  // the World's 10 mm sphere
+  // Below both limits: the force is held and the report has the applied load (on the ground: the
+  // tip pushes it along +x and twists it about +z, the normal from the ground into the tip). The
+  // tip still turns: Bullet's spinning row aims at the spin before the step's external torque,
+  // so each step the torque adds T dt / I that the row takes out again in the next: Bullet's own
+  // torsional creep, which the report shows as slip.
+  const Load below{0.6 * mu * N, 0.6 * spinning * N};
+  PatchReport r = run(below, speed, spin);
+  EXPECT_NEAR(r.normal_force, N, 1e-3 * N);
+  EXPECT_NEAR(r.friction_force.x(), below.force, 1e-3 * below.force);
+  EXPECT_NEAR(r.friction_force.y(), 0.0, 1e-6);
+  EXPECT_NEAR(r.friction_moment, below.torque, 1e-3 * below.torque);
+  EXPECT_LT(std::abs(speed), 1e-5);
+  EXPECT_NEAR(spin, below.torque * dt / inertia, 1e-3 * below.torque * dt / inertia);
+  EXPECT_EQ(r.regime, PatchRegime::slip);
+  // Above: it slides and spins at Bullet's limits, not the soft finger's (over the 200 steps of
+  // the load; the first step's torque goes unopposed, as above).
+  const Load above{1.5 * mu * N, 1.5 * spinning * N};
+  r = run(above, speed, spin);
+  EXPECT_EQ(r.regime, PatchRegime::slip);
+  EXPECT_NEAR(r.friction_force.x(), mu * N, 1e-3 * mu * N);
+  EXPECT_NEAR(r.friction_moment, spinning * N, 1e-3 * spinning * N);
+  const double t = 0.2;
+  EXPECT_NEAR(speed, (above.force - mu * N) / mass * t, 1e-3 * (above.force - mu * N) / mass * t);
+  const double spin_above = (above.torque * dt + (above.torque - spinning * N) * (t - dt)) / inertia;
+  EXPECT_NEAR(spin, spin_above, 1e-3 * spin_above);
+}
+
 // One point (sphere) and four points (a box face registered as a fingertip): one patch each,
 // N summed over the points.
 TEST(SoftFingerSolver, PatchOfOneToFourPoints) {

@@ -36,6 +36,21 @@ void check_OnsetsAgreeWithTheModels() {
   }
 }
 
+// The native column is a measurement with Bullet's own friction: an onset, or slipping before
+// the ramp began, never both; and Bullet's spinning friction, a constant moment limit per newton,
+// does not hold the bar as the soft finger does in wrist-rotate (the model's angle within 2 %).
+void check_NativeColumnIsBulletsOwnFriction() {
+  for (const sim::ShapeComparison& s : compare_result().shapes) {
+    SCOPED_TRACE(std::string(models::to_string(s.shape)));
+    for (const sim::CompareEntry* e : {&s.release_force, &s.pivot_force, &s.wrist_angle})
+      EXPECT_FALSE(e->native && e->native_slipped_at_start);
+    ASSERT_TRUE(s.wrist_angle.native || s.wrist_angle.native_slipped_at_start);
+    if (s.wrist_angle.native) {
+      EXPECT_GT(std::abs(*s.wrist_angle.native / *s.wrist_angle.predicted - 1.0), 0.02);
+    }
+  }
+}
+
 void check_NormalisedAndPhysicalComparisonsComeFromTheModels() {
   const sim::ShapeComparison& cyl = compare_result().shapes[0];
   const sim::ShapeComparison& sph = compare_result().shapes[1];
@@ -95,11 +110,15 @@ void check_SlipAngleMeasuredPointsLieOnTheModelCurves() {
   }
 }
 
-// One test, so that ctest (a process per test) runs the 14 simulations once.
+// One test, so that ctest (a process per test) runs the 20 simulations once.
 TEST(Compare, TableAndFiguresAgreeWithTheModels) {
   {
     SCOPED_TRACE("OnsetsAgreeWithTheModels");
     check_OnsetsAgreeWithTheModels();
+  }
+  {
+    SCOPED_TRACE("NativeColumnIsBulletsOwnFriction");
+    check_NativeColumnIsBulletsOwnFriction();
   }
   {
     SCOPED_TRACE("NormalisedAndPhysicalComparisonsComeFromTheModels");
@@ -121,7 +140,8 @@ TEST(CompareCli, WritesTheTableWithProgressOnStderr) {
   EXPECT_NE(r.out.find("release: grip force at slip"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Normalised comparison"), std::string::npos);
   EXPECT_NE(r.out.find("Physical comparison"), std::string::npos);
-  EXPECT_NE(r.err.find("compare: 14/14"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("cyl native"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("compare: 20/20"), std::string::npos) << r.err;
 }
 
 TEST(CompareCli, RefusesBadArguments) {

@@ -53,6 +53,35 @@ TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
   }
 }
 
+// --friction native: Bullet's own friction, reported with the spinning and rolling friction it
+// set; soft is the default and is reported too.
+TEST(SimulateCli, FrictionIsAnOptionAndReported) {
+  const CliResult soft = run_softfinger({"simulate", "--scenario", "hold", "--fingertip",
+                                         "hemisphere", "--format", "json"});
+  ASSERT_EQ(soft.exit_code, 0) << soft.err;
+  const nlohmann::json s = nlohmann::json::parse(soft.out);
+  EXPECT_EQ(s.at("friction"), "soft");
+  EXPECT_FALSE(s.contains("native_spinning_friction"));
+  const CliResult native =
+      run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--friction",
+                      "native", "--native-rolling-friction", "1e-9", "--format", "json"});
+  ASSERT_EQ(native.exit_code, 0) << native.err;
+  const nlohmann::json n = nlohmann::json::parse(native.out);
+  EXPECT_EQ(n.at("friction"), "native");
+  EXPECT_GT(n.at("native_spinning_friction").get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(n.at("native_rolling_friction").get<double>(), 1e-9);
+  EXPECT_FALSE(n.at("solver").at("joint_coupling").get<bool>());
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--friction", "coulomb"}, {"--native-rolling-friction", "1e-3"}}) {
+    std::vector<std::string> args = {"simulate", "--scenario", "hold", "--fingertip", "hemisphere"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const CliResult e = run_softfinger(args);
+    EXPECT_EQ(e.exit_code, 2) << bad[0];
+    ASSERT_EQ(e.error_lines().size(), 1u) << e.err;
+    EXPECT_NE(e.err.find(bad[0]), std::string::npos) << e.err;
+  }
+}
+
 TEST(SimulateCli, ReleaseJsonHasTheContractFields) {
   TemporaryDirectory dir;
   const auto trace = dir.path() / "release.csv";

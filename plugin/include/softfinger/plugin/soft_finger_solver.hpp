@@ -64,6 +64,14 @@ class PitchTable;
 
 enum class PatchRegime { stick, slip };
 
+// The friction of fingertip contacts.
+enum class ContactFriction {
+  soft,    // the soft-finger law (the default)
+  native,  // Bullet's own rows, as the bodies' friction, rolling and spinning friction make
+           // them; the solver only gathers and reports the patches, reading their friction
+           // from Bullet's rows, with the soft-finger limits for reference
+};
+
 struct PatchReport {
   const btCollisionObject* fingertip = nullptr;
   const btCollisionObject* object = nullptr;
@@ -137,6 +145,15 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   // Off, the patches are solved as independent blocks and Bullet's points are left as they are.
   void set_joint_coupling(bool on) { joint_coupling_ = on; }
   bool joint_coupling() const { return joint_coupling_; }
+
+  // soft by default. native makes this Bullet's own solver for every contact, with the same
+  // patch reports: friction_force and friction_moment are what Bullet's friction, rolling and
+  // spinning rows applied at the patch, utilisation measures them against the soft-finger
+  // limits (Bullet's limits are per point and per direction, so it can exceed 1), and a patch is
+  // reported as slipping when it moves or one of Bullet's friction rows ended on its bound. For
+  // comparing the engine's friction with the soft finger on the same scene.
+  void set_contact_friction(ContactFriction friction) { friction_ = friction; }
+  ContactFriction contact_friction() const { return friction_; }
 
   // One report per fingertip patch solved in the last step (see the conventions above).
   const std::vector<PatchReport>& patch_reports() const { return reports_; }
@@ -243,12 +260,17 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
+  // Bullet's friction, rolling and spinning impulses on the patch's points as (t1, t2, moment
+  // about n at the centre), acting on the object; at_bound: one of those rows ended on its bound.
+  Eigen::Vector3d native_friction_impulse(const Patch& patch, const btContactSolverInfo& info,
+                                          bool& at_bound) const;
   void gather_grasps();
   void prepare_grasps(const btContactSolverInfo& info);
   bool solve_grasp(Grasp& grasp, double time_step);
 
   btDiscreteDynamicsWorld* world_ = nullptr;
   bool joint_coupling_ = true;
+  ContactFriction friction_ = ContactFriction::soft;
   std::vector<Fingertip> fingertips_;
   std::unordered_map<const btCollisionObject*, int> index_of_;
   std::vector<Patch> patches_;             // this solveGroup call; capacity kept across steps

@@ -1,7 +1,9 @@
 #pragma once
 // `softfinger compare`: the hemicylinder against the hemisphere at equal radius,
 // material (the gripper URDFs' fingertips, same silicone) and grip force, through the release,
-// pivot and wrist-rotate scenarios (scenarios.hpp), predicted and measured side by side; the
+// pivot and wrist-rotate scenarios (scenarios.hpp), predicted and measured side by side, and
+// measured once more with Bullet's own friction (spinning friction lambda a mu at the
+// scenario's grip force: the engine's contact against ours on the same scene); the
 // normalised comparison of the paper (beta = 1, same a) next to the physical one (MODEL.md
 // section 6: each shape's own a = c N^gamma, and the hemicylinder's beta = l / a); and the data
 // of two figures:
@@ -38,6 +40,10 @@ struct CompareOptions {
 
 struct CompareEntry {
   std::optional<double> predicted, measured;  // empty: no onset predicted / found
+  // The same scenario with Bullet's own friction (ScenarioOptions::friction native); empty: no
+  // onset found, or (native_slipped_at_start) the grasp was already slipping when the ramp began.
+  std::optional<double> native;
+  bool native_slipped_at_start = false;
 };
 
 struct ShapeComparison {

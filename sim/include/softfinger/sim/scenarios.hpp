@@ -44,6 +44,7 @@
 
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/plugin/soft_finger_solver.hpp"
 
 namespace softfinger::sim {
 
@@ -88,6 +89,18 @@ struct ScenarioOptions {
   bool randomize_order = false;  // SOLVER_RANDMIZE_ORDER
   bool split_impulse = true;
   bool joint_coupling = true;   // plugin::SoftFingerSolver::set_joint_coupling
+  // soft: the plugin. native: Bullet's own friction on the fingertips, as `pinch --friction
+  // native` sets it: the fingertip's mu, and spinning (and rolling) friction lambda a mu at the
+  // scenario's grip force, so that Bullet's moment limit per newton, spinning * N, is the soft
+  // finger's at that force (it stays constant while the grip force ramps, where the soft
+  // finger's m_z,max / N = lambda a mu falls with a = c N^gamma). The predictions stay the
+  // model's; the patch reports measure Bullet's friction against them.
+  plugin::ContactFriction friction = plugin::ContactFriction::soft;
+  // native: Bullet's rolling friction of the fingertips (m); default the spinning friction, as
+  // pinch sets it. Bullet makes spinning rows only where it is > 0. In the gripper it ties each
+  // light fingertip's rotation to the object's, which the joint rows do not hold: a tiny value
+  // (1e-9) keeps the spinning rows without that.
+  std::optional<double> native_rolling_friction;
   bool record_trace = false;
 };
 
@@ -126,6 +139,9 @@ struct ScenarioResult {
   double time_step = 1e-3;  // s
   bool warm_starting = true, randomize_order = false, split_impulse = true;
   bool joint_coupling = false;
+  plugin::ContactFriction friction = plugin::ContactFriction::soft;
+  double native_spinning_friction = 0.0;  // m, Bullet's spinning friction of the fingertips (native)
+  double native_rolling_friction = 0.0;   // m, their rolling friction (native)
   // Steps in which a fingertip patch was outside the model (its half-width above R/3 or a point
   // deeper than R/5: interference, not a soft contact); the JSON's "outside_model" is their
   // number > 0.
