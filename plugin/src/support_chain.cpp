@@ -35,7 +35,11 @@ RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSol
   RowSide s;
   s.body = a ? row.m_solverBodyIdA : row.m_solverBodyIdB;
   const btSolverBody& b = bodies[s.body];
-  if (b.m_originalBody == nullptr) return s;  // the fixed body: no velocity, no response
+  if (b.m_originalBody == nullptr) {  // the fixed body: no velocity, no response
+    s.jacobian.setZero();
+    s.response.setZero();
+    return s;
+  }
   const btVector3& normal = a ? row.m_contactNormal1 : row.m_contactNormal2;
   const btVector3& arm_cross_normal = a ? row.m_relpos1CrossNormal : row.m_relpos2CrossNormal;
   const btVector3& angular = a ? row.m_angularComponentA : row.m_angularComponentB;

@@ -46,6 +46,12 @@ class Runner {
     o.friction = friction;
     return run_scenario(o);
   }
+  // The same with Bullet's own friction, if the native columns are asked for.
+  std::optional<ScenarioResult> native(Scenario scenario, models::FingertipShape shape,
+                                       std::optional<double> grip, std::optional<double> offset) {
+    if (!options_.native_columns) return std::nullopt;
+    return run(scenario, shape, grip, offset, plugin::ContactFriction::native);
+  }
   int done() const { return done_; }
 
  private:
@@ -69,10 +75,12 @@ CompareEntry entry(const ScenarioResult& r, const std::string& name) {
 }
 
 // The grip-force ramps report a grasp that slips before they start as slipped_at_start_*.
-void set_native(CompareEntry& e, const ScenarioResult& native, const std::string& name) {
-  e.native = measured(native, name);
-  e.native_slipped_at_start = native.slipped && !e.native &&
-                              named(native.measured, "slipped_at_start_grip_force").has_value();
+void set_native(CompareEntry& e, const std::optional<ScenarioResult>& native,
+                const std::string& name) {
+  if (!native) return;
+  e.native = measured(*native, name);
+  e.native_slipped_at_start = native->slipped && !e.native &&
+                              named(native->measured, "slipped_at_start_grip_force").has_value();
 }
 
 // Moment the pair holds with the weight shared as tangential load (MODEL.md section 6).
@@ -105,7 +113,8 @@ CompareResult run_compare(const CompareOptions& options) {
   wrist_offsets.push_back(options.offset);
   std::sort(pivot_offsets.begin(), pivot_offsets.end());
   std::sort(wrist_offsets.begin(), wrist_offsets.end());
-  const int total = 2 * int(1 + pivot_offsets.size() + wrist_offsets.size() + 3);
+  const int total =
+      2 * int(1 + pivot_offsets.size() + wrist_offsets.size() + (options.native_columns ? 3 : 0));
   Runner runner(options, total);
 
   PlotPanel torque_panel;
@@ -129,8 +138,7 @@ CompareResult run_compare(const CompareOptions& options) {
         runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
     s.release_force = entry(release, "onset_grip_force");
     set_native(s.release_force,
-               runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt,
-                          plugin::ContactFriction::native),
+               runner.native(Scenario::release, s.shape, std::nullopt, std::nullopt),
                "onset_grip_force");
 
     PlotSeries torque_measured{shape_name(s.shape) + " measured (pivot onsets)",
@@ -145,9 +153,7 @@ CompareResult run_compare(const CompareOptions& options) {
       weight = pivot.mass * kGravity;
       if (e == options.offset) {
         s.pivot_force = entry(pivot, "onset_grip_force");
-        set_native(s.pivot_force,
-                   runner.run(Scenario::pivot, s.shape, std::nullopt, e,
-                              plugin::ContactFriction::native),
+        set_native(s.pivot_force, runner.native(Scenario::pivot, s.shape, std::nullopt, e),
                    "onset_grip_force");
       }
       if (const auto N = named(pivot.measured, "onset_grip_force"); N && pivot.slipped)
@@ -162,8 +168,7 @@ CompareResult run_compare(const CompareOptions& options) {
       if (e == options.offset) {
         s.wrist_angle = entry(wrist, "onset_angle_rad");
         set_native(s.wrist_angle,
-                   runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e,
-                              plugin::ContactFriction::native),
+                   runner.native(Scenario::wrist_rotate, s.shape, options.grip_force, e),
                    "onset_angle_rad");
       }
       if (const auto angle = named(wrist.measured, "onset_angle_rad"); angle && wrist.slipped)

@@ -191,6 +191,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
 
   // Everything a patch needs inside the iterations, copied at prepare time.
   struct Patch {
+    // User-provided, so that emplace_back does not value-initialise (zero) the whole struct: with
+    // its support chain's fixed-capacity storage that is 20 kB per patch and step.
+    Patch() {}
     int fingertip = -1;
     const btCollisionObject* fingertip_object = nullptr;
     const btCollisionObject* object = nullptr;
@@ -223,6 +226,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
 
   // The patches on one object and the joint rows behind their fingertips (grasp_block.hpp).
   struct Grasp {
+    Grasp() {}  // as Patch(): no zeroing of the fixed-capacity storage
     using Coupling = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, GraspBlock::kMaxRows, kMaxSupportRows>;
     int solver_body_object = -1;
     int patch_count = 0;

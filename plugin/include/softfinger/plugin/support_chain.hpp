@@ -38,8 +38,8 @@ inline constexpr int kMaxSupportRows = 40;
 // the solver body's index; a side on Bullet's fixed body has zero Jacobian and response.
 struct RowSide {
   int body = -1;
-  Eigen::Matrix<double, 6, 1> jacobian = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::Matrix<double, 6, 1> response = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> jacobian;  // set by the row's gather (zero on the fixed body)
+  Eigen::Matrix<double, 6, 1> response;
 };
 
 // Adds impulse to a Bullet row's accumulated impulse and applies it to its bodies as Bullet does.

@@ -34,6 +34,8 @@ struct CompareOptions {
   // The scenarios' solver settings (ScenarioOptions).
   int solver_iterations = ScenarioOptions{}.solver_iterations;
   bool joint_coupling = ScenarioOptions{}.joint_coupling;
+  // The native columns (each table scenario once more with Bullet's own friction).
+  bool native_columns = true;
   // Called before each simulation with (index from 1, count, what).
   std::function<void(int, int, const std::string&)> progress;
 };
