@@ -25,6 +25,7 @@ struct CompareCommandOptions {
   std::string figures;  // directory; empty: no figures
   std::string figure_format = "svg";
   softfinger::app::SolverOptions solver;  // --iterations, --joint-coupling
+  int jobs = 0;
 };
 
 void run(const CompareCommandOptions& options) {
@@ -38,6 +39,7 @@ void run(const CompareCommandOptions& options) {
   o.offset = options.offset;
   o.solver_iterations = options.solver.iterations;
   o.joint_coupling = options.solver.joint_coupling == "on";
+  o.jobs = options.jobs;
   // On a terminal one line rewritten in place; into a file or pipe one line per simulation.
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   o.progress = [terminal](int done, int total, const std::string& what) {
@@ -71,6 +73,12 @@ void setup_compare(CLI::App& parent) {
   command->add_option("--offset", options->offset, "Bar centre-of-mass offset of the table (m)")
       ->capture_default_str();
   softfinger::app::add_solver_options(*command, options->solver);
+  command
+      ->add_option("--jobs", options->jobs,
+                   "Simulations run at once, 1 to 256 (0: one per hardware thread; the results do "
+                   "not depend on it)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   command->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();

@@ -3,7 +3,11 @@
 #include "softfinger/sim/compare.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -20,31 +24,80 @@ constexpr int kCurvePoints = 60;
 constexpr double kLargestGripForce = 20.0;  // N, the gripper URDFs' <limit effort>
 constexpr double kLargestOffset = 0.14;     // m, inside the 300 mm bar
 
+// One simulation of the comparison.
+struct Request {
+  Scenario scenario;
+  models::FingertipShape shape;
+  std::optional<double> grip, offset;
+  plugin::ContactFriction friction = plugin::ContactFriction::soft;
+  bool operator==(const Request&) const = default;
+};
+
+// Every simulation in the order run_compare reads them: per shape, release (and its native
+// twin), the pivot offsets (the table's with its native twin), the wrist-rotate offsets (ditto).
+std::vector<Request> plan(const CompareOptions& options, const std::vector<double>& pivot_offsets,
+                          const std::vector<double>& wrist_offsets) {
+  using plugin::ContactFriction;
+  std::vector<Request> requests;
+  for (const auto shape : {models::FingertipShape::hemicylinder, models::FingertipShape::hemisphere}) {
+    requests.push_back({Scenario::release, shape, std::nullopt, std::nullopt});
+    if (options.native_columns)
+      requests.push_back({Scenario::release, shape, std::nullopt, std::nullopt, ContactFriction::native});
+    for (const double e : pivot_offsets) {
+      requests.push_back({Scenario::pivot, shape, std::nullopt, e});
+      if (e == options.offset && options.native_columns)
+        requests.push_back({Scenario::pivot, shape, std::nullopt, e, ContactFriction::native});
+    }
+    for (const double e : wrist_offsets) {
+      requests.push_back({Scenario::wrist_rotate, shape, options.grip_force, e});
+      if (e == options.offset && options.native_columns)
+        requests.push_back({Scenario::wrist_rotate, shape, options.grip_force, e, ContactFriction::native});
+    }
+  }
+  return requests;
+}
+
+// Runs the planned simulations on CompareOptions::jobs threads (they are independent, and each
+// is deterministic), then hands the results out in plan order.
 class Runner {
  public:
-  Runner(const CompareOptions& options, int total) : options_(options), total_(total) {}
+  Runner(const CompareOptions& options, std::vector<Request> requests)
+      : options_(options), requests_(std::move(requests)), results_(requests_.size()) {
+    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+    const int jobs = std::clamp(options.jobs > 0 ? options.jobs : int(hardware), 1, int(requests_.size()));
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex lock;
+    const auto worker = [&] {
+      for (std::size_t i; (i = next++) < requests_.size();) {
+        {
+          std::lock_guard guard(lock);
+          if (failure) return;
+          if (options_.progress) options_.progress(++started_, int(requests_.size()), label(requests_[i]));
+        }
+        try {
+          results_[i] = run_scenario(scenario_options(requests_[i]));
+        } catch (...) {
+          std::lock_guard guard(lock);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+    worker();
+    for (auto& t : threads) t.join();
+    if (failure) std::rethrow_exception(failure);
+  }
 
-  ScenarioResult run(Scenario scenario, models::FingertipShape shape, std::optional<double> grip,
-                     std::optional<double> offset,
-                     plugin::ContactFriction friction = plugin::ContactFriction::soft) {
-    ++done_;
-    if (options_.progress) {
-      std::string what =
-          std::string(to_string(scenario)) + " " + std::string(models::to_string(shape));
-      if (offset) what += " e=" + fixed_number(*offset, 3) + " m";
-      if (friction == plugin::ContactFriction::native) what += " (Bullet's friction)";
-      options_.progress(done_, total_, what);
-    }
-    ScenarioOptions o;
-    o.scenario = scenario;
-    o.shape = shape;
-    o.urdf_dir = options_.urdf_dir;
-    o.grip_force = grip;
-    o.offset = offset;
-    o.solver_iterations = options_.solver_iterations;
-    o.joint_coupling = options_.joint_coupling;
-    o.friction = friction;
-    return run_scenario(o);
+  // The next result in plan order; `request` must be the planned one.
+  const ScenarioResult& run(Scenario scenario, models::FingertipShape shape, std::optional<double> grip,
+                            std::optional<double> offset,
+                            plugin::ContactFriction friction = plugin::ContactFriction::soft) {
+    const Request request{scenario, shape, grip, offset, friction};
+    if (taken_ >= requests_.size() || !(requests_[taken_] == request))
+      throw std::logic_error("compare: the results are read in another order than planned");
+    return results_[taken_++];
   }
   // The same with Bullet's own friction, if the native columns are asked for.
   std::optional<ScenarioResult> native(Scenario scenario, models::FingertipShape shape,
@@ -52,12 +105,33 @@ class Runner {
     if (!options_.native_columns) return std::nullopt;
     return run(scenario, shape, grip, offset, plugin::ContactFriction::native);
   }
-  int done() const { return done_; }
+  int done() const { return int(requests_.size()); }
 
  private:
+  ScenarioOptions scenario_options(const Request& r) const {
+    ScenarioOptions o;
+    o.scenario = r.scenario;
+    o.shape = r.shape;
+    o.urdf_dir = options_.urdf_dir;
+    o.grip_force = r.grip;
+    o.offset = r.offset;
+    o.solver_iterations = options_.solver_iterations;
+    o.joint_coupling = options_.joint_coupling;
+    o.friction = r.friction;
+    return o;
+  }
+  static std::string label(const Request& r) {
+    std::string what = std::string(to_string(r.scenario)) + " " + std::string(models::to_string(r.shape));
+    if (r.offset) what += " e=" + fixed_number(*r.offset, 3) + " m";
+    if (r.friction == plugin::ContactFriction::native) what += " (Bullet's friction)";
+    return what;
+  }
+
   const CompareOptions& options_;
-  int total_;
-  int done_ = 0;
+  std::vector<Request> requests_;
+  std::vector<ScenarioResult> results_;
+  std::size_t taken_ = 0;
+  int started_ = 0;
 };
 
 std::optional<double> named(const NamedValues& values, const std::string& name) {
@@ -113,9 +187,7 @@ CompareResult run_compare(const CompareOptions& options) {
   wrist_offsets.push_back(options.offset);
   std::sort(pivot_offsets.begin(), pivot_offsets.end());
   std::sort(wrist_offsets.begin(), wrist_offsets.end());
-  const int total =
-      2 * int(1 + pivot_offsets.size() + wrist_offsets.size() + (options.native_columns ? 3 : 0));
-  Runner runner(options, total);
+  Runner runner(options, plan(options, pivot_offsets, wrist_offsets));
 
   PlotPanel torque_panel;
   torque_panel.title = "Torque capacity of the pair with the bar's weight shared";
@@ -134,7 +206,7 @@ CompareResult run_compare(const CompareOptions& options) {
   for (int i = 0; i < 2; ++i) {
     ShapeComparison& s = result.shapes[i];
     s.shape = shapes[i];
-    const ScenarioResult release =
+    const ScenarioResult& release =
         runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
     s.release_force = entry(release, "onset_grip_force");
     set_native(s.release_force,
@@ -146,7 +218,7 @@ CompareResult run_compare(const CompareOptions& options) {
                                colour(s.shape),
                                {}};
     for (const double e : pivot_offsets) {
-      const ScenarioResult pivot = runner.run(Scenario::pivot, s.shape, std::nullopt, e);
+      const ScenarioResult& pivot = runner.run(Scenario::pivot, s.shape, std::nullopt, e);
       s.fingertip = pivot.fingertip;
       s.contact_length = pivot.contact_length;
       result.mass = pivot.mass;
@@ -163,7 +235,7 @@ CompareResult run_compare(const CompareOptions& options) {
     PlotSeries angle_measured{
         shape_name(s.shape) + " measured", SeriesStyle::integrated, colour(s.shape), {}};
     for (const double e : wrist_offsets) {
-      const ScenarioResult wrist =
+      const ScenarioResult& wrist =
           runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e);
       if (e == options.offset) {
         s.wrist_angle = entry(wrist, "onset_angle_rad");

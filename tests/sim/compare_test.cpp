@@ -144,9 +144,28 @@ TEST(CompareCli, WritesTheTableWithProgressOnStderr) {
   EXPECT_NE(r.err.find("compare: 20/20"), std::string::npos) << r.err;
 }
 
+// The simulations run on several threads; each is deterministic, so the result is the same on
+// one thread (the table's six simulations, without the figures' extra offsets and natives).
+TEST(Compare, ResultDoesNotDependOnTheNumberOfThreads) {
+  sim::CompareOptions o;
+  o.urdf_dir = SOFTFINGER_URDF_DIR;
+  o.pivot_offsets.clear();
+  o.wrist_offsets.clear();
+  o.native_columns = false;
+  o.jobs = 1;
+  nlohmann::json one = sim::compare_json(sim::run_compare(o));
+  o.jobs = 3;
+  nlohmann::json three = sim::compare_json(sim::run_compare(o));
+  EXPECT_EQ(one.at("simulations"), 6);
+  one.erase("wall_s");
+  three.erase("wall_s");
+  EXPECT_EQ(one, three);
+}
+
 TEST(CompareCli, RefusesBadArguments) {
   for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"--offset", "-0.01"}, {"--iterations", "0"}, {"--joint-coupling", "maybe"}}) {
+       {std::vector<std::string>{"--offset", "-0.01"}, {"--iterations", "0"}, {"--joint-coupling", "maybe"},
+        {"--jobs", "-1"}}) {
     std::vector<std::string> args = {"compare"};
     args.insert(args.end(), bad.begin(), bad.end());
     const CliResult r = run_softfinger(args);

@@ -36,7 +36,11 @@ struct CompareOptions {
   bool joint_coupling = ScenarioOptions{}.joint_coupling;
   // The native columns (each table scenario once more with Bullet's own friction).
   bool native_columns = true;
-  // Called before each simulation with (index from 1, count, what).
+  // Threads for the simulations (independent and each deterministic, so the result does not
+  // depend on it); 0: one per hardware thread.
+  int jobs = 0;
+  // Called before each simulation with (index from 1, count, what), from the thread that runs it
+  // (never two calls at once).
   std::function<void(int, int, const std::string&)> progress;
 };
 
