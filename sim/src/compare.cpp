@@ -175,7 +175,15 @@ std::string shape_name(models::FingertipShape shape) {
 }  // namespace
 
 CompareResult run_compare(const CompareOptions& options) {
+  // Every input is checked here, before the first simulation (a scenario would refuse a grip
+  // force above the gripper's <limit effort> only once its scene is built).
   models::require_positive(options.grip_force, "--grip-force");
+  if (!(options.grip_force <= kLargestGripForce))
+    throw std::invalid_argument("--grip-force: must be <= " + exact_number(kLargestGripForce) +
+                                " N, the gripper URDFs' <limit effort> (got " +
+                                exact_number(options.grip_force) + ")");
+  if (options.jobs < 0)
+    throw std::invalid_argument("--jobs: must be >= 0 (got " + std::to_string(options.jobs) + ")");
   if (!(options.offset > 0.0 && options.offset <= kLargestOffset))
     throw std::invalid_argument("--offset: must be in (0, " + exact_number(kLargestOffset) +
                                 "] m (got " + exact_number(options.offset) + ")");

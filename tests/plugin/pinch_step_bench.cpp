@@ -1,6 +1,10 @@
 // pinch_step: steps per second of the pinch scene, soft-finger plugin against Bullet's
 // own friction in the same run, at 10 and 50 solver iterations. Also counts heap allocations
-// per step in steady state (a replaced global operator new), reported as allocs_per_step.
+// per step in steady state (a replaced global operator new; the plugin's Eigen matrices all have
+// fixed capacities, so std::vector growth is its only heap path), reported as allocs_per_step.
+// pinch_step/jointed_*: the same squeeze with each fingertip (5 g) on a fixed joint to a 50 g
+// finger that slides along x on a 6-dof joint to the world, pushed at the finger: the joint
+// coupling's path (support chain and grasp block), as in a gripper.
 //
 // The scene is the one of sim/pinch_scene.hpp rebuilt here with Bullet and the plugin only (the
 // benchmark links softfinger::plugin, not softfinger::sim): a 40 mm, 0.1 kg box squeezed with 5 N
@@ -17,6 +21,7 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <vector>
 
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/plugin/pitch_table.hpp"
@@ -52,11 +57,14 @@ struct BenchScene {
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   btBoxShape box_shape{btVector3(0.02f, 0.02f, 0.02f)};
   btCapsuleShape tip_shape{0.01f, 0.02f};
-  btDefaultMotionState states[3];
-  std::unique_ptr<btRigidBody> box, tips[2];
+  btDefaultMotionState states[5];
+  std::unique_ptr<btRigidBody> box, tips[2], fingers[2];
+  btSphereShape finger_shape{0.005f};
+  std::vector<std::unique_ptr<btTypedConstraint>> joints;
+  btRigidBody* pushed[2] = {nullptr, nullptr};
   double force = 0, torque = 0;
 
-  BenchScene(bool soft, int iterations) {
+  BenchScene(bool soft, int iterations, bool jointed = false) {
     plugin::FingertipDescription tip;
     tip.axis = {0, 1, 0};
     const models::ContactSizeLaw law = plugin::contact_size_law(tip);
@@ -83,15 +91,21 @@ struct BenchScene {
     box->setActivationState(DISABLE_DEACTIVATION);
     box->setFriction(1);
     world->addRigidBody(box.get());
-    tip_shape.calculateLocalInertia(0.05f, inertia);
+    const btScalar tip_mass = jointed ? 0.005f : 0.05f;
+    tip_shape.calculateLocalInertia(tip_mass, inertia);
     for (int side = 0; side < 2; ++side) {
-      states[side + 1].setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(side ? 0.03f : -0.03f, 0, 0)));
+      const btScalar x = side ? 0.03f : -0.03f;
+      states[side + 1].setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0)));
       tips[side] = std::make_unique<btRigidBody>(
-          btRigidBody::btRigidBodyConstructionInfo(0.05f, &states[side + 1], &tip_shape, inertia));
-      tips[side]->setLinearFactor(btVector3(1, 0, 0));
-      tips[side]->setAngularFactor(btVector3(0, 0, 0));
+          btRigidBody::btRigidBodyConstructionInfo(tip_mass, &states[side + 1], &tip_shape, inertia));
+      if (!jointed) {
+        tips[side]->setLinearFactor(btVector3(1, 0, 0));
+        tips[side]->setAngularFactor(btVector3(0, 0, 0));
+      }
       tips[side]->setActivationState(DISABLE_DEACTIVATION);
       world->addRigidBody(tips[side].get());
+      pushed[side] = tips[side].get();
+      if (jointed) add_finger(side, 2 * x);
       if (soft_solver) {
         soft_solver->register_fingertip(*tips[side], tip);
       } else {
@@ -103,13 +117,39 @@ struct BenchScene {
     }
     for (int i = 0; i < 200; ++i) step(0.0);
   }
+  // A 50 g finger at x, fixed to the fingertip, sliding along x on a 6-dof joint to the world.
+  void add_finger(int side, btScalar x) {
+    btVector3 inertia;
+    finger_shape.calculateLocalInertia(0.05f, inertia);
+    states[side + 3].setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0)));
+    fingers[side] = std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(0.05f, &states[side + 3], &finger_shape, inertia));
+    fingers[side]->setActivationState(DISABLE_DEACTIVATION);
+    world->addRigidBody(fingers[side].get());
+    const btTransform tip_from_finger(btQuaternion::getIdentity(), btVector3(-x / 2, 0, 0));
+    joints.push_back(std::make_unique<btFixedConstraint>(*fingers[side], *tips[side], tip_from_finger,
+                                                         btTransform::getIdentity()));
+    auto slide = std::make_unique<btGeneric6DofSpring2Constraint>(
+        btTypedConstraint::getFixedBody(), *fingers[side],
+        btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0)), btTransform::getIdentity());
+    slide->setLinearLowerLimit(btVector3(1, 0, 0));  // x free (lower > upper), the rest locked
+    slide->setLinearUpperLimit(btVector3(-1, 0, 0));
+    slide->setAngularLowerLimit(btVector3(0, 0, 0));
+    slide->setAngularUpperLimit(btVector3(0, 0, 0));
+    joints.push_back(std::move(slide));
+    for (std::size_t j = joints.size() - 2; j < joints.size(); ++j) world->addConstraint(joints[j].get(), true);
+    pushed[side] = fingers[side].get();
+  }
   ~BenchScene() {
+    for (auto& j : joints) world->removeConstraint(j.get());
+    for (auto& f : fingers)
+      if (f) world->removeRigidBody(f.get());
     for (auto& t : tips) world->removeRigidBody(t.get());
     world->removeRigidBody(box.get());
   }
   void step(double s) {
-    tips[0]->applyCentralForce(btVector3(5, 0, 0));
-    tips[1]->applyCentralForce(btVector3(-5, 0, 0));
+    pushed[0]->applyCentralForce(btVector3(5, 0, 0));
+    pushed[1]->applyCentralForce(btVector3(-5, 0, 0));
     const double c = std::cos(M_PI / 4);
     box->applyCentralForce(btVector3(0, 0, btScalar(s * force * c)));
     box->applyTorque(btVector3(btScalar(s * torque * c), 0, 0));
@@ -117,8 +157,8 @@ struct BenchScene {
   }
 };
 
-void pinch_step(benchmark::State& state, bool soft) {
-  BenchScene scene(soft, int(state.range(0)));
+void pinch_step(benchmark::State& state, bool soft, bool jointed = false) {
+  BenchScene scene(soft, int(state.range(0)), jointed);
   for (int i = 0; i < 100; ++i) scene.step(0.0);  // reach steady state before counting
   const long before = g_allocations.load();
   long steps = 0;
@@ -127,13 +167,20 @@ void pinch_step(benchmark::State& state, bool soft) {
     ++steps;
   }
   state.counters["allocs_per_step"] = double(g_allocations.load() - before) / double(steps);
+  // The box must still be held, or the steps measured would be of an empty scene.
+  state.counters["box_offset_mm"] = 1e3 * double(scene.box->getCenterOfMassPosition().length());
   state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
 }
 
 void soft(benchmark::State& state) { pinch_step(state, true); }
 void native(benchmark::State& state) { pinch_step(state, false); }
 
+void jointed_soft(benchmark::State& state) { pinch_step(state, true, true); }
+void jointed_native(benchmark::State& state) { pinch_step(state, false, true); }
+
 BENCHMARK(soft)->Name("pinch_step/soft")->Arg(10)->Arg(50);
 BENCHMARK(native)->Name("pinch_step/native")->Arg(10)->Arg(50);
+BENCHMARK(jointed_soft)->Name("pinch_step/jointed_soft")->Arg(10);
+BENCHMARK(jointed_native)->Name("pinch_step/jointed_native")->Arg(10);
 
 }  // namespace

@@ -165,13 +165,14 @@ TEST(Compare, ResultDoesNotDependOnTheNumberOfThreads) {
 TEST(CompareCli, RefusesBadArguments) {
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"--offset", "-0.01"}, {"--iterations", "0"}, {"--joint-coupling", "maybe"},
-        {"--jobs", "-1"}}) {
+        {"--jobs", "-1"}, {"--grip-force", "21"}, {"--grip-force", "1e9"}}) {
     std::vector<std::string> args = {"compare"};
     args.insert(args.end(), bad.begin(), bad.end());
     const CliResult r = run_softfinger(args);
     EXPECT_EQ(r.exit_code, 2) << bad[0];
     ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
     EXPECT_NE(r.err.find(bad[0]), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("compare: 1/"), std::string::npos) << "refused only after simulating";
   }
 }
 
