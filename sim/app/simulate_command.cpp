@@ -57,6 +57,8 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
 }
 
 void run(const SimulateCommandOptions& options) {
+  // Checked before the simulation, so that a bad path costs nothing and replaces nothing.
+  if (!options.trace.empty()) softfinger::sim::require_replaceable_file(options.trace, "--trace");
   const softfinger::sim::ScenarioResult result =
       softfinger::sim::run_scenario(scenario_options(options));
   // The trace first: if it cannot be written, nothing has been printed either.

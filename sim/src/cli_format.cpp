@@ -91,4 +91,23 @@ std::string format_text_table(std::string_view title, const std::vector<std::str
   return out.str();
 }
 
+void require_replaceable_file(const std::filesystem::path& path, std::string_view option) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);  // follows symlinks
+  if (status.type() == fs::file_type::not_found || status.type() == fs::file_type::regular) return;
+  const char* kind = "special file";
+  switch (status.type()) {
+    case fs::file_type::directory: kind = "directory"; break;
+    case fs::file_type::character: kind = "character device"; break;
+    case fs::file_type::block: kind = "block device"; break;
+    case fs::file_type::fifo: kind = "FIFO"; break;
+    case fs::file_type::socket: kind = "socket"; break;
+    default: break;
+  }
+  if (error) kind = "path that cannot be inspected";
+  throw std::invalid_argument(std::string(option) + ": " + path.string() + " is a " + kind +
+                              ", not a regular file");
+}
+
 }  // namespace softfinger::sim

@@ -123,6 +123,11 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
     const LoadedFingertip& tip =
         handle_->fingertip(side == 0 ? FingerSide::left : FingerSide::right);
     plugin::FingertipDescription description = tip.description;
+    if (description.shape != scenario_.options.shape)
+      throw std::invalid_argument(
+          "--fingertip: " + std::string(models::to_string(scenario_.options.shape)) + ", but " +
+          scenario_.gripper_urdf.string() + " has " +
+          std::string(models::to_string(description.shape)) + " fingertips");
     if (scenario_.options.mu) description.mu = *scenario_.options.mu;
     if (scenario_.options.k) description.k = *scenario_.options.k;
     solver_->register_fingertip(*tip.body, description);

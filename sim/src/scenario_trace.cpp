@@ -15,6 +15,7 @@ namespace softfinger::sim {
 
 void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path) {
   namespace fs = std::filesystem;
+  require_replaceable_file(path, "--trace");
   const fs::path temporary =
       path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
   {

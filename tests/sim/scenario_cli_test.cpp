@@ -2,7 +2,10 @@
 // on stderr naming the argument, no trace file left behind).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -154,7 +157,35 @@ INSTANTIATE_TEST_SUITE_P(
                  "--object"},
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
                   std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/malformed.urdf"},
-                 "malformed.urdf"}));
+                 "malformed.urdf"},
+        // The shape asked for must be the URDF's (it used to simulate the URDF's silently).
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
+                  std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemicylinder.urdf"},
+                 "--fingertip"}));
+
+// --trace never replaces what is not a regular file (it writes a temporary file and renames it
+// over the target): a FIFO and a directory are refused before the simulation, and survive.
+TEST(SimulateCli, TraceRefusesATargetThatIsNotARegularFile) {
+  TemporaryDirectory dir;
+  const auto fifo = dir.path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto folder = dir.path() / "folder";
+  std::filesystem::create_directory(folder);
+  for (const auto& target : {fifo, folder}) {
+    const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip",
+                                        "hemisphere", "--trace", target.string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+    EXPECT_NE(r.err.find("--trace"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(target.string()), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  EXPECT_TRUE(std::filesystem::is_directory(folder));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            2);  // no temporary file left beside them
+}
 
 }  // namespace
 }  // namespace softfinger::test

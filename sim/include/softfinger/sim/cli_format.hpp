@@ -9,6 +9,7 @@
 // float("inf"). NaN is never written: every value is checked before it gets here.
 // Finite numbers are written with 17 significant digits (round-trip exact), so a consumer can
 // compare them with the library's values to the last bit.
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -45,6 +46,12 @@ void require_cor_distance(double d, std::string_view option);
 // A titled plain-text table: the title, a header row, a rule, then the rows, every column
 // right-aligned to its widest cell and separated by two spaces. Rows shorter than the header
 // are padded with empty cells.
+// An output file a command may replace (it writes a temporary file beside it and renames it
+// over): absent, or a regular file (symlinks followed). Anything else, a device such as
+// /dev/null, a FIFO, a directory or a symlink to one of those, would be replaced by a regular
+// file: throws std::invalid_argument "<option>: <path> is a <kind>, not a regular file".
+void require_replaceable_file(const std::filesystem::path& path, std::string_view option);
+
 std::string format_text_table(std::string_view title, const std::vector<std::string>& header,
                               const std::vector<std::vector<std::string>>& rows);
 

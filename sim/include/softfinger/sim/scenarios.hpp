@@ -169,6 +169,8 @@ std::string scenario_text(const ScenarioResult& result);
 
 // Writes the trace as CSV to a temporary file next to `path`, then renames it, so a failure
 // never leaves a half-written file. Throws std::runtime_error if it cannot write.
+// std::invalid_argument (naming --trace) if path exists and is not a regular file
+// (cli_format.hpp, require_replaceable_file): a device, FIFO or directory is never replaced.
 void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path);
 
 // ---- Model predictions (scenario_predictions.cpp), all from models/ -----------------------------
