@@ -57,3 +57,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/softfingerConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softfinger)
+
+# The project's own documentation of the physics (docs/model.md, bullet.md, joint-coupling.md).
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

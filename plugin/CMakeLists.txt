@@ -1,8 +1,8 @@
 # softfinger::plugin: the soft-finger contact model inside Bullet's sequential-impulse solver
-# (MODEL.md section 6, BULLET.md "A design that works with the solver").
+# (docs/model.md section 6, docs/bullet.md "The design").
 #
 # Bullet comes from pkg-config: `bullet` (float, the default) or `bullet-float64` when
-# SOFTFINGER_DOUBLE is ON. Headers and libraries must match (BULLET.md pitfalls): the float64
+# SOFTFINGER_DOUBLE is ON. Headers and libraries must match (docs/bullet.md "Pitfalls"): the float64
 # package brings -DBT_USE_DOUBLE_PRECISION with it, and we never mix the two.
 find_package(PkgConfig REQUIRED)
 if(SOFTFINGER_DOUBLE)

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Parallel two-finger gripper with hemicylindrical soft fingertips (issue 4; MODEL.md section 3).
+  Parallel two-finger gripper with hemicylindrical soft fingertips (issue 4; docs/model.md section 3).
 
   Frames (SI units, metres and radians). The base frame has z up; the gripper approaches its
   object along -z (approach axis z) and closes along y (grip axis y, the line through both
@@ -14,7 +14,7 @@
   The finger joints are rotated so that both fingers share one local geometry: local +y points
   inwards (closing), joint position 0 is fully open (fingertip surfaces 120 mm apart) and 0.058 m
   closed (4 mm apart). Joint <limit effort> of a finger is the largest grip force (20 N, the top
-  of MODEL.md's range) and <limit velocity> the closing speed of its force-controlled motor.
+  of docs/model.md's range) and <limit velocity> the closing speed of its force-controlled motor.
   Both fingers push with the grip force; right_finger also mimics left_finger (the rack and
   pinion of a real parallel gripper), which keeps a grasp centred instead of letting the object
   and both fingers drift together along the grip axis. The coupling carries no force while the
@@ -158,7 +158,7 @@
   <softfinger:drive joint="left_finger" mode="effort"/>
   <softfinger:drive joint="right_finger" mode="effort"/>
 
-  <!-- MODEL.md section 3 defaults: R = 10 mm, L = 20 mm, mu = 0.8, k = 2, E = 1 MPa, nu = 0.5 -->
+  <!-- docs/model.md section 3 defaults: R = 10 mm, L = 20 mm, mu = 0.8, k = 2, E = 1 MPa, nu = 0.5 -->
   <softfinger:fingertip link="left_fingertip" shape="hemicylinder" radius="0.01" length="0.02"
                         axis="0 0 1" mu="0.8" k="2" modulus="1.0e6" poisson="0.5"/>
   <softfinger:fingertip link="right_fingertip" shape="hemicylinder" radius="0.01" length="0.02"

@@ -8,7 +8,7 @@
 namespace softfinger::models {
 
 namespace {
-// gamma = n/(n+1) for the hemicylinder and n/(2n+1) for the hemisphere (MODEL.md section 3):
+// gamma = n/(n+1) for the hemicylinder and n/(2n+1) for the hemisphere (docs/model.md section 3):
 // n in (0, 1] bounds gamma by 1/2 and 1/3.
 double gamma_limit(FingertipShape shape) {
   return shape == FingertipShape::hemicylinder ? 0.5 : 1.0 / 3.0;

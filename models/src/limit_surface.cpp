@@ -139,7 +139,7 @@ void integrate_pieces(const std::array<double, N>& ends, int count, MakeIntegran
 }
 
 // ---- Rectangle, near field: COR at (cx, cy) turning with omega = +1 ---------------------------
-// For fixed y (MODEL.md section 4), with u = x - cx over [-beta - cx, beta - cx],
+// For fixed y (docs/model.md section 4), with u = x - cx over [-beta - cx, beta - cx],
 // b = |y - cy|, S(u) = sqrt(u^2 + b^2):
 //   f_x inner = -(y - cy) [asinh(u / b)]
 //   f_y inner = [S]                       = -4 beta cx / (S(u1) + S(u2))   (no cancellation)
@@ -213,7 +213,7 @@ Wrench rectangle_far_field(double k, double beta, double coefficient, const Twis
 }
 
 // ---- Disc, near field: COR at (d, 0), d >= 0, turning with omega = +1 -----------------------
-// For fixed r the angular integrals are complete elliptic integrals (MODEL.md section 4):
+// For fixed r the angular integrals are complete elliptic integrals (docs/model.md section 4):
 // with rho^2 = r^2 + d^2 - 2 r d cos(phi), m = 4 r d / (r + d)^2, k' = |r - d| / (r + d),
 //   int rho dphi = 4 (r + d) E(m),   int dphi / rho = 4 K(m) / (r + d),
 //   int (r cos(phi) - d) / rho dphi = (2 / d) [(r - d) K - (r + d) E]      (f_y)
@@ -376,7 +376,7 @@ CurvePoint LimitSurface::point(CorAxis axis, double d) const {
 }
 
 double LimitSurface::pitch() const {
-  // COR at the centre (Eq. 20 with the erratum of MODEL.md section 7): only m_z remains,
+  // COR at the centre (Eq. 20 with the erratum of docs/model.md section 7): only m_z remains,
   //   rectangle: lambda = C_k / (pi beta) int_0^1 w(y) [beta S + y^2 asinh(beta / y)] dy,
   //              S = sqrt(beta^2 + y^2), the closed-form x integral of sqrt(x^2 + y^2);
   //   disc:      lambda = 2 C'_k int_0^1 w(r) r^2 dr.

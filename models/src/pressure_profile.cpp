@@ -26,7 +26,7 @@ double pressure_coefficient(FingertipShape shape, double k) {
 
 double pressure_shape_near_edge(double k, double s, double t) {
   // w = (1 - |s|^k)^(1/k). With t = 1 - |s| known exactly, 1 - |s|^k = -expm1(k log1p(-t))
-  // stays accurate where |s| -> 1 and w has its infinite slope (MODEL.md section 4).
+  // stays accurate where |s| -> 1 and w has its infinite slope (docs/model.md section 4).
   if (!(t > 0.0)) return 0.0;
   if (std::isinf(k)) return 1.0;
   if (k == 2.0) return std::sqrt(t * (2.0 - t));

@@ -45,7 +45,7 @@ void validate(const FingertipDescription& f) {
       refuse(field(f, "nu"), "must be in [0, 0.5]", s.poisson);
   } else {
     if (!(s.c > 0.0) || !std::isfinite(s.c)) refuse(field(f, "c"), "must be > 0", s.c);
-    // MODEL.md section 3: gamma = n/(n+1) <= 1/2 (line contact), n/(2n+1) <= 1/3 (disc).
+    // docs/model.md section 3: gamma = n/(n+1) <= 1/2 (line contact), n/(2n+1) <= 1/3 (disc).
     const bool cylinder = f.shape == FingertipShape::hemicylinder;
     const double gamma_max = cylinder ? 0.5 : 1.0 / 3.0;
     if (!(s.gamma > 0.0 && s.gamma <= gamma_max))
@@ -61,7 +61,7 @@ models::ContactSizeLaw contact_size_law(const FingertipDescription& f) {
   if (s.kind == ContactSizeSpec::Kind::fit) return models::ContactSizeLaw::from_fit(f.shape, s.c, s.gamma);
   if (f.shape == models::FingertipShape::hemisphere)
     return models::ContactSizeLaw::hertz_hemisphere(f.radius, s.modulus, s.poisson);
-  // The whole cylinder length is taken as the length in contact L_f (MODEL.md section 3).
+  // The whole cylinder length is taken as the length in contact L_f (docs/model.md section 3).
   return models::ContactSizeLaw::hertz_hemicylinder(f.radius, s.modulus, s.poisson, f.length);
 }
 

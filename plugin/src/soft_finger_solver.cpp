@@ -438,7 +438,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   patch.frame.tangent2 = to_eigen(t2);
   assert(std::abs(patch.frame.tangent1.cross(patch.frame.tangent2).dot(patch.frame.normal) - 1.0) < 1e-4);
 
-  // l, half the length of the cylinder in contact (MODEL.md section 6). A cylinder lying flat on
+  // l, half the length of the cylinder in contact (docs/model.md section 6). A cylinder lying flat on
   // the surface (axis within kFlatTilt of the tangent plane) touches along its whole length, so
   // l = L/2, however few points Bullet reports (a capsule on a face gets one). Tilted, it
   // touches near one end only, and the points' extent along the axis is what we know: l is half
@@ -601,7 +601,7 @@ SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt)
   }
   // a = c N^gamma and beta = l / a in logarithms: one log and one exp per iteration (the table
   // interpolates ln(lambda) against ln(beta)) instead of pow, log and exp.
-  const double log_force = std::log(l.normal_impulse / dt);  // impulse -> force (MODEL.md 6)
+  const double log_force = std::log(l.normal_impulse / dt);  // impulse -> force (docs/model.md 6)
   const double log_a = patch.log_c + patch.gamma * log_force;
   double log_pitch_a;  // ln(lambda a)
   if (patch.pitch_table) {

@@ -1,6 +1,6 @@
 // `softfinger contact-size --shape S --force N (--c C --gamma G | --radius R --modulus E
 //  --poisson NU [--length L]) [--format text|json]`: the contact half-width (or radius)
-// a = c N^gamma in metres (MODEL.md section 3, paper Eq. 2). SI units throughout.
+// a = c N^gamma in metres (docs/model.md section 3, paper Eq. 2). SI units throughout.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>

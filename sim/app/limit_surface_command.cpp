@@ -1,6 +1,6 @@
 // `softfinger limit-surface --shape S --k K [--beta B] [--axis x|y] [--cor D ...]
 //  [--points N] [--format csv|json]`: points of the friction limit surface by numerical
-// integration next to the elliptical approximation (MODEL.md sections 4 and 5).
+// integration next to the elliptical approximation (docs/model.md sections 4 and 5).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>

@@ -1,5 +1,5 @@
 // `softfinger pitch --shape S --k K [--beta B] [--format text|json]`: the normalised
-// characteristic pitch lambda = m_z,max / (a mu N) (MODEL.md section 5).
+// characteristic pitch lambda = m_z,max / (a mu N) (docs/model.md section 5).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>

@@ -157,7 +157,7 @@ void set_native(CompareEntry& e, const std::optional<ScenarioResult>& native,
                               named(native->measured, "slipped_at_start_grip_force").has_value();
 }
 
-// Moment the pair holds with the weight shared as tangential load (MODEL.md section 6).
+// Moment the pair holds with the weight shared as tangential load (docs/model.md section 6).
 double torque_capacity(const ShapeComparison& s, double weight, double grip_force) {
   const PatchCapacity cap = patch_capacity(s.fingertip, s.contact_length, grip_force);
   const double f = 0.5 * weight / cap.force_limit;
@@ -380,7 +380,7 @@ std::string compare_text(const CompareResult& r) {
         fixed_number(100.0 * (area_c - area_s) / area_c, 2) + " %", "", ""}});
   text += "\n";
   text += format_text_table(
-      "Physical comparison (MODEL.md section 6) at N = " + fixed_number(r.options.grip_force, 2) +
+      "Physical comparison (docs/model.md section 6) at N = " + fixed_number(r.options.grip_force, 2) +
           " N",
       {"quantity", "hemicylinder", "hemisphere", "cyl / sph"},
       {{"a (mm)", fixed_number(1e3 * c.physical.half_width, 4),

@@ -1,7 +1,7 @@
 // pivot (scenarios.hpp): the bar gripped at distance e from its centre of mass, held horizontal
 // with the grip axis horizontal; the grip force is ramped down until the bar moves in the grasp.
 // Each patch carries half the weight as tangential force and half the moment W e about the grip
-// axis (the patch normal); the prediction is the N* at which the ellipse of MODEL.md section 6
+// axis (the patch normal); the prediction is the N* at which the ellipse of docs/model.md section 6
 // is reached with both loads.
 #include <cmath>
 

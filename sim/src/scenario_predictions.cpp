@@ -1,5 +1,5 @@
 // Model predictions of the grasp scenarios (scenarios.hpp), from models/ only: the contact size
-// law of the fingertip description (MODEL.md section 3), lambda(k, beta) by the converged
+// law of the fingertip description (docs/model.md section 3), lambda(k, beta) by the converged
 // integration of models::rectangle_pitch / disc_pitch (section 5) and the ellipse of section 6.
 // Nothing here asks the plugin, so a test comparing these with the simulation tests the plugin.
 #include <algorithm>

@@ -1,6 +1,6 @@
 // release (scenarios.hpp): the object held at the grip force, which is then ramped down until
 // the object slides out of the grasp. Prediction N* = m g / (2 mu): each of the two patches
-// carries half the weight as tangential force and no moment (MODEL.md section 6).
+// carries half the weight as tangential force and no moment (docs/model.md section 6).
 #include "scenario_scene.hpp"
 
 namespace softfinger::sim::detail {

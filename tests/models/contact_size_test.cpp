@@ -1,4 +1,4 @@
-// Contact size a = c N^gamma (MODEL.md section 3, paper Eq. 2).
+// Contact size a = c N^gamma (docs/model.md section 3, paper Eq. 2).
 #include "softfinger/models/contact_size.hpp"
 
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// Limit surfaces by numerical integration (MODEL.md sections 4 and 5), checked against closed
+// Limit surfaces by numerical integration (docs/model.md sections 4 and 5), checked against closed
 // forms, an independent 2-D reference integration, the paper's Table II and the geometry a
 // limit surface must have (end points, symmetry, convexity, normality of the twist).
 #include "softfinger/models/limit_surface.hpp"
@@ -336,7 +336,7 @@ TEST(BoundaryCurve, IsConvexAndMonotone) {
 }
 
 TEST(BoundaryCurve, TwistIsNormalToTheCurve) {
-  // Maximum dissipation (MODEL.md section 6): the twist (d, 1) for a COR at d is normal to the
+  // Maximum dissipation (docs/model.md section 6): the twist (d, 1) for a COR at d is normal to the
   // curve in the (f_t, m_z) plane. Checked with a centred difference of the curve itself.
   const LimitSurface surface = LimitSurface::rectangle(2.0, 1.0, {1e-13, 10});
   for (double d : {0.2, 0.8, 1.5, 3.0}) {

@@ -1,4 +1,4 @@
-// Pressure profiles (MODEL.md section 2): closed-form coefficients, Table I, normalisation.
+// Pressure profiles (docs/model.md section 2): closed-form coefficients, Table I, normalisation.
 #include "softfinger/models/pressure_profile.hpp"
 
 #include <gmock/gmock.h>
@@ -29,7 +29,7 @@ TEST(PressureCoefficient, ClosedFormsAtKnownShapeFactors) {
 }
 
 TEST(PressureCoefficient, ReproducesTableIExactly) {
-  // Table I prints 4 decimals: rounded, except k = 3, where 1.7782 is cut (MODEL.md section 7).
+  // Table I prints 4 decimals: rounded, except k = 3, where 1.7782 is cut (docs/model.md section 7).
   auto rounded = [](double v) { return std::round(v * 1e4) / 1e4; };
   auto cut = [](double v) { return std::trunc(v * 1e4) / 1e4; };
   EXPECT_DOUBLE_EQ(rounded(rectangle_pressure_coefficient(1.0)), 3.1416);

@@ -119,7 +119,7 @@ TEST(EllipsoidProjection, SlideCombinedMatchesBruteForce) {
 }
 
 // Maximum dissipation: the twist left after the projection, K (p* - t), points along the outward
-// normal of the ellipsoid at p* (MODEL.md section 6).
+// normal of the ellipsoid at p* (docs/model.md section 6).
 TEST(EllipsoidProjection, RemainingTwistIsNormalToTheEllipsoid) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

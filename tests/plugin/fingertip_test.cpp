@@ -27,7 +27,7 @@ TEST(Fingertip, DefaultsAreTheProjectFingertip) {
   const FingertipDescription f;
   EXPECT_NO_THROW(validate(f));
   const models::ContactSizeLaw law = contact_size_law(f);
-  // MODEL.md section 3: hemicylinder line contact c = sqrt(4 R / (pi L E*)), gamma = 1/2.
+  // docs/model.md section 3: hemicylinder line contact c = sqrt(4 R / (pi L E*)), gamma = 1/2.
   const double e_star = 1.0e6 / (1.0 - 0.25);
   EXPECT_NEAR(law.c, std::sqrt(4.0 * 0.01 / (std::numbers::pi * 0.02 * e_star)), 1e-15);
   EXPECT_EQ(law.gamma, 0.5);
@@ -45,7 +45,7 @@ TEST(Fingertip, HertzHemisphere) {
 TEST(Fingertip, MeasuredFit) {
   FingertipDescription f;
   f.shape = FingertipShape::hemisphere;
-  f.contact_size = ContactSizeSpec::fit(3.49e-3, 0.2569);  // MODEL.md section 3, silicone tip
+  f.contact_size = ContactSizeSpec::fit(3.49e-3, 0.2569);  // docs/model.md section 3, silicone tip
   const models::ContactSizeLaw law = contact_size_law(f);
   EXPECT_EQ(law.c, 3.49e-3);
   EXPECT_EQ(law.gamma, 0.2569);
@@ -96,7 +96,7 @@ TEST(Fingertip, RefusesInvalidDescriptions) {
 TEST(Fingertip, GammaRangeDependsOnShape) {
   FingertipDescription cylinder;
   cylinder.contact_size = ContactSizeSpec::fit(1e-3, 0.5);
-  EXPECT_NO_THROW(validate(cylinder));  // 1/2 is the line-contact limit (MODEL.md section 3)
+  EXPECT_NO_THROW(validate(cylinder));  // 1/2 is the line-contact limit (docs/model.md section 3)
   cylinder.contact_size.gamma = 0.5001;
   expect_refused(cylinder, "fingertip.gamma");
   cylinder.contact_size.gamma = 0.0;

@@ -12,7 +12,7 @@ namespace softfinger::plugin {
 namespace {
 
 // Worst relative error at points between the nodes (where interpolation is worst), over the
-// whole tabulated range, for the default k and the profiles of MODEL.md (1, 4, uniform).
+// whole tabulated range, for the default k and the profiles of docs/model.md (1, 4, uniform).
 double worst_error(double k, int samples) {
   const PitchTable& table = PitchTable::shared(k);
   double worst = 0.0;

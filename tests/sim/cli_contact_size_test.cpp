@@ -28,7 +28,7 @@ double text_metres(const std::vector<std::string>& args) {
 }
 
 TEST(CliContactSize, FitTextIsTheHalfWidthInMetres) {
-  // The published silicone hemisphere fit of MODEL.md section 3: gamma 0.2569, c 3.49 mm/N^g.
+  // The published silicone hemisphere fit of docs/model.md section 3: gamma 0.2569, c 3.49 mm/N^g.
   const double a = text_metres({"contact-size", "--shape", "hemisphere", "--force", "5", "--c",
                                 "0.00349", "--gamma", "0.2569"});
   const double expected = 0.00349 * std::pow(5.0, 0.2569);

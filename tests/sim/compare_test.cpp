@@ -56,7 +56,7 @@ void check_NormalisedAndPhysicalComparisonsComeFromTheModels() {
   const sim::ShapeComparison& sph = compare_result().shapes[1];
   EXPECT_EQ(cyl.shape, models::FingertipShape::hemicylinder);
   EXPECT_NEAR(cyl.normalised_pitch, models::rectangle_pitch(2.0, 1.0), 1e-12);
-  // The hemisphere's closed form 3 pi / 16 at k = 2 (MODEL.md section 5).
+  // The hemisphere's closed form 3 pi / 16 at k = 2 (docs/model.md section 5).
   EXPECT_NEAR(sph.normalised_pitch, 3.0 * std::numbers::pi / 16.0, 1e-9);
   // Physically the hemicylinder's long patch wins by far more than at beta = 1.
   EXPECT_GT(cyl.physical.moment_limit / sph.physical.moment_limit,

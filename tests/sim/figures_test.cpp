@@ -113,7 +113,7 @@ TEST(Figures, LimitSurfaceCurvesRunFromPitchToUnitForce) {
     EXPECT_NEAR(integrated.points.back()[1], 0.0, 1e-9);
     EXPECT_NEAR(ellipse.points.front()[1], lambda, 1e-12);
     EXPECT_NEAR(ellipse.points.back()[0], 1.0, 1e-12);
-    // The integrated curve lies inside its ellipse (MODEL.md section 5: the NI area is the
+    // The integrated curve lies inside its ellipse (docs/model.md section 5: the NI area is the
     // smaller one), point by point up to the integration tolerance.
     for (const auto& [ft, mz] : integrated.points) {
       EXPECT_LE(mz, models::ellipse_moment(lambda, std::min(ft, 1.0)) + 1e-9);

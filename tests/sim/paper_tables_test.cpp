@@ -1,5 +1,5 @@
 // The paper's Tables I-III (Bakhy 2014) recomputed by softfinger::sim against the printed
-// values, and the two findings of MODEL.md section 5 about Table III: its areas are
+// values, and the two findings of docs/model.md section 5 about Table III: its areas are
 // quarter-ellipse areas, and its improvement is relative to the hemicylinder.
 #include "softfinger/sim/paper_tables.hpp"
 
@@ -25,7 +25,7 @@ TEST(PaperTableOne, EveryPrintedValueIsOursRoundedExceptKThreeWhichIsCut) {
     // Rounding/cutting to the printed 4 decimals and the printed literal are the same double
     // (one correctly rounded division), so these are exact comparisons.
     if (row.k == 3.0) {
-      // MODEL.md section 7: C_3 = 1.778288 is printed as 1.7782, cut rather than rounded.
+      // docs/model.md section 7: C_3 = 1.778288 is printed as 1.7782, cut rather than rounded.
       EXPECT_EQ(cut_to_4(row.ck), row.paper);
       EXPECT_NE(rounded_to_4(row.ck), row.paper);
     } else {
@@ -46,7 +46,7 @@ TEST(PaperTableOne, ClosedFormsAtTriangularEllipticalAndUniform) {
 
 TEST(PaperTableTwo, HemicylinderWithinOneInTheFourthDecimalOfThePaper) {
   for (const auto& row : compute_table2()) {
-    // The paper's values come from a coarse grid (MODEL.md section 5: they differ from the
+    // The paper's values come from a coarse grid (docs/model.md section 5: they differ from the
     // converged ones in the 4th or 5th digit); 1e-4 is that statement, no looser.
     EXPECT_NEAR(row.hemicylinder, row.paper_hemicylinder, 1e-4) << "k = " << row.k;
   }

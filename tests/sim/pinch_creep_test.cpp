@@ -32,7 +32,7 @@ TEST(PinchCreep, SoftFingerHoldsBelowOnset) {
       }
 }
 
-// Bullet's own friction (spinning friction lambda a mu, per BULLET.md) in the same scene: the
+// Bullet's own friction (spinning friction lambda a mu, as docs/bullet.md describes) in the same scene: the
 // suite records what it does so that the difference is shown by tests, not prose. Measured
 // (Bullet 3.24, float, dt 1 ms, 10 iterations): pure torsion makes the box turn at once
 // (slip detected at s < 0.01: the spinning row ignores the step's external torque, so the box

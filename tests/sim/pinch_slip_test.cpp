@@ -78,7 +78,7 @@ TorqueFit torque_exponent(FingertipShape shape) {
   return {slope(y), slope(ym)};
 }
 
-// The torque held grows as N^(1 + gamma) (MODEL.md section 6): exactly so for the hemisphere,
+// The torque held grows as N^(1 + gamma) (docs/model.md section 6): exactly so for the hemisphere,
 // whose lambda is a constant.
 TEST(PinchForceDependence, HemisphereTorqueGrowsAsNToTheOnePlusGamma) {
   const TorqueFit fit = torque_exponent(FingertipShape::hemisphere);

@@ -21,7 +21,7 @@ TEST_P(PivotOnset, GripForceAtOnsetWithinOnePercentOfEllipse) {
   const sim::ScenarioResult r = run_pivot(shape, offset);
   ASSERT_TRUE(r.slipped) << "no onset found";
   const double predicted = value(r.predicted, "onset_grip_force");
-  // The prediction lies on the ellipse (MODEL.md section 6), checked from its definition.
+  // The prediction lies on the ellipse (docs/model.md section 6), checked from its definition.
   const sim::PatchCapacity cap = sim::patch_capacity(r.fingertip, r.contact_length, predicted);
   const double W = r.mass * sim::kGravity;
   EXPECT_NEAR(sim::ellipse_utilisation(cap, 0.5 * W, 0.5 * W * offset), 1.0, 1e-9);

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Good input for tests/sim/urdf_loader_test.cpp: a hemisphere fingertip with a measured fit a = c N^gamma (MODEL.md section 3), k = inf. -->
+<!-- Good input for tests/sim/urdf_loader_test.cpp: a hemisphere fingertip with a measured fit a = c N^gamma (docs/model.md section 3), k = inf. -->
 <robot name="fingertip_fit" xmlns:softfinger="urn:softfinger:urdf:1">
   <link name="finger">
     <inertial>

@@ -1,5 +1,5 @@
 #pragma once
-// Contact size against normal force, a = c N^gamma (MODEL.md section 3; paper Eq. 2).
+// Contact size against normal force, a = c N^gamma (docs/model.md section 3; paper Eq. 2).
 //   hemicylinder: gamma = n/(n+1)  in (0, 1/2];  Hertz line contact a = sqrt(4 N R / (pi L_f E*))
 //   hemisphere:   gamma = n/(2n+1) in (0, 1/3];  Hertz             a = (3 N R / (4 E*))^(1/3)
 //   E* = E / (1 - nu^2), the fingertip against a rigid object.

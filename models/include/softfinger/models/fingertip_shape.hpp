@@ -1,5 +1,5 @@
 #pragma once
-// Fingertip shapes of MODEL.md section 1 and the contact patch each one makes.
+// Fingertip shapes of docs/model.md section 1 and the contact patch each one makes.
 //   hemicylinder -> rectangular patch, half-width a across the axis, half-length l along it
 //   hemisphere   -> circular patch of radius a
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// Friction limit surfaces by converged numerical integration (MODEL.md sections 4 and 5;
-// paper Eqs. 7-20 with the errata of MODEL.md section 7).
+// Friction limit surfaces by converged numerical integration (docs/model.md sections 4 and 5;
+// paper Eqs. 7-20 with the errata of docs/model.md section 7).
 //
 // Units and normalisation. Lengths are in units of a (the half-width of the rectangle, the
 // radius of the disc); the rectangle spans |x| <= beta, |y| <= 1 with beta = l / a and x
@@ -15,7 +15,7 @@
 // gives m_z > 0 and a tangential force of magnitude f_t, and the curve points below report
 // (f_t, m_z) as magnitudes, as the paper does.
 //
-// How it is computed (MODEL.md section 4). Near field (COR within a few patch sizes): the
+// How it is computed (docs/model.md section 4). Near field (COR within a few patch sizes): the
 // integral along x of the rectangle (and the angular integral of the disc, as complete
 // elliptic integrals) is taken in closed form, and the remaining 1-D integral by tanh-sinh
 // quadrature split at every kink (the COR's own coordinate, the profile's non-smooth points),

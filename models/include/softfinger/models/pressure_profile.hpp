@@ -1,5 +1,5 @@
 #pragma once
-// Pressure profiles over the contact patch (MODEL.md section 2; paper Eqs. 3, 5, 6;
+// Pressure profiles over the contact patch (docs/model.md section 2; paper Eqs. 3, 5, 6;
 // Xydas & Kao 1999 for the disc).
 //
 //   rectangle (hemicylinder): p(x, y) = C_k N / (pi a L) (1 - |y/a|^k)^(1/k),  |x| <= l, |y| <= a

@@ -1,6 +1,6 @@
 #pragma once
 // Projection of a trial friction impulse onto the elliptical limit surface, in the metric of the
-// patch's effective mass (MODEL.md sections 5 and 6; paper Eq. 19).
+// patch's effective mass (docs/model.md sections 5 and 6; paper Eq. 19).
 //
 // Notation. A patch impulse is p = (p_1, p_2, p_z): the two tangential components (N s) and the
 // spin about the patch normal (N m s). The limit set is the ellipsoid
@@ -16,7 +16,7 @@
 //
 // Then the twist left after applying p*, K (p* - t), is -s grad g(p*) with s >= 0 (KKT): the
 // patch slides along the outward normal of the ellipsoid, the maximum-dissipation rule of
-// MODEL.md section 6. Scaling p = S q, S = diag(F, F, M), maps E to the unit ball and K to
+// docs/model.md section 6. Scaling p = S q, S = diag(F, F, M), maps E to the unit ball and K to
 // K' = S K S; q(s) = (K' + s I)^-1 K' z with z = S^-1 t, and s solves |q(s)| = 1. We take
 // Newton steps on psi(s) = 1 - 1/|q(s)| (the Hebden / More-Sorensen form): psi is convex and
 // decreasing, so Newton from s = 0 rises monotonically to the root without overshooting.

@@ -1,15 +1,15 @@
 #pragma once
 // A fingertip description: what the soft-finger plugin needs to know about a fingertip body to
-// turn its contacts into soft-finger patches (MODEL.md sections 3 and 6).
+// turn its contacts into soft-finger patches (docs/model.md sections 3 and 6).
 //
 //   shape         hemisphere, or hemicylinder with its length and axis in the body frame
 //   radius R      m, > 0
 //   mu            friction coefficient, >= 0
-//   k             pressure-profile shape factor, 0 < k <= inf (MODEL.md section 2)
+//   k             pressure-profile shape factor, 0 < k <= inf (docs/model.md section 2)
 //   contact size  a = c N^gamma, either a measured fit (c, gamma) or Hertz from (E, nu)
-//                 (MODEL.md section 3; for a hemicylinder Hertz uses the full length as L_f)
+//                 (docs/model.md section 3; for a hemicylinder Hertz uses the full length as L_f)
 //
-// The struct is plain data with the project defaults (MODEL.md section 3: R = 10 mm, E = 1 MPa,
+// The struct is plain data with the project defaults (docs/model.md section 3: R = 10 mm, E = 1 MPa,
 // nu = 0.5, mu = 0.8, k = 2, hemicylinder length 20 mm, Hertz contact size). Fill it (from a
 // URDF, the command line, code), then validate() it, or let register_fingertip() do so; it
 // throws std::invalid_argument "fingertip <name>.<field>: <reason> (got <value>)".

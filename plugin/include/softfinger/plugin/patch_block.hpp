@@ -1,6 +1,6 @@
 #pragma once
 // The soft-finger friction of one patch as one 3-by-3 block of the sequential-impulse solver
-// (MODEL.md section 6; BULLET.md "A design that works with the solver"; shaped like a Jolt
+// (docs/model.md section 6; docs/bullet.md "The design"; shaped like a Jolt
 // constraint part: prepare, warm start, solve one iteration).
 //
 // Glossary.
@@ -21,7 +21,7 @@
 //   p_new  = projection of t onto the limit ellipsoid in the K metric (ellipsoid_projection.hpp)
 //   apply  p_new - p to both bodies.
 // Limits F = mu N dt and M = lambda a mu N dt come from the patch's normal impulse N dt of the
-// same iteration (MODEL.md section 6).
+// same iteration (docs/model.md section 6).
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 

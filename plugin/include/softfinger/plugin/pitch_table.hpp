@@ -1,6 +1,6 @@
 #pragma once
 // The characteristic pitch lambda(k, beta) = m_z,max / (a mu N) of a rectangular patch
-// (hemicylinder, MODEL.md section 5, paper Eq. 18), tabulated once so that the solver never
+// (hemicylinder, docs/model.md section 5, paper Eq. 18), tabulated once so that the solver never
 // integrates inside an iteration (STYLE.md point 5).
 //
 // Table. Nodes u_i = ln(beta_i) evenly spaced over [ln beta_min, ln beta_max] with

@@ -1,6 +1,6 @@
 #pragma once
 // Bullet's sequential-impulse solver with soft-finger friction on fingertip contacts
-// (MODEL.md section 6; BULLET.md "A design that works with the solver").
+// (docs/model.md section 6; docs/bullet.md "The design").
 //
 // Use (an existing btDiscreteDynamicsWorld `world`, a fingertip body `tip` in it):
 //
@@ -44,7 +44,7 @@
 // between two registered fingertips belongs to the one registered first.
 #include <btBulletDynamicsCommon.h>
 
-// Float and double Bullet must not be mixed (BULLET.md): the plugin's build defines
+// Float and double Bullet must not be mixed (docs/bullet.md "Pitfalls"): the plugin's build defines
 // SOFTFINGER_DOUBLE for its users exactly when it was built against bullet-float64.
 #if defined(SOFTFINGER_DOUBLE) != defined(BT_USE_DOUBLE_PRECISION)
 #error "softfinger::plugin and this translation unit disagree on BT_USE_DOUBLE_PRECISION"

@@ -4,7 +4,7 @@
 // pivot and wrist-rotate scenarios (scenarios.hpp), predicted and measured side by side, and
 // measured once more with Bullet's own friction (spinning friction lambda a mu at the
 // scenario's grip force: the engine's contact against ours on the same scene); the
-// normalised comparison of the paper (beta = 1, same a) next to the physical one (MODEL.md
+// normalised comparison of the paper (beta = 1, same a) next to the physical one (docs/model.md
 // section 6: each shape's own a = c N^gamma, and the hemicylinder's beta = l / a); and the data
 // of two figures:
 //   torque capacity  per shape, the moment the pair holds against grip force with the bar's

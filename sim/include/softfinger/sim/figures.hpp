@@ -11,7 +11,7 @@
 //                  one panel each for k = 2, 4, 50
 //   aspect         Fig. 8: hemicylinder at beta = 0.5, 1, 2, 4, k = 4
 //   anisotropy     hemicylinder beta = 2, k = 2: COR along x (the cylinder axis) against y
-// Limit-surface axes: f_t / (mu N) and m_z / (a mu N) (MODEL.md sections 4 and 5).
+// Limit-surface axes: f_t / (mu N) and m_z / (a mu N) (docs/model.md sections 4 and 5).
 #include <array>
 #include <filesystem>
 #include <limits>

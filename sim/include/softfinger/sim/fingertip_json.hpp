@@ -5,7 +5,7 @@
 //    hemisphere), "mu": mu, "k": k (number or "inf"), "c": c (m / N^gamma), "gamma": gamma}
 //
 // c and gamma are those of the contact-size law actually used (from a fit, or Hertz from E and
-// nu, MODEL.md section 3). Numbers as in cli_format.hpp (17 significant digits, inf as "inf").
+// nu, docs/model.md section 3). Numbers as in cli_format.hpp (17 significant digits, inf as "inf").
 #include <nlohmann/json.hpp>
 
 #include "softfinger/plugin/fingertip.hpp"

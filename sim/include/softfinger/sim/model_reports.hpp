@@ -1,7 +1,7 @@
 #pragma once
 // Reports of the models for the `softfinger pitch`, `limit-surface` and `contact-size`
 // commands: the numbers (computed by softfinger::models) and their JSON / CSV / text forms.
-// Units (MODEL.md section 1): COR distances d in units of a (half-width or disc radius),
+// Units (docs/model.md section 1): COR distances d in units of a (half-width or disc radius),
 // forces / (mu N), moments / (a mu N); contact sizes in SI (N, m).
 // Non-finite numbers (k = inf, d = inf) follow cli_format.hpp: JSON "inf", CSV/text inf.
 #include <nlohmann/json.hpp>

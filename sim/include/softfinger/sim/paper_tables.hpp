@@ -1,12 +1,12 @@
 #pragma once
 // The paper's Tables I, II and III (Bakhy 2014) recomputed with the converged models, next to
-// the values the paper prints (MODEL.md sections 2 and 5).
+// the values the paper prints (docs/model.md sections 2 and 5).
 //
 //   Table I   C_k of the rectangular patch for k = 1, 2, 3, 4, inf (Eq. 5).
 //   Table II  the normalised characteristic pitch lambda = m_z,max / (a mu N), beta = 1,
 //             for the hemicylinder (rectangle) and the hemisphere (disc), k = 2, 4, 50.
 //   Table III the "friction limit surface zone" and the hemicylinder's "improvement".
-//             MODEL.md section 5: the paper's areas are quarter-ellipse areas pi lambda / 4
+//             docs/model.md section 5: the paper's areas are quarter-ellipse areas pi lambda / 4
 //             and its improvement is (A_cyl - A_sph) / A_cyl. We report both areas (quarter
 //             ellipse and area under the integrated curve) and both improvements:
 //               improvement_paper_pct = 100 (A_cyl - A_sph) / A_cyl   (paper's definition)

@@ -6,7 +6,7 @@
 //     force  = s * 2 mu N cos(theta)          (along z, on the box)
 //     torque = s * 2 m_z,max sin(theta)       (about x), m_z,max = lambda a mu N,
 //
-// with s the load fraction. The soft-finger model (MODEL.md section 6) predicts slip at s = 1
+// with s the load fraction. The soft-finger model (docs/model.md section 6) predicts slip at s = 1
 // for every theta. No URDF: the bodies are built here.
 //
 // Geometry (SI). Box: edge 40 mm, centre at the origin, free in all six directions, gravity off.

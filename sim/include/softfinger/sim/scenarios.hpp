@@ -1,7 +1,7 @@
 #pragma once
 // Headless grasp scenarios: the gripper of urdf/gripper_<shape>.urdf holds an object
 // of urdf/ under gravity (z down, 9.81 m/s^2), with the soft-finger plugin on both fingertips.
-// Each scenario computes a model prediction from models/ (MODEL.md sections 3, 5 and 6; never
+// Each scenario computes a model prediction from models/ (docs/model.md sections 3, 5 and 6; never
 // from the plugin) and measures the same quantity in the simulation.
 //
 //   hold          the box (default) held at the grip force for hold_s; prediction: each patch
@@ -9,7 +9,7 @@
 //                 Measured: the mean patch utilisation reported by the solver over the last half
 //                 of the hold, and how far the object slid relative to the fingertips.
 //   release       the box held, then the grip force ramped down until the object slides out;
-//                 prediction N* = m g / (2 mu) (MODEL.md section 6 with m_z = 0).
+//                 prediction N* = m g / (2 mu) (docs/model.md section 6 with m_z = 0).
 //   pivot         the bar gripped at distance e from its centre of mass, held horizontal with the
 //                 grip axis horizontal; the grip force ramped down until the bar moves in the
 //                 grasp. Per patch f_t = m g / 2 and m_z = m g e / 2; prediction: the N* at which
@@ -176,7 +176,7 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
 // ---- Model predictions (scenario_predictions.cpp), all from models/ -----------------------------
 
 // One patch at normal force N: a = c N^gamma, beta = l / a (hemicylinder) or 1, lambda from
-// models::rectangle_pitch / disc_pitch, limits mu N and lambda a mu N (MODEL.md section 6).
+// models::rectangle_pitch / disc_pitch, limits mu N and lambda a mu N (docs/model.md section 6).
 struct PatchCapacity {
   double half_width = 0.0;  // a (m)
   double beta = 1.0;
