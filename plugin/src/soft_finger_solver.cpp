@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -477,6 +478,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
                                             patch.solver_body_fingertip, patch.solver_body_object,
                                             fingertip_jacobian(patch));
   patch.block.prepare(0.5 * (effective_mass + effective_mass.transpose()));
+  prepare_chained_normal(patch);
 
   // Warm start from the same pair's impulse of the previous step, in the new frame.
   patch.block.impulse.setZero();
@@ -506,6 +508,60 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     }
     break;
   }
+}
+
+// The normal force of a patch reaches the fingertip's joints as slowly as its friction does: each
+// of Bullet's normal rows is solved with the light fingertip's own mass, so of the push of a
+// heavy finger behind it a sweep passes on only a fraction (1 - m_tip / m_finger for a fingertip
+// fixed to its finger). Without warm starting, or with the rows in random order, 10 sweeps then
+// leave the patch's normal force short of the grip force. So once per iteration the patch's
+// normal rows are also solved as one row (their mean error, an impulse shared evenly) together
+// with the joint rows behind the fingertip, by the same Schur complement as the friction block:
+//   dN = -(e - w . r_c) / (K - c . w),   w = A^-1 c,
+// e the rows' mean velocity error, r_c the joint rows' residual; the joint rows then take
+// -A^-1 (r_c + c dN). Every row's impulse stays >= 0; Bullet's own rows share the load out.
+void SoftFingerSolver::prepare_chained_normal(Patch& patch) {
+  patch.normal_chained = false;
+  const SupportChain& chain = patch.support.chain();
+  if (!joint_coupling_ || chain.count == 0 || patch.row_count == 0) return;
+  const int n = patch.row_count;
+  double mean_mass = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k)
+      mean_mass += row_pair_coupling(m_tmpSolverContactConstraintPool[patch.rows[i]],
+                                     m_tmpSolverContactConstraintPool[patch.rows[k]], m_tmpSolverBodyPool);
+  mean_mass /= double(n * n);
+  patch.normal_coupling = SupportChain::Vector::Zero(chain.count);
+  for (int i = 0; i < n; ++i)
+    patch.normal_coupling += chain.coupling_to(m_tmpSolverContactConstraintPool[patch.rows[i]], m_tmpSolverBodyPool);
+  patch.normal_coupling /= double(n);
+  patch.normal_response = chain.inverse * patch.normal_coupling;
+  const double chained_mass = mean_mass - patch.normal_coupling.dot(patch.normal_response);
+  if (!(chained_mass > 1e-9 * mean_mass)) return;
+  patch.normal_inverse_mass = 1.0 / chained_mass;
+  patch.normal_chained = true;
+}
+
+void SoftFingerSolver::solve_chained_normal(Patch& patch) {
+  if (!patch.normal_chained) return;
+  const SupportChain& chain = patch.support.chain();
+  const SupportChain::Vector residual = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+  const int n = patch.row_count;
+  double mean_error = 0.0, smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const btSolverConstraint& row = m_tmpSolverContactConstraintPool[patch.rows[i]];
+    mean_error += row_velocity_error(row, m_tmpSolverBodyPool);
+    smallest = std::min(smallest, double(row.m_appliedImpulse));
+  }
+  mean_error /= double(n);
+  double change = -(mean_error - patch.normal_response.dot(residual)) * patch.normal_inverse_mass;
+  change = std::max(change, -double(n) * smallest);  // no row's impulse below zero
+  if (!(std::abs(change) > 0.0)) return;
+  for (int i = 0; i < n; ++i)
+    apply_row_impulse(m_tmpSolverContactConstraintPool[patch.rows[i]], m_tmpSolverBodyPool, btScalar(change / n));
+  SupportChain::Vector load = residual;
+  load.noalias() += patch.normal_coupling * change;
+  chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
 }
 
 // The patch's Jacobian on the fingertip, with the arm the block applies impulses at.
@@ -662,6 +718,7 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
                                                 const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   double residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
       iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+  for (Patch& patch : patches_) solve_chained_normal(patch);
   for (Patch& patch : patches_) patch.held = false;
   for (Grasp& grasp : grasps_) {
     if (!solve_grasp(grasp, info.m_timeStep)) continue;

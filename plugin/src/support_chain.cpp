@@ -50,8 +50,9 @@ RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSol
   return s;
 }
 
-// A Bullet row's velocity error along its Jacobian at the bodies' current velocities, with its
-// bias and CFM: Bullet's fixed point rhs = lambda cfm + (J dv) jacDiagABInv, written as
+}  // namespace
+
+// Bullet's fixed point of a row, rhs = lambda cfm + (J dv) jacDiagABInv, written as
 // J dv + (cfm lambda - rhs) / jacDiagABInv (zero when Bullet's own row solve changes nothing).
 double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies) {
   const btSolverBody& a = bodies[row.m_solverBodyIdA];
@@ -65,6 +66,8 @@ double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectAr
          (double(row.m_cfm) * double(row.m_appliedImpulse) - double(row.m_rhs)) / double(row.m_jacDiagABInv);
 }
 
+namespace {
+
 // sum over the sides of two rows that act on the same body of J_i . M^-1 J_j^T.
 double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
   double sum = 0.0;
@@ -75,6 +78,21 @@ double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
 }
 
 }  // namespace
+
+double row_pair_coupling(const btSolverConstraint& i, const btSolverConstraint& j,
+                         const btAlignedObjectArray<btSolverBody>& bodies) {
+  const RowSide si[2] = {row_side(i, bodies, true), row_side(i, bodies, false)};
+  const RowSide sj[2] = {row_side(j, bodies, true), row_side(j, bodies, false)};
+  return row_coupling(si, sj);
+}
+
+SupportChain::Vector SupportChain::coupling_to(const btSolverConstraint& row,
+                                               const btAlignedObjectArray<btSolverBody>& bodies) const {
+  const RowSide s[2] = {row_side(row, bodies, true), row_side(row, bodies, false)};
+  Vector c(count);
+  for (int j = 0; j < count; ++j) c(j) = row_coupling(sides[j], s);
+  return c;
+}
 
 void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse) {
   row.m_appliedImpulse += impulse;

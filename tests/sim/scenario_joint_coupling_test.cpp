@@ -49,12 +49,37 @@ TEST_P(JointCoupling, WristRotateOnsetAtTenIterations) {
   if (GetParam() == models::FingertipShape::hemicylinder) o.grip_force = 4.0;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.ratio);
-  // Measured: -0.02 % (hemicylinder, 4 N), +0.35 % (hemisphere); without the coupling the bar
+  // Measured: +0.37 % (hemicylinder, 4 N), +0.32 % (hemisphere); without the coupling the bar
   // slips at 0.08 and 0.05 of the predicted angle.
   EXPECT_NEAR(*r.ratio, 1.0, 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapes, JointCoupling, ::testing::ValuesIn(kShapes));
+
+// Without warm starting, or with the rows in random order, the patch's normal force still
+// reaches the grip force in 10 sweeps: its normal rows are also solved as one row together with
+// the joint rows behind the fingertip (SoftFingerSolver::solve_chained_normal). Each of Bullet's
+// normal rows alone moves only the 5 g fingertip, and passes on a small part of the 50 g finger's
+// push per sweep: before, the hemisphere's pivot patch carried 15.4 N of a 17.4 N grip without
+// warm starting (onset +63 %), and wrist-rotate in random order slipped 3.7 % early (dt 2 ms).
+TEST(JointCouplingNormal, PivotWithoutWarmStartingAtTenIterations) {
+  sim::ScenarioOptions o = at_ten_iterations(sim::Scenario::pivot, models::FingertipShape::hemisphere);
+  o.warm_starting = false;
+  o.time_step = 0.002;
+  const sim::ScenarioResult r = sim::run_scenario(o);
+  ASSERT_TRUE(r.ratio);
+  EXPECT_NEAR(*r.ratio, 1.0, 0.004);  // measured +0.08 %
+}
+
+TEST(JointCouplingNormal, WristRotateInRandomOrderAtTenIterations) {
+  sim::ScenarioOptions o =
+      at_ten_iterations(sim::Scenario::wrist_rotate, models::FingertipShape::hemisphere);
+  o.randomize_order = true;
+  o.time_step = 0.002;
+  const sim::ScenarioResult r = sim::run_scenario(o);
+  ASSERT_TRUE(r.ratio);
+  EXPECT_NEAR(*r.ratio, 1.0, 0.01);  // measured +0.28 %
+}
 
 }  // namespace
 }  // namespace softfinger::test

@@ -217,6 +217,12 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     const PitchTable* pitch_table = nullptr;
     PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block
+    // The patch's normal rows as one row with the joint rows behind the fingertip (see
+    // solve_chained_normal): c = mean over the rows of J_c M^-1 J_i^T, w = A^-1 c, and
+    // 1 / (K - c^T w) with K the mean of J_i M^-1 J_k^T over the rows' pairs.
+    bool normal_chained = false;
+    SupportChain::Vector normal_coupling, normal_response;
+    double normal_inverse_mass = 0.0;
     bool held = false;     // solved with its grasp in this iteration
     int grasp = -1;        // index into grasps_ if its object is held by several patches
     // lambda a mu at normal impulse cached_impulse and its exponent e = d ln(lambda a)/d ln N,
@@ -268,6 +274,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   // about n at the centre), acting on the object; at_bound: one of those rows ended on its bound.
   Eigen::Vector3d native_friction_impulse(const Patch& patch, const btContactSolverInfo& info,
                                           bool& at_bound) const;
+  void prepare_chained_normal(Patch& patch);
+  void solve_chained_normal(Patch& patch);
   void gather_grasps();
   void prepare_grasps(const btContactSolverInfo& info);
   bool solve_grasp(Grasp& grasp, double time_step);

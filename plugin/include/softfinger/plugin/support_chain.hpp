@@ -45,6 +45,14 @@ struct RowSide {
 // Adds impulse to a Bullet row's accumulated impulse and applies it to its bodies as Bullet does.
 void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse);
 
+// A Bullet row's velocity error along its Jacobian at the bodies' current velocities, with its
+// bias and CFM: zero where Bullet's own solve of the row would change nothing; the row's own
+// update would be -error * m_jacDiagABInv.
+double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies);
+// J_i M^-1 J_j^T of two of Bullet's rows (through the bodies they share).
+double row_pair_coupling(const btSolverConstraint& i, const btSolverConstraint& j,
+                         const btAlignedObjectArray<btSolverBody>& bodies);
+
 struct SupportChain {
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSupportRows, 1>;
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSupportRows, kMaxSupportRows>;
@@ -64,6 +72,9 @@ struct SupportChain {
   // G for the patch rows of one fingertip, from the patch's Jacobian on the fingertip J_f
   // (patch_jacobian, patch_block.hpp), entered with the sign it has in the patch twist: minus.
   Coupling coupling(int fingertip_body, const Eigen::Matrix<double, 3, 6>& fingertip_jacobian) const;
+
+  // J_c M^-1 J_r^T: how an impulse on another row r changes the chain rows' velocity errors.
+  Vector coupling_to(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies) const;
 
   // r_c: each row's velocity error (m/s or rad/s along its Jacobian) at the bodies' current
   // velocities, including its bias and CFM (zero when Bullet's own row solve would change
