@@ -76,7 +76,12 @@ set_tests_properties(install.find_package_consumer PROPERTIES
   LABELS install PASS_REGULAR_EXPRESSION "consumer printed 0\\.589049")
 
 # The scenarios across Bullet's solver settings (iterations, time step, warm starting, order,
-# split impulse): built with the tests, run by hand (tests/sim/settings_matrix.cpp).
+# split impulse; tests/sim/settings_matrix.cpp). The whole matrix (480 runs, two minutes) runs by
+# hand; ctest runs its hardest corner, 10 iterations at 1/240 s with every variant (40 runs), and
+# fails if any run is outside its tolerance.
 find_package(CLI11 REQUIRED)
 add_executable(settings_matrix sim/settings_matrix.cpp)
 target_link_libraries(settings_matrix PRIVATE softfinger::sim CLI11::CLI11 softfinger_warnings)
+add_test(NAME SettingsMatrix.TenIterationsAtFourMillisecondSteps
+         COMMAND settings_matrix --iterations 10 --rate 240 --jobs 2)
+set_tests_properties(SettingsMatrix.TenIterationsAtFourMillisecondSteps PROPERTIES LABELS sim)

@@ -14,6 +14,7 @@ namespace {
 
 // Grasping protocol (see the header). Times in s.
 constexpr double kMaxClosingS = 3.0;   // fingers travel <= 45 mm at 50 mm/s: 0.9 s
+constexpr double kStoppedFingerSpeed = 1e-4;  // m/s: a finger closing at 50 mm/s has not stopped
 constexpr double kGripSettleS = 0.2;   // after both patches carry the grip force
 constexpr double kGravityFadeS = 0.3;  // weight handed over smoothly (cosine ramp)
 constexpr double kHoldSettleS = 0.1;   // after the weight is on
@@ -246,8 +247,20 @@ void ScenarioScene::grasp(double grip_force) {
     object_body_->setGravity(btVector3(0, 0, 0));
   }
   handle_->set_grip_force(grip_force);
+  // Closed: both fingertips have a patch, or (the object held still: how the coupled fingers
+  // share the push on an immovable object is undetermined, and all of it can go to one side
+  // while the other fingertip touches without force and reports no patch) one has and the
+  // fingers have stopped.
   long closing = 0;
-  while (!(patch(FingerSide::left) && patch(FingerSide::right))) {
+  double last_left = handle_->finger_position(FingerSide::left);
+  const auto closed = [&] {
+    const bool left = patch(FingerSide::left).has_value(), right = patch(FingerSide::right).has_value();
+    const double now = handle_->finger_position(FingerSide::left);
+    const bool stopped = std::abs(now - last_left) < kStoppedFingerSpeed * dt_;
+    last_left = now;
+    return (left && right) || ((left || right) && stopped);
+  };
+  while (!closed()) {
     if (++closing > std::lround(kMaxClosingS / dt_))
       throw std::runtime_error("grasp: the fingertips did not reach the object within " +
                                exact_number(kMaxClosingS) + " s");

@@ -6,8 +6,10 @@
 //
 // Grasping (grasp()): while the fingers close and the grip force builds up, the object is held
 // in place (linear and angular factors 0, no gravity) so that the first, one-sided contact cannot
-// push or tilt it; then it is released and gravity is faded in smoothly, so that the grasp takes
-// the weight without a jolt. The lift scenario skips the holding: its object rests on the table.
+// push or tilt it; the fingers have closed when both fingertips have a patch, or one has and the
+// fingers have stopped (on the held object the coupled fingers' push can all go to one side);
+// then it is released and gravity is faded in smoothly, so that the grasp takes the weight
+// without a jolt. The lift scenario skips the holding: its object rests on the table.
 #include <btBulletDynamicsCommon.h>
 
 #include <memory>

@@ -5,9 +5,8 @@
 // 2 %) and, for hold, the largest velocity of the object relative to the fingertips once the
 // grasp has settled (limits 1e-3 rad/s and 1e-4 m/s).
 //
-// Not part of ctest: one setting is not within tolerance yet (pivot, hemisphere, randomized
-// order, 10 iterations, dt 1/240 s: the grasp does not start), and the whole matrix (480 runs)
-// takes about two minutes on two threads. Run:
+// The whole matrix (480 runs) takes about two minutes on two threads and runs by hand; ctest runs
+// 10 iterations at dt 1/240 s with every variant (tests/CMakeLists.txt). Run:
 //   build/tests/settings_matrix [--jobs 2] [--joint-coupling off] [--scenario hold ...]
 // Exit code 1 if any run is outside its tolerance.
 #include <CLI/CLI.hpp>
