@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Bar whose centre of mass is offset from where it is gripped (issue 4): 300 mm (x) by 30 mm
+  Bar whose centre of mass is offset from where it is gripped: 300 mm (x) by 30 mm
   (y, across the grip) by 40 mm (z), 0.2 kg. The link frame is the grip point, at the middle of
   the bar; the geometry is symmetric about it, the mass is not (a weighted bar): the centre of
   mass is the inertial origin, 50 mm along +x by default, so gravity puts a torque of

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Box to grasp (issue 4): 50 mm (x) by 50 mm (y, across the grip) by 100 mm (z, up), 0.15 kg,
+  Box to grasp: 50 mm (x) by 50 mm (y, across the grip) by 100 mm (z, up), 0.15 kg,
   uniform (Ixx = m (y^2 + z^2) / 12 and so on). The link frame is at the box centre, which is
   where the gripper's grip point should be placed. SI units. No softfinger:* elements: an object
   is plain URDF; it is dynamic unless loaded with a fixed base.

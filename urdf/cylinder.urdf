@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Upright cylinder to grasp (issue 4): radius 25 mm, height 100 mm along z, 0.2 kg, uniform
+  Upright cylinder to grasp: radius 25 mm, height 100 mm along z, 0.2 kg, uniform
   (Ixx = Iyy = m (3 r^2 + h^2) / 12, Izz = m r^2 / 2). The link frame is at the centre. With the
   hemicylinder gripper both axes are vertical, so the fingertip meets it along a line. SI units.
 -->

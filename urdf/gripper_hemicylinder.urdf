@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Parallel two-finger gripper with hemicylindrical soft fingertips (issue 4; docs/model.md section 3).
+  Parallel two-finger gripper with hemicylindrical soft fingertips (docs/model.md section 3).
 
   Frames (SI units, metres and radians). The base frame has z up; the gripper approaches its
   object along -z (approach axis z) and closes along y (grip axis y, the line through both

@@ -512,8 +512,8 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
 
 // The normal force of a patch reaches the fingertip's joints as slowly as its friction does: each
 // of Bullet's normal rows is solved with the light fingertip's own mass, so of the push of a
-// heavy finger behind it a sweep passes on only a fraction (1 - m_tip / m_finger for a fingertip
-// fixed to its finger). Without warm starting, or with the rows in random order, 10 sweeps then
+// heavy finger behind it a sweep passes on only a fraction (m_tip / (m_tip + m_finger) for a
+// fingertip fixed to its finger). Without warm starting, or with the rows in random order, 10 sweeps then
 // leave the patch's normal force short of the grip force. So once per iteration the patch's
 // normal rows are also solved as one row (their mean error, an impulse shared evenly) together
 // with the joint rows behind the fingertip, by the same Schur complement as the friction block:

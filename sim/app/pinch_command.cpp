@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.hpp"
+#include "solver_options.hpp"
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/fingertip_json.hpp"
@@ -120,9 +121,7 @@ void setup_pinch(CLI::App& parent) {
   command->add_option("--load-angle", options->load_angle,
                       "Direction theta of the load in the normalised limit-surface plane (deg)")
       ->capture_default_str();
-  command->add_option("--friction", options->friction, "soft (the plugin) or native (Bullet's)")
-      ->check(CLI::IsMember({"soft", "native"}))
-      ->capture_default_str();
+  softfinger::app::add_friction_option(*command, options->friction, "Bullet's");
   command->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();

@@ -104,12 +104,9 @@ void setup_simulate(CLI::App& parent) {
       ->capture_default_str();
   command->add_flag("--randomize-order", options->randomize_order,
                     "Bullet's SOLVER_RANDMIZE_ORDER (rows in random order each iteration)");
-  command
-      ->add_option("--friction", options->friction,
-                   "soft (the plugin) or native (Bullet's own, spinning friction lambda a mu at "
-                   "the grip force, as pinch --friction native)")
-      ->check(CLI::IsMember({"soft", "native"}))
-      ->capture_default_str();
+  softfinger::app::add_friction_option(
+      *command, options->friction,
+      "Bullet's own, spinning friction lambda a mu at the grip force, as pinch --friction native");
   command->add_option("--native-rolling-friction", options->native_rolling_friction,
                       "With --friction native: Bullet's rolling friction of the fingertips (m, "
                       "default the spinning friction; > 0, Bullet's spinning rows need it)");

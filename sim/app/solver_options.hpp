@@ -25,4 +25,11 @@ inline void add_solver_options(CLI::App& command, SolverOptions& options) {
       ->capture_default_str();
 }
 
+// --friction soft|native (pinch and simulate): the soft-finger plugin or Bullet's own friction.
+inline void add_friction_option(CLI::App& command, std::string& friction, const std::string& native_help) {
+  command.add_option("--friction", friction, "soft (the plugin) or native (" + native_help + ")")
+      ->check(CLI::IsMember({"soft", "native"}))
+      ->capture_default_str();
+}
+
 }  // namespace softfinger::app

@@ -100,10 +100,10 @@ class Runner {
     return results_[taken_++];
   }
   // The same with Bullet's own friction, if the native columns are asked for.
-  std::optional<ScenarioResult> native(Scenario scenario, models::FingertipShape shape,
-                                       std::optional<double> grip, std::optional<double> offset) {
-    if (!options_.native_columns) return std::nullopt;
-    return run(scenario, shape, grip, offset, plugin::ContactFriction::native);
+  const ScenarioResult* native(Scenario scenario, models::FingertipShape shape,
+                               std::optional<double> grip, std::optional<double> offset) {
+    if (!options_.native_columns) return nullptr;
+    return &run(scenario, shape, grip, offset, plugin::ContactFriction::native);
   }
   int done() const { return int(requests_.size()); }
 
@@ -149,9 +149,8 @@ CompareEntry entry(const ScenarioResult& r, const std::string& name) {
 }
 
 // The grip-force ramps report a grasp that slips before they start as slipped_at_start_*.
-void set_native(CompareEntry& e, const std::optional<ScenarioResult>& native,
-                const std::string& name) {
-  if (!native) return;
+void set_native(CompareEntry& e, const ScenarioResult* native, const std::string& name) {
+  if (native == nullptr) return;
   e.native = measured(*native, name);
   e.native_slipped_at_start = native->slipped && !e.native &&
                               named(native->measured, "slipped_at_start_grip_force").has_value();

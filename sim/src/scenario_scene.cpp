@@ -250,7 +250,7 @@ void ScenarioScene::grasp(double grip_force) {
   // Closed: both fingertips have a patch, or (the object held still: how the coupled fingers
   // share the push on an immovable object is undetermined, and all of it can go to one side
   // while the other fingertip touches without force and reports no patch) one has and the
-  // fingers have stopped.
+  // fingers have stopped: the left finger is watched, the right follows it through the mimic.
   long closing = 0;
   double last_left = handle_->finger_position(FingerSide::left);
   const auto closed = [&] {

@@ -40,7 +40,7 @@ TEST(SimulateCli, SolverSettingsAreOptionsAndReported) {
   EXPECT_TRUE(j.at("solver").at("split_impulse").get<bool>());
   EXPECT_TRUE(j.at("solver").at("joint_coupling").get<bool>());  // on unless switched off
   EXPECT_NEAR(j.at("sim_time_s").get<double>(), 0.002 * j.at("steps").get<double>(), 1e-9);
-  // A soft grasp at 5 N: no patch is ever outside the model (a << R/3, shallow points).
+  // A soft grasp at 5 N: no patch is ever outside the model (a << R/2, shallow points).
   EXPECT_FALSE(j.at("outside_model").get<bool>());
   EXPECT_EQ(j.at("steps_outside_model").get<long>(), 0);
   EXPECT_TRUE(j.at("measured").contains("largest_relative_spin_rad_per_s"));

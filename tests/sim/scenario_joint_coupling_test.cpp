@@ -25,7 +25,7 @@ TEST_P(JointCoupling, HoldsWithoutCreepAtTenIterations) {
   EXPECT_FALSE(r.slipped);
   // W / (2 mu N) from the input's own values: the hold URDF object's mass is the scenario's.
   const double predicted = value(r.predicted, "utilisation");
-  // Measured: -0.0001 % (hemicylinder), -0.064 % (hemisphere); without the coupling the
+  // Measured: -0.0001 % (hemicylinder), -0.0000 % (hemisphere); without the coupling the
   // reported utilisation is 2.9 and 3.3 times the prediction.
   EXPECT_NEAR(value(r.measured, "utilisation") / predicted, 1.0, 2e-3);
   // The limits for "no limit cycle" are 1e-3 rad/s and 1e-4 m/s. Measured: 1.1e-7 rad/s

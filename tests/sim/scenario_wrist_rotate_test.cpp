@@ -23,7 +23,7 @@ TEST_P(WristRotateOnset, AngleWithinTwoPercentOfEllipse) {
   EXPECT_LT(measured, 0.5 * std::numbers::pi);
   // Within 2 %. Measured (slow final turn at 0.02 rad/s, the wrist's angular acceleration
   // bounded; 10 iterations with the joint coupling): hemicylinder +0.37 % (3 N), +0.37 % (4 N);
-  // hemisphere +0.62 % (4 N), +0.35 % (8 N).
+  // hemisphere +0.58 % (4 N), +0.32 % (8 N).
   // The remaining error is the bar's overshoot past theta* (scenario_wrist_rotate.cpp).
   EXPECT_NEAR(measured / predicted, 1.0, 0.02)
       << "measured " << measured << " rad, predicted " << predicted << " rad";
