@@ -341,15 +341,14 @@ void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
 
 bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
   const int k = grasp.patch_count;
-  const SupportChain::Vector chain_error =
-      grasp.chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+  SupportChain::Vector* error = grasp.chain.count > 0 ? &chain_error(grasp.chain) : nullptr;
   GraspBlock::Vector twists(3 * k), impulses(3 * k);
   for (int i = 0; i < k; ++i) {
     const Patch& p = patches_[grasp.patches[i]];
     twists.segment<3>(3 * i) = twist(p);
     impulses.segment<3>(3 * i) = p.block.impulse;
   }
-  if (grasp.chain.count > 0) twists.noalias() -= grasp.response * chain_error;
+  if (error != nullptr) twists.noalias() -= grasp.response * *error;
   const GraspBlock::Vector next = grasp.block.stick(impulses, twists);
   for (int i = 0; i < k; ++i) {
     Patch& p = patches_[grasp.patches[i]];
@@ -365,11 +364,7 @@ bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
     p.block.impulse = next.segment<3>(3 * i);
     p.block.clamped = false;
   }
-  if (grasp.chain.count > 0) {
-    SupportChain::Vector load = chain_error;
-    load.noalias() += grasp.coupling.transpose() * change;
-    grasp.chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
-  }
+  if (error != nullptr) error->noalias() += grasp.coupling.transpose() * change;
   return true;
 }
 
@@ -544,8 +539,7 @@ void SoftFingerSolver::prepare_chained_normal(Patch& patch) {
 
 void SoftFingerSolver::solve_chained_normal(Patch& patch) {
   if (!patch.normal_chained) return;
-  const SupportChain& chain = patch.support.chain();
-  const SupportChain::Vector residual = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+  SupportChain::Vector& residual = chain_error(patch.support.chain());
   const int n = patch.row_count;
   double mean_error = 0.0, smallest = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
@@ -559,9 +553,22 @@ void SoftFingerSolver::solve_chained_normal(Patch& patch) {
   if (!(std::abs(change) > 0.0)) return;
   for (int i = 0; i < n; ++i)
     apply_row_impulse(m_tmpSolverContactConstraintPool[patch.rows[i]], m_tmpSolverBodyPool, btScalar(change / n));
-  SupportChain::Vector load = residual;
-  load.noalias() += patch.normal_coupling * change;
-  chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
+  residual.noalias() += patch.normal_coupling * change;
+}
+
+SupportChain::Vector& SoftFingerSolver::chain_error(const SupportChain& chain) {
+  if (pending_.chain != &chain) {
+    carry_pending();
+    pending_.chain = &chain;
+    pending_.error = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+  }
+  return pending_.error;
+}
+
+void SoftFingerSolver::carry_pending() {
+  if (pending_.chain == nullptr) return;
+  pending_.chain->carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, pending_.error);
+  pending_.chain = nullptr;
 }
 
 // The patch's Jacobian on the fingertip, with the arm the block applies impulses at.
@@ -733,23 +740,20 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
       moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
     }
     const SupportChain& chain = patch.support.chain();
-    const SupportChain::Vector chain_error = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+    SupportChain::Vector* error = chain.count > 0 ? &chain_error(chain) : nullptr;
     Eigen::Vector3d twist_seen = twist(patch);
-    if (chain.count > 0) twist_seen -= patch.support.response * chain_error;
+    if (error != nullptr) twist_seen -= patch.support.response * *error;
     const Eigen::Vector3d delta = patch.block.solve(twist_seen, force_limit, moment_limit);
     // A change below 1e-9 of the limits does nothing a float (or double) body would notice,
     // and applying it would push denormal numbers through Bullet's float arithmetic (slow).
     if (std::abs(delta.x()) + std::abs(delta.y()) <= 1e-9 * force_limit && std::abs(delta.z()) <= 1e-9 * moment_limit)
       continue;
     apply(patch, delta);
-    if (chain.count > 0) {
-      SupportChain::Vector load = chain_error;
-      load.noalias() += patch.support.coupling.transpose() * delta;
-      chain.carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
-    }
+    if (error != nullptr) error->noalias() += patch.support.coupling.transpose() * delta;
     // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
     residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
   }
+  carry_pending();
   return btScalar(residual);
 }
 

@@ -280,6 +280,18 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   void prepare_grasps(const btContactSolverInfo& info);
   bool solve_grasp(Grasp& grasp, double time_step);
 
+  // Within one iteration the patch rows, the grasps and the friction blocks that share a chain
+  // take its residual r_c from here and add their loads to it instead of each carrying its own:
+  // a block solved exactly with the chain sees its Schur complement of the chain at any r_c, so
+  // one carry at the end, -A^-1 (r_c + sum of the loads), leaves every row and body where the
+  // carries one after another would (support_chain.hpp), at a third of the passes over the rows.
+  struct PendingCarry {
+    const SupportChain* chain = nullptr;
+    SupportChain::Vector error;  // r_c with the loads of this iteration so far
+  };
+  SupportChain::Vector& chain_error(const SupportChain& chain);
+  void carry_pending();
+
   btDiscreteDynamicsWorld* world_ = nullptr;
   bool joint_coupling_ = true;
   ContactFriction friction_ = ContactFriction::soft;
@@ -289,6 +301,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   std::vector<Grasp> grasps_;              // this solveGroup call
   std::vector<PatchReport> reports_;       // this step
   std::vector<WarmStart> warm_previous_, warm_next_;
+  PendingCarry pending_;
 };
 
 }  // namespace softfinger::plugin
