@@ -16,7 +16,7 @@ option(SOFTFINGER_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# Warnings on and clean for everything we compile (DEVELOPERS.md: -Wall -Wextra).
+# Warnings on and clean for everything we compile (-Wall -Wextra).
 add_library(softfinger_warnings INTERFACE)
 target_compile_options(softfinger_warnings INTERFACE -Wall -Wextra -Wpedantic)
 install(TARGETS softfinger_warnings EXPORT softfingerTargets)

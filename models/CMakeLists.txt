@@ -1,11 +1,14 @@
 # softfinger::models: contact mechanics (pressure profiles, contact size, limit surfaces).
-# No Bullet here (DEVELOPERS.md: dependencies point sim -> plugin -> models).
+# No Bullet here: dependencies point sim -> plugin -> models.
 add_library(softfinger_models
   src/fingertip_shape.cpp
   src/pressure_profile.cpp
   src/contact_size.cpp
   src/tanh_sinh.cpp
-  src/limit_surface.cpp)
+  src/limit_surface.cpp
+  src/fingertip.cpp
+  src/pitch_table.cpp
+  src/soft_finger_law.cpp)
 add_library(softfinger::models ALIAS softfinger_models)
 set_target_properties(softfinger_models PROPERTIES EXPORT_NAME models OUTPUT_NAME softfinger_models)
 target_include_directories(softfinger_models PUBLIC

@@ -13,8 +13,6 @@ endif()
 pkg_check_modules(SOFTFINGER_BULLET REQUIRED IMPORTED_TARGET GLOBAL ${SOFTFINGER_BULLET_MODULE})
 
 add_library(softfinger_plugin
-  src/fingertip.cpp
-  src/pitch_table.cpp
   src/ellipsoid_projection.cpp
   src/patch_block.cpp
   src/support_chain.cpp

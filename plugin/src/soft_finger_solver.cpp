@@ -12,7 +12,6 @@
 
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/plugin/ellipsoid_projection.hpp"
-#include "softfinger/plugin/pitch_table.hpp"
 
 namespace softfinger::plugin {
 namespace {
@@ -83,27 +82,19 @@ int SoftFingerSolver::world_index(const btCollisionObject* body, int hint) const
 }
 
 int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescription& description) {
-  const models::ContactSizeLaw law = contact_size_law(description);  // validates, throws
+  Fingertip tip(description);  // validates: throws naming the fingertip and the field
   const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
   if (world_ == nullptr)
     throw std::logic_error(name + ": attach the solver to its world (solver.attach(world)) before registering");
   const int in_world = world_index(&body, body.getWorldArrayIndex());
   if (in_world < 0)
     throw std::invalid_argument(name + ": the body is not in the solver's world (add it first)");
-  Fingertip tip;
   tip.body = &body;
-  tip.description = description;
   tip.world_index = in_world;
   tip.proxy_id = proxy_id(body);
-  tip.c = law.c;
-  tip.gamma = law.gamma;
-  tip.cylinder = description.shape == models::FingertipShape::hemicylinder;
+  tip.cylinder = tip.law.rectangular();
   const auto axis = unit_axis(description);
   tip.axis_local = btVector3(btScalar(axis[0]), btScalar(axis[1]), btScalar(axis[2]));
-  if (tip.cylinder)
-    tip.pitch_table = &PitchTable::shared(description.k);
-  else
-    tip.disc_pitch = models::disc_pitch(description.k);
 
   const auto found = index_of_.find(&body);
   if (found != index_of_.end()) {  // replace the description, keep the registration
@@ -190,12 +181,7 @@ SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btColl
   p.solver_body_fingertip = solver_body_tip;
   p.solver_body_object = solver_body_object;
   p.mu = f.description.mu;
-  p.c = f.c;
-  p.gamma = f.gamma;
-  p.pitch_table = f.cylinder ? f.pitch_table : nullptr;
-  p.disc_pitch = f.disc_pitch;
-  p.log_c = std::log(f.c);
-  p.log_disc_pitch = f.cylinder ? 0.0 : std::log(f.disc_pitch);
+  p.law = &f.law;
   return p;
 }
 
@@ -644,41 +630,24 @@ double SoftFingerSolver::torsion_per_impulse(Patch& patch, double impulse, doubl
     const double change = impulse / patch.cached_impulse - 1.0;
     if (std::abs(change) <= 1e-3) return patch.cached_torsion * (1.0 + patch.cached_exponent * change);
   }
-  const double log_a = patch.log_c + patch.gamma * std::log(impulse / dt);
-  double log_pitch = patch.log_disc_pitch, slope = 0.0;
-  if (patch.pitch_table) log_pitch = patch.pitch_table->log_pitch(patch.log_half_length - log_a, &slope);
+  const double log_pitch_a =
+      patch.law->log_pitch_times_half_width(std::log(impulse / dt), patch.log_half_length, &patch.cached_exponent);
   patch.cached_impulse = impulse;
-  patch.cached_torsion = std::exp(log_pitch + log_a) * patch.mu;
-  patch.cached_exponent = patch.gamma * (1.0 - slope);
+  patch.cached_torsion = std::exp(log_pitch_a) * patch.mu;
   return patch.cached_torsion;
 }
 
+// The law's limits at the patch's normal impulse, in impulses (force x dt: docs/model.md section 6).
 SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt) const {
   Limits l{};
-  l.normal_impulse = normal_impulse(patch);
-  if (!(l.normal_impulse > 0.0)) {
-    l.normal_impulse = 0.0;
-    l.beta = patch.pitch_table ? 0.0 : 1.0;
-    l.pitch = patch.pitch_table ? (*patch.pitch_table)(0.0) : patch.disc_pitch;
-    return l;
-  }
-  // a = c N^gamma and beta = l / a in logarithms: one log and one exp per iteration (the table
-  // interpolates ln(lambda) against ln(beta)) instead of pow, log and exp.
-  const double log_force = std::log(l.normal_impulse / dt);  // impulse -> force (docs/model.md 6)
-  const double log_a = patch.log_c + patch.gamma * log_force;
-  double log_pitch_a;  // ln(lambda a)
-  if (patch.pitch_table) {
-    const double log_beta = patch.log_half_length - log_a;
-    log_pitch_a = patch.pitch_table->log_pitch(log_beta) + log_a;
-  } else {
-    log_pitch_a = patch.log_disc_pitch + log_a;
-  }
-  const double pitch_a = std::exp(log_pitch_a);
-  l.half_width = patch.c * std::exp(patch.gamma * log_force);  // for reports only
-  l.pitch = pitch_a / l.half_width;
-  l.beta = patch.pitch_table ? patch.half_length / l.half_width : 1.0;
-  l.moment_limit = pitch_a * patch.mu * l.normal_impulse;
-  l.force_limit = patch.mu * l.normal_impulse;
+  const double impulse = normal_impulse(patch);
+  l.normal_impulse = impulse > 0.0 ? impulse : 0.0;
+  const models::PatchLimits p = patch.law->patch(l.normal_impulse / dt, patch.half_length);
+  l.half_width = p.half_width;
+  l.beta = p.beta;
+  l.pitch = p.pitch;
+  l.force_limit = p.force_limit() * dt;
+  l.moment_limit = p.moment_limit() * dt;
   return l;
 }
 

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "softfinger/models/limit_surface.hpp"
+#include "softfinger/models/soft_finger_law.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/fingertip_json.hpp"
 
@@ -159,8 +160,7 @@ void set_native(CompareEntry& e, const ScenarioResult* native, const std::string
 // Moment the pair holds with the weight shared as tangential load (docs/model.md section 6).
 double torque_capacity(const ShapeComparison& s, double weight, double grip_force) {
   const PatchCapacity cap = patch_capacity(s.fingertip, s.contact_length, grip_force);
-  const double f = 0.5 * weight / cap.force_limit;
-  return f >= 1.0 ? 0.0 : 2.0 * cap.moment_limit * std::sqrt(1.0 - f * f);
+  return 2.0 * models::EllipticLimitSurface{cap.force_limit, cap.moment_limit}.moment_at(0.5 * weight);
 }
 
 int colour(models::FingertipShape shape) {
@@ -254,9 +254,8 @@ CompareResult run_compare(const CompareOptions& options) {
         angle_measured.points.push_back({1e3 * e, *angle / kDegree});
     }
 
-    s.normalised_pitch = s.shape == models::FingertipShape::hemicylinder
-                             ? models::rectangle_pitch(s.fingertip.k, 1.0)
-                             : models::disc_pitch(s.fingertip.k);
+    s.normalised_pitch =
+        models::SoftFingerLaw(s.fingertip, models::PitchSource::integration).pitch(1.0);
     s.physical = patch_capacity(s.fingertip, s.contact_length, options.grip_force);
 
     // Model curves, from just above the release onset (no torque capacity below it).

@@ -8,7 +8,7 @@
 
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/models/limit_surface.hpp"
-#include "softfinger/plugin/pitch_table.hpp"
+#include "softfinger/models/soft_finger_law.hpp"
 
 namespace softfinger::sim {
 namespace {
@@ -43,21 +43,19 @@ plugin::FingertipDescription scene_fingertip(const PinchSceneOptions& o) {
 
 PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   const plugin::FingertipDescription f = scene_fingertip(o);
-  const models::ContactSizeLaw law = plugin::contact_size_law(f);
+  // lambda by integration, not the solver's table: the pinch tests check the table too.
+  const models::SoftFingerLaw law(f, models::PitchSource::integration);
+  const bool cylinder = law.rectangular();
+  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? 0.5 * f.length : 0.0);
   PinchCapacity cap;
-  cap.c = law.c;
-  cap.gamma = law.gamma;
-  cap.half_width = law.c * std::pow(o.grip_force, law.gamma);
-  if (f.shape == models::FingertipShape::hemicylinder) {
-    cap.half_length = 0.5 * f.length;
-    cap.beta = cap.half_length / cap.half_width;
-    cap.pitch = plugin::PitchTable::shared(f.k)(cap.beta);
-  } else {
-    cap.beta = 1.0;
-    cap.pitch = models::disc_pitch(f.k);
-  }
-  cap.force = 2.0 * f.mu * o.grip_force;
-  cap.torque = 2.0 * cap.pitch * cap.half_width * f.mu * o.grip_force;
+  cap.c = law.contact_size().c;
+  cap.gamma = law.contact_size().gamma;
+  cap.half_width = patch.half_width;
+  cap.half_length = cylinder ? patch.half_length : 0.0;
+  cap.beta = patch.beta;
+  cap.pitch = patch.pitch;
+  cap.force = 2.0 * patch.force_limit();
+  cap.torque = 2.0 * patch.moment_limit();
   return cap;
 }
 

@@ -1,4 +1,4 @@
-// The ellipsoid projection against an independent brute-force minimiser (STYLE.md point 3).
+// The ellipsoid projection against an independent brute-force minimiser.
 #include "softfinger/plugin/ellipsoid_projection.hpp"
 
 #include <gtest/gtest.h>

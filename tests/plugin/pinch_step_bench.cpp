@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "softfinger/models/limit_surface.hpp"
-#include "softfinger/plugin/pitch_table.hpp"
+#include "softfinger/models/soft_finger_law.hpp"
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
 namespace {
@@ -67,11 +67,9 @@ struct BenchScene {
   BenchScene(bool soft, int iterations, bool jointed = false) {
     plugin::FingertipDescription tip;
     tip.axis = {0, 1, 0};
-    const models::ContactSizeLaw law = plugin::contact_size_law(tip);
-    const double N = 5.0, a = law.c * std::pow(N, law.gamma);
-    const double lambda = plugin::PitchTable::shared(tip.k)(0.5 * tip.length / a);
-    force = 2 * tip.mu * N;
-    torque = 2 * lambda * a * tip.mu * N;
+    const models::PatchLimits patch = models::SoftFingerLaw(tip).patch(5.0, 0.5 * tip.length);  // 5 N grip
+    force = 2 * patch.force_limit();
+    torque = 2 * patch.moment_limit();
     plugin::SoftFingerSolver* soft_solver = nullptr;
     if (soft) {
       auto s = std::make_unique<plugin::SoftFingerSolver>();
@@ -109,7 +107,7 @@ struct BenchScene {
       if (soft_solver) {
         soft_solver->register_fingertip(*tips[side], tip);
       } else {
-        const btScalar spin = btScalar(lambda * a * tip.mu);
+        const btScalar spin = btScalar(patch.pitch * patch.half_width * tip.mu);
         tips[side]->setFriction(btScalar(tip.mu));
         tips[side]->setSpinningFriction(spin);
         tips[side]->setRollingFriction(spin);

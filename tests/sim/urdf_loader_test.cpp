@@ -1,7 +1,7 @@
 // URDF loader (sim/src/urdf_loader.cpp, urdf_extension.cpp) and the gripper handle: every model in
 // urdf/ loads into Bullet with the structure its file describes, joints move about the right axes
 // within their limits, effort drives apply their setpoint, and bad files give messages naming the
-// file, the link or joint and the problem. Bad files live in tests/data/urdf/ (STYLE.md point 8).
+// file, the link or joint and the problem. Bad files live in tests/data/urdf/.
 #include <btBulletDynamicsCommon.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -594,7 +594,7 @@ TEST(UrdfLoader, CentreOfMassOverrideOutsideTheBarIsRefused) {
   EXPECT_THAT(message, HasSubstr("outside the collision geometry"));
 }
 
-// Same file, same steps, same world setup: the same state to the last bit (STYLE.md point 9).
+// Same file, same steps, same world setup: the same state to the last bit.
 TEST(UrdfLoader, AGraspIsDeterministic) {
   auto final_state = [] {
     World w;

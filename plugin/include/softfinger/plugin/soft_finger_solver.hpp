@@ -29,7 +29,8 @@
 //                      from the same pair's impulse of the previous step.
 //   solveSingleIteration  after Bullet's rows, each patch solves its 3x3 block (patch_block.hpp):
 //                      N from the patch's normal impulses of this iteration, a = c N^gamma,
-//                      beta = l / a, lambda(k, beta) from PitchTable, m_z,max = lambda a mu N,
+//                      beta = l / a, lambda(k, beta) and m_z,max = lambda a mu N from the
+//                      fingertip's models::SoftFingerLaw (its pitch table),
 //                      projection onto the ellipsoid in the effective-mass metric. The twist it
 //                      stops includes the step's external force and torque. lambda a is kept
 //                      with its local exponent in N and re-evaluated when N moves by > 1e-3
@@ -53,6 +54,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "softfinger/models/soft_finger_law.hpp"
 #include "softfinger/plugin/fingertip.hpp"
 #include "softfinger/plugin/grasp_block.hpp"
 #include "softfinger/plugin/patch_block.hpp"
@@ -60,7 +62,6 @@
 
 namespace softfinger::plugin {
 
-class PitchTable;
 
 enum class PatchRegime { stick, slip };
 
@@ -178,15 +179,14 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
 
  private:
   struct Fingertip {
+    explicit Fingertip(const FingertipDescription& d) : description(d), law(d) {}
     btRigidBody* body = nullptr;  // read only while it is in world_'s object array
     FingertipDescription description;
     int world_index = -1;  // where it was last found in world_'s object array
     int proxy_id = -1;     // its broadphase proxy's id when registered
-    double c = 0.0, gamma = 0.0;   // a = c N^gamma
     bool cylinder = true;
     btVector3 axis_local{0, 0, 1};  // unit, body frame
-    const PitchTable* pitch_table = nullptr;  // hemicylinder
-    double disc_pitch = 0.0;                  // hemisphere
+    models::SoftFingerLaw law;      // a, lambda and the limits (soft_finger_law.hpp)
   };
 
   // Everything a patch needs inside the iterations, copied at prepare time.
@@ -212,9 +212,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
       btMatrix3x3 inv_inertia_object, inv_inertia_fingertip;
     } fast;
     double half_length = 0.0;
-    double mu = 0.0, c = 0.0, gamma = 0.0, disc_pitch = 0.0;
-    double log_c = 0.0, log_half_length = 0.0, log_disc_pitch = 0.0;  // logarithms of the above
-    const PitchTable* pitch_table = nullptr;
+    double mu = 0.0;
+    double log_half_length = 0.0;             // ln(l), for the law's logarithmic form
+    const models::SoftFingerLaw* law = nullptr;  // the fingertip's
     PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block
     // The patch's normal rows as one row with the joint rows behind the fingertip (see

@@ -1,4 +1,4 @@
-#include "softfinger/plugin/pitch_table.hpp"
+#include "softfinger/models/pitch_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +9,15 @@
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/models/limit_surface.hpp"
 
-namespace softfinger::plugin {
+namespace softfinger::models {
 
 PitchTable::PitchTable(double k) : k_(k) {
-  models::require_shape_factor(k, "k");
+  require_shape_factor(k, "k");
   u0_ = std::log(kBetaMin);
   h_ = (std::log(kBetaMax) - u0_) / (kNodes - 1);
   for (int i = 0; i < kNodes; ++i) {
     const double beta = std::exp(u0_ + h_ * i);
-    log_pitch_[i] = std::log(models::rectangle_pitch(k, beta));
+    log_pitch_[i] = std::log(rectangle_pitch(k, beta));
   }
 }
 
@@ -65,4 +65,4 @@ double PitchTable::log_pitch(double log_beta, double* slope) const {
   return l0 * v[0] + l1 * v[1] + l2 * v[2] + l3 * v[3];
 }
 
-}  // namespace softfinger::plugin
+}  // namespace softfinger::models

@@ -1,5 +1,5 @@
 // Fingertip descriptions: defaults, contact-size law, and refusal of invalid input.
-#include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/models/fingertip.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,9 @@
 #include <numbers>
 #include <string>
 
-namespace softfinger::plugin {
+namespace softfinger::models {
 namespace {
 
-using models::FingertipShape;
 
 // The message must name the field so that a URDF or CLI user knows what to fix.
 void expect_refused(const FingertipDescription& f, const std::string& field) {
@@ -26,7 +25,7 @@ void expect_refused(const FingertipDescription& f, const std::string& field) {
 TEST(Fingertip, DefaultsAreTheProjectFingertip) {
   const FingertipDescription f;
   EXPECT_NO_THROW(validate(f));
-  const models::ContactSizeLaw law = contact_size_law(f);
+  const ContactSizeLaw law = contact_size_law(f);
   // docs/model.md section 3: hemicylinder line contact c = sqrt(4 R / (pi L E*)), gamma = 1/2.
   const double e_star = 1.0e6 / (1.0 - 0.25);
   EXPECT_NEAR(law.c, std::sqrt(4.0 * 0.01 / (std::numbers::pi * 0.02 * e_star)), 1e-15);
@@ -36,7 +35,7 @@ TEST(Fingertip, DefaultsAreTheProjectFingertip) {
 TEST(Fingertip, HertzHemisphere) {
   FingertipDescription f;
   f.shape = FingertipShape::hemisphere;
-  const models::ContactSizeLaw law = contact_size_law(f);
+  const ContactSizeLaw law = contact_size_law(f);
   const double e_star = 1.0e6 / (1.0 - 0.25);
   EXPECT_NEAR(law.c, std::cbrt(3.0 * 0.01 / (4.0 * e_star)), 1e-15);
   EXPECT_NEAR(law.gamma, 1.0 / 3.0, 1e-15);
@@ -46,7 +45,7 @@ TEST(Fingertip, MeasuredFit) {
   FingertipDescription f;
   f.shape = FingertipShape::hemisphere;
   f.contact_size = ContactSizeSpec::fit(3.49e-3, 0.2569);  // docs/model.md section 3, silicone tip
-  const models::ContactSizeLaw law = contact_size_law(f);
+  const ContactSizeLaw law = contact_size_law(f);
   EXPECT_EQ(law.c, 3.49e-3);
   EXPECT_EQ(law.gamma, 0.2569);
 }
@@ -69,6 +68,8 @@ TEST(Fingertip, RefusesInvalidDescriptions) {
   bad.k = 0.0;
   expect_refused(bad, "thumb.k");
   bad.k = -2.0;
+  expect_refused(bad, "thumb.k");
+  bad.k = 0.05;  // the integration's limit (fingertip_shape.hpp): one rule in every layer
   expect_refused(bad, "thumb.k");
   bad = f;
   bad.mu = -0.1;
@@ -111,4 +112,4 @@ TEST(Fingertip, GammaRangeDependsOnShape) {
 }
 
 }  // namespace
-}  // namespace softfinger::plugin
+}  // namespace softfinger::models

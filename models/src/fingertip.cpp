@@ -1,11 +1,11 @@
-#include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/models/fingertip.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-namespace softfinger::plugin {
+namespace softfinger::models {
 namespace {
 
 // "fingertip.radius" or "fingertip thumb.radius": names the field in every message.
@@ -27,10 +27,9 @@ double axis_length(const std::array<double, 3>& axis) {
 }  // namespace
 
 void validate(const FingertipDescription& f) {
-  using models::FingertipShape;
   if (!(f.radius > 0.0) || !std::isfinite(f.radius)) refuse(field(f, "radius"), "must be > 0", f.radius);
   if (!(f.mu >= 0.0) || !std::isfinite(f.mu)) refuse(field(f, "mu"), "must be >= 0", f.mu);
-  if (!(f.k > 0.0)) refuse(field(f, "k"), "must be > 0 (inf allowed)", f.k);
+  require_shape_factor(f.k, field(f, "k"));  // the one rule for k: [0.1, inf]
   if (f.shape == FingertipShape::hemicylinder) {
     if (!(f.length > 0.0) || !std::isfinite(f.length))
       refuse(field(f, "length"), "must be > 0 for a hemicylinder", f.length);
@@ -55,21 +54,21 @@ void validate(const FingertipDescription& f) {
   }
 }
 
-models::ContactSizeLaw contact_size_law(const FingertipDescription& f) {
+ContactSizeLaw contact_size_law(const FingertipDescription& f) {
   validate(f);
   const ContactSizeSpec& s = f.contact_size;
-  if (s.kind == ContactSizeSpec::Kind::fit) return models::ContactSizeLaw::from_fit(f.shape, s.c, s.gamma);
-  if (f.shape == models::FingertipShape::hemisphere)
-    return models::ContactSizeLaw::hertz_hemisphere(f.radius, s.modulus, s.poisson);
+  if (s.kind == ContactSizeSpec::Kind::fit) return ContactSizeLaw::from_fit(f.shape, s.c, s.gamma);
+  if (f.shape == FingertipShape::hemisphere)
+    return ContactSizeLaw::hertz_hemisphere(f.radius, s.modulus, s.poisson);
   // The whole cylinder length is taken as the length in contact L_f (docs/model.md section 3).
-  return models::ContactSizeLaw::hertz_hemicylinder(f.radius, s.modulus, s.poisson, f.length);
+  return ContactSizeLaw::hertz_hemicylinder(f.radius, s.modulus, s.poisson, f.length);
 }
 
 std::array<double, 3> unit_axis(const FingertipDescription& f) {
   validate(f);
-  if (f.shape != models::FingertipShape::hemicylinder) return {0.0, 0.0, 1.0};
+  if (f.shape != FingertipShape::hemicylinder) return {0.0, 0.0, 1.0};
   const double n = axis_length(f.axis);
   return {f.axis[0] / n, f.axis[1] / n, f.axis[2] / n};
 }
 
-}  // namespace softfinger::plugin
+}  // namespace softfinger::models

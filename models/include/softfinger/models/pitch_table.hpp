@@ -1,17 +1,17 @@
 #pragma once
 // The characteristic pitch lambda(k, beta) = m_z,max / (a mu N) of a rectangular patch
-// (hemicylinder, docs/model.md section 5, paper Eq. 18), tabulated once so that the solver never
-// integrates inside an iteration (STYLE.md point 5).
+// (hemicylinder, docs/model.md section 5, paper Eq. 18), tabulated once so that the solver's use
+// of the soft-finger law (soft_finger_law.hpp) never integrates inside an iteration.
 //
 // Table. Nodes u_i = ln(beta_i) evenly spaced over [ln beta_min, ln beta_max] with
 // kNodesPerDecade per decade; values v_i = ln(lambda(k, beta_i)) from
-// models::rectangle_pitch (converged quadrature, 1e-10). Between nodes: 4-point Lagrange
+// rectangle_pitch (converged quadrature, 1e-10). Between nodes: 4-point Lagrange
 // interpolation of v in u (cubic; error ~ h^4 v''''/24 with h = ln(10)/kNodesPerDecade). ln/ln
 // is used because lambda ~ beta/2 for long patches, which is linear in log-log and so
 // interpolated almost exactly.
 //
 // Accuracy: relative error below 1e-6 over [beta_min, beta_max] (measured 3e-7 for k = 1, 2, 4,
-// inf), checked against the integration at off-node points by tests/plugin/pitch_table_test.cpp
+// inf), checked against the integration at off-node points by tests/models/pitch_table_test.cpp
 // (the issue asks 1e-4). Outside the range (where models/ does not integrate): beta < beta_min
 // returns lambda(beta_min), the strip limit (error below 1e-5, bounded in the test);
 // beta > beta_max continues with the long-patch asymptote lambda(beta_max) + (beta - beta_max)/2
@@ -19,7 +19,7 @@
 // 0.5 (1000 N) to 150 (0.01 N).
 #include <array>
 
-namespace softfinger::plugin {
+namespace softfinger::models {
 
 class PitchTable {
  public:
@@ -50,4 +50,4 @@ class PitchTable {
   std::array<double, kNodes> log_pitch_;
 };
 
-}  // namespace softfinger::plugin
+}  // namespace softfinger::models

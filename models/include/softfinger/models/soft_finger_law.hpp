@@ -1,0 +1,90 @@
+#pragma once
+// The soft-finger law of one fingertip: from its description and a patch (the normal force N and,
+// for a hemicylinder, the half-length l in contact), the contact size, the pitch and the limit
+// surface the patch can hold (docs/model.md sections 3, 5 and 6):
+//
+//   a = c N^gamma                      contact half-width (radius of the disc), Eq. 2
+//   beta = l / a                       rectangle only (1 for the disc)
+//   lambda(k, beta)                    characteristic pitch m_z,max / (a mu N), Eq. 18
+//   f_t,max = mu N,  m_z,max = lambda a mu N
+//   (f_t / f_t,max)^2 + (m_z / m_z,max)^2 <= 1      the elliptical limit surface, Eq. 19
+//
+// Everything that needs these (the solver's limits, the scenario predictions, the pinch
+// capacity, compare's curves) asks this class, so the law is written once. Where lambda comes
+// from is the one choice: PitchSource::table interpolates the tabulated integration (pitch_table.hpp,
+// relative error below 1e-6, no integration per call: the solver's choice), PitchSource::integration
+// integrates at every call (limit_surface.hpp, 1e-10: the predictions', so that they check the
+// solver's table rather than share it).
+//
+// Outside the rectangle's integrated range beta in [1e-3, 1e3] both sources continue the same way:
+// below, lambda(1e-3) (the strip limit); above, lambda(1e3) + (beta - 1e3) / 2 (the long patch,
+// m_z,max -> mu N l / 2).
+#include "softfinger/models/contact_size.hpp"
+#include "softfinger/models/fingertip.hpp"
+
+namespace softfinger::models {
+
+class PitchTable;
+
+enum class PitchSource { table, integration };
+
+// The elliptical limit surface of a patch in physical units (Eq. 19).
+struct EllipticLimitSurface {
+  double force_limit = 0.0;   // mu N, N (or N s for impulses: the surface scales with N)
+  double moment_limit = 0.0;  // lambda a mu N, N m
+
+  // sqrt((f_t / f_t,max)^2 + (m_z / m_z,max)^2): below 1 the patch sticks, 1 on the surface.
+  // A patch without normal force holds nothing: 0 for a zero load, infinity otherwise.
+  double level(double tangential_force, double moment) const;
+  // The largest |m_z| the patch holds together with |f_t| (0 from f_t,max on).
+  double moment_at(double tangential_force) const;
+};
+
+// One patch under the law.
+struct PatchLimits {
+  double normal_force = 0.0;  // N, N
+  double half_width = 0.0;    // a, m
+  double half_length = 0.0;   // l, m (the rectangle's, as given; a for the disc)
+  double beta = 1.0;          // l / a (1 for the disc)
+  double pitch = 0.0;         // lambda
+  EllipticLimitSurface surface;
+  double force_limit() const { return surface.force_limit; }
+  double moment_limit() const { return surface.moment_limit; }
+};
+
+class SoftFingerLaw {
+ public:
+  // Validates the description (validate(), fingertip.hpp: the exception names the fingertip and
+  // the field). With PitchSource::table a hemicylinder's table is built on first use of its k
+  // (about 0.2 s) and shared for the program's life.
+  explicit SoftFingerLaw(const FingertipDescription& fingertip, PitchSource pitch = PitchSource::table);
+
+  const FingertipDescription& fingertip() const { return fingertip_; }
+  const ContactSizeLaw& contact_size() const { return size_; }
+  PitchSource pitch_source() const { return source_; }
+  bool rectangular() const { return fingertip_.shape == FingertipShape::hemicylinder; }
+
+  // lambda(k, beta) for beta >= 0 (the rectangle's; the disc's ignores beta).
+  double pitch(double beta) const;
+  // The patch at normal force N >= 0 with half-length l >= 0 (m; the rectangle's, ignored for
+  // the disc). Throws std::invalid_argument naming normal_force or half_length otherwise.
+  PatchLimits patch(double normal_force, double half_length) const;
+  // The solver's form, without pow: ln(lambda a) at ln N, for ln l (rectangle; ignored for the
+  // disc; -inf or very negative for l = 0). With exponent: also d ln(lambda a) / d ln N =
+  // gamma (1 - d ln lambda / d ln beta) there. No allocation; with PitchSource::table one
+  // interpolation and no transcendental call.
+  double log_pitch_times_half_width(double log_normal_force, double log_half_length,
+                                    double* exponent = nullptr) const;
+
+ private:
+  double log_pitch(double log_beta, double* slope) const;
+
+  FingertipDescription fingertip_;
+  ContactSizeLaw size_;
+  PitchSource source_;
+  const PitchTable* table_ = nullptr;  // rectangle with PitchSource::table
+  double disc_pitch_ = 0.0;            // disc
+  double log_c_ = 0.0, log_disc_pitch_ = 0.0;
+};
+
+}  // namespace softfinger::models
