@@ -42,6 +42,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake.in [=[
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 NO_MODULE)
+find_dependency(Threads)
 set(SOFTFINGER_DOUBLE @SOFTFINGER_DOUBLE@)
 if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")
   include("${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")

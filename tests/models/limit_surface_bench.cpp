@@ -4,7 +4,9 @@
 // across noisy machines.
 #include <benchmark/benchmark.h>
 
+#include "softfinger/models/integrated_limit_surface.hpp"
 #include "softfinger/models/limit_surface.hpp"
+#include "softfinger/models/pitch_table.hpp"
 
 namespace {
 
@@ -62,3 +64,17 @@ void BM_disc_curve_256(benchmark::State& state) {
 BENCHMARK(BM_disc_curve_256)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// The integrated limit surface's table for one fingertip (target: built in at most 50 ms), against
+// the pitch table of the same k built in the same run (193 integrations of lambda).
+void BM_pitch_table_build(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(softfinger::models::PitchTable(2.0));
+}
+BENCHMARK(BM_pitch_table_build)->Unit(benchmark::kMillisecond);
+
+void BM_integrated_limit_surface_build(benchmark::State& state) {
+  const auto shape = state.range(0) == 0 ? softfinger::models::FingertipShape::hemicylinder
+                                         : softfinger::models::FingertipShape::hemisphere;
+  for (auto _ : state) benchmark::DoNotOptimize(softfinger::models::IntegratedLimitSurface(shape, 2.0));
+}
+BENCHMARK(BM_integrated_limit_surface_build)->ArgName("disc")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

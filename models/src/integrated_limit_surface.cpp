@@ -1,0 +1,263 @@
+#include "softfinger/models/integrated_limit_surface.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <limits>
+#include <utility>
+
+#include "softfinger/models/limit_surface.hpp"
+
+namespace softfinger::models {
+namespace {
+
+constexpr double kQuarter = 0.5 * std::numbers::pi;
+
+// Cubic Lagrange weights on the nodes -1, 0, 1, 2 at t, and their derivatives in t.
+void lagrange(double t, double w[4], double d[4] = nullptr) {
+  w[0] = -t * (t - 1.0) * (t - 2.0) / 6.0;
+  w[1] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0;
+  w[2] = -(t + 1.0) * t * (t - 2.0) / 2.0;
+  w[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
+  if (d == nullptr) return;
+  d[0] = -(3.0 * t * t - 6.0 * t + 2.0) / 6.0;
+  d[1] = (3.0 * t * t - 4.0 * t - 1.0) / 2.0;
+  d[2] = -(3.0 * t * t - 2.0 * t - 2.0) / 2.0;
+  d[3] = (3.0 * t * t - 1.0) / 6.0;
+}
+
+// The cell of a uniform grid of n nodes with spacing h that holds x in [0, (n-1) h], and the
+// position t in it.
+int cell(double x, double h, int n, double& t) {
+  const double s = x / h;
+  const int c = std::clamp(static_cast<int>(std::floor(s)), 0, n - 2);
+  t = s - c;
+  return c;
+}
+
+// Octant angles of a direction with non-negative components: azimuth of (x, y), elevation of z.
+void octant_angles(const Eigen::Vector3d& a, double& azimuth, double& elevation) {
+  azimuth = std::atan2(a.y(), a.x());
+  elevation = std::atan2(a.z(), std::hypot(a.x(), a.y()));
+}
+
+// The table's elevation nodes are uniform in s in [0, 1] with elevation = pi/2 s (a + (1 - a) s):
+// a times the uniform spacing at the equator, where the surface of a long patch bends sharply
+// (the translations across its axis), 2 - a at the pole, where it is round.
+constexpr double kEquatorSpacing = 0.4;  // a
+double elevation_at(double s) { return kQuarter * s * (kEquatorSpacing + (1.0 - kEquatorSpacing) * s); }
+// s for an elevation in [0, pi/2], and d(elevation)/ds there.
+double elevation_parameter(double elevation, double& slope) {
+  const double a = kEquatorSpacing, e = elevation / kQuarter;
+  const double s = (-a + std::sqrt(a * a + 4.0 * (1.0 - a) * e)) / (2.0 * (1.0 - a));
+  slope = kQuarter * (a + 2.0 * (1.0 - a) * s);
+  return s;
+}
+
+Eigen::Vector3d direction(double azimuth, double elevation) {
+  return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+}
+
+}  // namespace
+
+IntegratedLimitSurface::IntegratedLimitSurface(FingertipShape shape, double k, Grid grid)
+    : shape_(shape), k_(k), grid_(grid) {
+  require_shape_factor(k, "k");
+  if (grid.twist_azimuths < 2 || grid.twist_elevations < 2 || grid.azimuths < 4 || grid.elevations < 4 ||
+      grid.betas_per_decade < 2)
+    throw std::invalid_argument(
+        "grid: at least 2 twist azimuths and elevations, 4 table azimuths and elevations, 2 betas per decade");
+  const bool rectangle = shape == FingertipShape::hemicylinder;
+  int betas = 1;
+  if (rectangle) {
+    log_beta0_ = std::log(kBetaMin);
+    const double decades = std::log10(kBetaMax / kBetaMin);
+    betas = static_cast<int>(std::lround(decades * grid.betas_per_decade)) + 1;
+    log_beta_step_ = (std::log(kBetaMax) - log_beta0_) / (betas - 1);
+  }
+  slices_.resize(betas);
+  // The slices are independent: built on up to as many threads as the machine has cores.
+  const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, betas);
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    for (int b = next++; b < betas; b = next++) {
+      try {
+        slices_[b] = build_slice(rectangle ? std::exp(log_beta0_ + b * log_beta_step_) : 1.0);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+std::vector<double> IntegratedLimitSurface::build_slice(double beta) const {
+  const bool rectangle = shape_ == FingertipShape::hemicylinder;
+  QuadratureOptions options;
+  options.tolerance = grid_.tolerance;
+  const int ta = grid_.twist_azimuths, te = grid_.twist_elevations;
+  const int na = grid_.azimuths, ne = grid_.elevations;
+  const LimitSurface surface = LimitSurface::for_shape(shape_, k_, beta, options);
+  const double lambda = surface.pitch();
+  // The tangent planes of the integrated surface at a grid of sliding twists in the octant. The
+  // pole (pure spin) is one twist; the disc is symmetric about its normal, so one azimuth per
+  // elevation is integrated and turned.
+  std::vector<Eigen::Vector3d> normals;  // u, unit
+  std::vector<double> supports;          // D(u)
+  for (int i = 0; i < te; ++i) {
+    const double elevation = kQuarter * i / (te - 1);
+    Eigen::Vector3d q0 = Eigen::Vector3d::Zero();
+    for (int j = 0; j < (i == te - 1 ? 1 : ta); ++j) {
+      const double azimuth = kQuarter * j / (ta - 1);
+      const Eigen::Vector3d u = direction(azimuth, elevation);
+      Eigen::Vector3d q;
+      if (rectangle || j == 0) {
+        const Wrench w = surface.wrench(Twist{u.x(), u.y(), u.z() / lambda});
+        q = {w.fx, w.fy, w.mz / lambda};
+        q0 = q;
+      } else {
+        q = {q0.x() * std::cos(azimuth), q0.x() * std::sin(azimuth), q0.z()};
+      }
+      normals.push_back(u);
+      supports.push_back(u.dot(q));
+    }
+  }
+  // r(omega) = min over the planes facing omega of D(u) / (u . omega).
+  std::vector<double> radii(ne * na, 0.0);
+  for (int i = 0; i < ne; ++i) {
+    for (int j = 0; j < na; ++j) {
+      const Eigen::Vector3d omega = direction(kQuarter * j / (na - 1), elevation_at(double(i) / (ne - 1)));
+      double r = std::numeric_limits<double>::infinity();
+      for (std::size_t n = 0; n < normals.size(); ++n) {
+        const double facing = normals[n].dot(omega);
+        if (facing > 1e-12) r = std::min(r, supports[n] / facing);
+      }
+      radii[i * na + j] = r;
+    }
+  }
+  return radii;
+}
+
+const IntegratedLimitSurface& IntegratedLimitSurface::shared(FingertipShape shape, double k) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, double>, std::unique_ptr<IntegratedLimitSurface>> surfaces;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const std::pair<int, double> key{static_cast<int>(shape), k};
+  auto it = surfaces.find(key);
+  if (it == surfaces.end()) it = surfaces.emplace(key, std::make_unique<IntegratedLimitSurface>(shape, k)).first;
+  return *it->second;
+}
+
+// r at octant angles from the 4 x 4 nodes around them; nodes beyond the octant's faces and the pole
+// are the mirrored octant nodes (r is the same under each sign flip of q).
+double IntegratedLimitSurface::slice_radius(const std::vector<double>& radii, double azimuth, double elevation,
+                                            double* d_azimuth, double* d_elevation) const {
+  const int na = grid_.azimuths, ne = grid_.elevations;
+  const double ha = kQuarter / (na - 1), hs = 1.0 / (ne - 1);
+  double slope = 1.0;
+  const double s = elevation_parameter(elevation, slope);
+  double ta, te, wa[4], we[4], da[4], de[4];
+  const int ca = cell(azimuth, ha, na, ta), ce = cell(s, hs, ne, te);
+  lagrange(ta, wa, da);
+  lagrange(te, we, de);
+  double value = 0.0, by_azimuth = 0.0, by_elevation = 0.0;
+  for (int e = 0; e < 4; ++e) {
+    int i = ce - 1 + e;
+    if (i < 0) i = -i;
+    if (i > ne - 1) i = 2 * (ne - 1) - i;
+    for (int a = 0; a < 4; ++a) {
+      int j = ca - 1 + a;
+      if (j < 0) j = -j;
+      if (j > na - 1) j = 2 * (na - 1) - j;
+      const double node = radii[i * na + j];
+      value += wa[a] * we[e] * node;
+      by_azimuth += da[a] * we[e] * node;
+      by_elevation += wa[a] * de[e] * node;
+    }
+  }
+  if (d_azimuth) *d_azimuth = by_azimuth / ha;
+  if (d_elevation) *d_elevation = by_elevation / (hs * slope);
+  return value;
+}
+
+int IntegratedLimitSurface::beta_stencil(double log_beta, double weights[4]) const {
+  const int n = static_cast<int>(slices_.size());
+  if (n == 1) {
+    weights[0] = 1.0;
+    weights[1] = weights[2] = weights[3] = 0.0;
+    return 0;
+  }
+  const double x = std::clamp((log_beta - log_beta0_) / log_beta_step_, 0.0, double(n - 1));
+  const int c = std::clamp(static_cast<int>(std::floor(x)), 1, n - 3);
+  lagrange(x - c, weights);
+  return c - 1;
+}
+
+double IntegratedLimitSurface::octant_radius(const Eigen::Vector3d& a, double log_beta, double* d_azimuth,
+                                             double* d_elevation) const {
+  double azimuth, elevation;
+  octant_angles(a, azimuth, elevation);
+  double w[4];
+  const int first = beta_stencil(log_beta, w);
+  double r = 0.0, ra = 0.0, re = 0.0;
+  for (int b = 0; b < 4; ++b) {
+    if (w[b] == 0.0) continue;
+    double da = 0.0, de = 0.0;
+    r += w[b] * slice_radius(slices_[first + b], azimuth, elevation, &da, &de);
+    ra += w[b] * da;
+    re += w[b] * de;
+  }
+  if (d_azimuth) *d_azimuth = ra;
+  if (d_elevation) *d_elevation = re;
+  return r;
+}
+
+double IntegratedLimitSurface::radius(const Eigen::Vector3d& q, double log_beta) const {
+  const double length = q.norm();
+  if (!(length > 0.0) || !std::isfinite(length)) throw std::invalid_argument("direction: must be finite and not zero");
+  return octant_radius(q.cwiseAbs(), log_beta, nullptr, nullptr);
+}
+
+double IntegratedLimitSurface::level(const Eigen::Vector3d& q, double log_beta, Eigen::Vector3d* gradient) const {
+  const double length = q.norm();
+  if (!std::isfinite(length)) throw std::invalid_argument("q: must be finite");
+  if (length == 0.0) {
+    if (gradient) gradient->setZero();
+    return 0.0;
+  }
+  Eigen::Vector3d a = q.cwiseAbs();
+  // At the pole the azimuth is arbitrary; a horizontal part of 1e-9 picks one (r is flat there).
+  if (std::hypot(a.x(), a.y()) < 1e-9 * length) a.x() = a.y() = 1e-9 * length;
+  double r_azimuth = 0.0, r_elevation = 0.0;
+  const double r = octant_radius(a, log_beta, &r_azimuth, &r_elevation);
+  const double g = length / r;
+  if (gradient != nullptr) {
+    // g = |q| / r(azimuth, elevation): grad g = q / (|q| r) - g / r (r_az grad az + r_el grad el),
+    // in the octant; each component then takes the sign of q's.
+    const double rxy2 = a.x() * a.x() + a.y() * a.y(), rxy = std::sqrt(rxy2), r2 = a.squaredNorm();
+    const Eigen::Vector3d grad_azimuth(-a.y() / rxy2, a.x() / rxy2, 0.0);
+    const Eigen::Vector3d grad_elevation(-a.z() * a.x() / (rxy * r2), -a.z() * a.y() / (rxy * r2), rxy / r2);
+    Eigen::Vector3d grad = a / (a.norm() * r) - (g / r) * (r_azimuth * grad_azimuth + r_elevation * grad_elevation);
+    for (int i = 0; i < 3; ++i)
+      if (q(i) < 0.0) grad(i) = -grad(i);
+    *gradient = grad;
+  }
+  return g;
+}
+
+}  // namespace softfinger::models
