@@ -14,6 +14,7 @@ pkg_check_modules(SOFTFINGER_BULLET REQUIRED IMPORTED_TARGET GLOBAL ${SOFTFINGER
 
 add_library(softfinger_plugin
   src/ellipsoid_projection.cpp
+  src/surface_projection.cpp
   src/patch_block.cpp
   src/support_chain.cpp
   src/grasp_block.cpp

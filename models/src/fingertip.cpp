@@ -26,6 +26,17 @@ double axis_length(const std::array<double, 3>& axis) {
 
 }  // namespace
 
+std::string_view to_string(LimitSurfaceKind kind) {
+  return kind == LimitSurfaceKind::ellipse ? "ellipse" : "integrated";
+}
+
+LimitSurfaceKind parse_limit_surface(std::string_view name) {
+  if (name == "ellipse") return LimitSurfaceKind::ellipse;
+  if (name == "integrated") return LimitSurfaceKind::integrated;
+  throw std::invalid_argument("limit_surface: unknown limit surface '" + std::string(name) +
+                              "' (expected ellipse or integrated)");
+}
+
 void validate(const FingertipDescription& f) {
   if (!(f.radius > 0.0) || !std::isfinite(f.radius)) refuse(field(f, "radius"), "must be > 0", f.radius);
   if (!(f.mu >= 0.0) || !std::isfinite(f.mu)) refuse(field(f, "mu"), "must be >= 0", f.mu);

@@ -53,6 +53,11 @@ void octant_angles(const Eigen::Vector3d& a, double& azimuth, double& elevation)
 // a times the uniform spacing at the equator, where the surface of a long patch bends sharply
 // (the translations across its axis), 2 - a at the pole, where it is round.
 constexpr double kEquatorSpacing = 0.4;  // a
+// The largest distance (in units of the ellipse's radius) by which the integrated twists' tangent
+// planes may meet outside the surface before another twist is integrated between them.
+constexpr double kEnvelopeError = 8e-4;
+// The disc's tangent planes, turned about its normal, at this many azimuths over [0, pi/2].
+constexpr int kDiscAzimuths = 65;
 double elevation_at(double s) { return kQuarter * s * (kEquatorSpacing + (1.0 - kEquatorSpacing) * s); }
 // s for an elevation in [0, pi/2], and d(elevation)/ds there.
 double elevation_parameter(double elevation, double& slope) {
@@ -106,7 +111,7 @@ IntegratedLimitSurface::IntegratedLimitSurface(FingertipShape shape, double k, G
   if (failure) std::rethrow_exception(failure);
 }
 
-std::vector<double> IntegratedLimitSurface::build_slice(double beta) const {
+IntegratedLimitSurface::Slice IntegratedLimitSurface::build_slice(double beta) const {
   const bool rectangle = shape_ == FingertipShape::hemicylinder;
   QuadratureOptions options;
   options.tolerance = grid_.tolerance;
@@ -119,6 +124,8 @@ std::vector<double> IntegratedLimitSurface::build_slice(double beta) const {
   // elevation is integrated and turned.
   std::vector<Eigen::Vector3d> normals;  // u, unit
   std::vector<double> supports;          // D(u)
+  Slice slice;
+  slice.points.resize(te * ta);
   for (int i = 0; i < te; ++i) {
     const double elevation = kQuarter * i / (te - 1);
     Eigen::Vector3d q0 = Eigen::Vector3d::Zero();
@@ -135,10 +142,55 @@ std::vector<double> IntegratedLimitSurface::build_slice(double beta) const {
       }
       normals.push_back(u);
       supports.push_back(u.dot(q));
+      slice.points[i * ta + j] = q;
+    }
+    if (i == te - 1)
+      for (int j = 1; j < ta; ++j) slice.points[i * ta + j] = slice.points[i * ta];
+  }
+  // Where the surface is flat, a small change of the twist moves the point far, and two planes
+  // meet well outside the surface: by about c d / 8 for tangent points a chord c apart with
+  // normals d radians apart (the sagitta of the arc). Each grid edge is halved with one more
+  // integrated twist until that is below kEnvelopeError (at most 4 times).
+  const auto wrench_of = [&](const Eigen::Vector3d& u) {
+    const Wrench w = surface.wrench(Twist{u.x(), u.y(), u.z() / lambda});
+    return Eigen::Vector3d(w.fx, w.fy, w.mz / lambda);
+  };
+  const auto refine = [&](auto&& self, const Eigen::Vector3d& ua, const Eigen::Vector3d& qa, const Eigen::Vector3d& ub,
+                          const Eigen::Vector3d& qb, int depth) -> void {
+    const double angle = std::acos(std::clamp(ua.dot(ub), -1.0, 1.0));
+    if (depth >= 4 || (qa - qb).norm() * angle / 8.0 <= kEnvelopeError) return;
+    const Eigen::Vector3d um = (ua + ub).normalized();
+    const Eigen::Vector3d qm = wrench_of(um);
+    normals.push_back(um);
+    supports.push_back(um.dot(qm));
+    self(self, ua, qa, um, qm, depth + 1);
+    self(self, um, qm, ub, qb, depth + 1);
+  };
+  const auto grid_twist = [&](int i, int j) { return direction(kQuarter * j / (ta - 1), kQuarter * i / (te - 1)); };
+  for (int i = 0; i + 1 < te; ++i) {
+    for (int j = 0; j < ta; ++j) {
+      if (!rectangle && j > 0) break;  // the disc: along the elevation, then turned below
+      refine(refine, grid_twist(i, j), slice.points[i * ta + j], grid_twist(i + 1, j), slice.points[(i + 1) * ta + j], 0);
+      if (rectangle && j + 1 < ta)
+        refine(refine, grid_twist(i, j), slice.points[i * ta + j], grid_twist(i, j + 1), slice.points[i * ta + j + 1], 0);
+    }
+  }
+  if (!rectangle) {
+    // The disc's planes turned about its normal, densely: turning costs no integration.
+    const std::size_t column = normals.size();
+    for (int j = 1; j < kDiscAzimuths; ++j) {
+      const double turn = kQuarter * j / (kDiscAzimuths - 1);
+      for (std::size_t n = 0; n < column; ++n) {
+        const Eigen::Vector3d& u = normals[n];
+        if (std::abs(u.y()) > 0.0 || u.x() < 0.0) continue;  // only the integrated column (azimuth 0)
+        normals.push_back({u.x() * std::cos(turn), u.x() * std::sin(turn), u.z()});
+        supports.push_back(supports[n]);
+      }
     }
   }
   // r(omega) = min over the planes facing omega of D(u) / (u . omega).
-  std::vector<double> radii(ne * na, 0.0);
+  std::vector<double>& radii = slice.radii;
+  radii.assign(ne * na, 0.0);
   for (int i = 0; i < ne; ++i) {
     for (int j = 0; j < na; ++j) {
       const Eigen::Vector3d omega = direction(kQuarter * j / (na - 1), elevation_at(double(i) / (ne - 1)));
@@ -150,7 +202,7 @@ std::vector<double> IntegratedLimitSurface::build_slice(double beta) const {
       radii[i * na + j] = r;
     }
   }
-  return radii;
+  return slice;
 }
 
 const IntegratedLimitSurface& IntegratedLimitSurface::shared(FingertipShape shape, double k) {
@@ -195,6 +247,84 @@ double IntegratedLimitSurface::slice_radius(const std::vector<double>& radii, do
   return value;
 }
 
+// P at twist angles from the 4 x 4 integrated twists around them (a uniform grid in azimuth and
+// elevation); twists beyond the octant's faces and the pole are mirrored (each P_i changes sign
+// with u_i; past the pole u_x and u_y both flip).
+Eigen::Vector3d IntegratedLimitSurface::slice_point(const std::vector<Eigen::Vector3d>& points, double azimuth,
+                                                    double elevation, Eigen::Vector3d* d_azimuth,
+                                                    Eigen::Vector3d* d_elevation) const {
+  const int na = grid_.twist_azimuths, ne = grid_.twist_elevations;
+  const double ha = kQuarter / (na - 1), he = kQuarter / (ne - 1);
+  double ta, te, wa[4], we[4], da[4], de[4];
+  const int ca = cell(azimuth, ha, na, ta), ce = cell(elevation, he, ne, te);
+  lagrange(ta, wa, da);
+  lagrange(te, we, de);
+  Eigen::Vector3d value = Eigen::Vector3d::Zero(), by_azimuth = value, by_elevation = value;
+  for (int e = 0; e < 4; ++e) {
+    for (int a = 0; a < 4; ++a) {
+      int i = ce - 1 + e, j = ca - 1 + a;
+      Eigen::Vector3d sign(1.0, 1.0, 1.0);
+      if (i < 0) {
+        i = -i;
+        sign.z() = -1.0;
+      }
+      if (i > ne - 1) {
+        i = 2 * (ne - 1) - i;
+        sign.x() = -sign.x();
+        sign.y() = -sign.y();
+      }
+      if (j < 0) {
+        j = -j;
+        sign.y() = -sign.y();
+      }
+      if (j > na - 1) {
+        j = 2 * (na - 1) - j;
+        sign.x() = -sign.x();
+      }
+      const Eigen::Vector3d node = sign.cwiseProduct(points[i * na + j]);
+      value += wa[a] * we[e] * node;
+      by_azimuth += da[a] * we[e] * node;
+      by_elevation += wa[a] * de[e] * node;
+    }
+  }
+  if (d_azimuth) *d_azimuth = by_azimuth / ha;
+  if (d_elevation) *d_elevation = by_elevation / he;
+  return value;
+}
+
+Eigen::Vector3d IntegratedLimitSurface::point(const Eigen::Vector3d& twist, double log_beta,
+                                              Eigen::Matrix3d* jacobian) const {
+  Eigen::Vector3d a = twist.cwiseAbs();
+  const double length = a.norm();
+  if (!(length > 0.0) || !std::isfinite(length)) throw std::invalid_argument("twist: must be finite and not zero");
+  // At the pole the azimuth is arbitrary; a horizontal part of 1e-9 picks one (P is flat there).
+  if (std::hypot(a.x(), a.y()) < 1e-9 * length) a.x() = a.y() = 1e-9 * length;
+  double azimuth, elevation;
+  octant_angles(a, azimuth, elevation);
+  double w[4];
+  const int first = beta_stencil(log_beta, w);
+  Eigen::Vector3d value = Eigen::Vector3d::Zero(), by_azimuth = value, by_elevation = value;
+  for (int b = 0; b < 4; ++b) {
+    if (w[b] == 0.0) continue;
+    Eigen::Vector3d da, de;
+    value += w[b] * slice_point(slices_[first + b].points, azimuth, elevation, &da, &de);
+    by_azimuth += w[b] * da;
+    by_elevation += w[b] * de;
+  }
+  Eigen::Vector3d sign;
+  for (int i = 0; i < 3; ++i) sign(i) = twist(i) < 0.0 ? -1.0 : 1.0;
+  if (jacobian != nullptr) {
+    // dP/du = dP/d(azimuth) grad(azimuth)^T + dP/d(elevation) grad(elevation)^T in the octant,
+    // conjugated by the signs (u_octant = S u, P = S P_octant).
+    const double rxy2 = a.x() * a.x() + a.y() * a.y(), rxy = std::sqrt(rxy2), r2 = a.squaredNorm();
+    const Eigen::Vector3d grad_azimuth(-a.y() / rxy2, a.x() / rxy2, 0.0);
+    const Eigen::Vector3d grad_elevation(-a.z() * a.x() / (rxy * r2), -a.z() * a.y() / (rxy * r2), rxy / r2);
+    const Eigen::Matrix3d J = by_azimuth * grad_azimuth.transpose() + by_elevation * grad_elevation.transpose();
+    *jacobian = sign.asDiagonal() * J * sign.asDiagonal();
+  }
+  return sign.cwiseProduct(value);
+}
+
 int IntegratedLimitSurface::beta_stencil(double log_beta, double weights[4]) const {
   const int n = static_cast<int>(slices_.size());
   if (n == 1) {
@@ -218,7 +348,7 @@ double IntegratedLimitSurface::octant_radius(const Eigen::Vector3d& a, double lo
   for (int b = 0; b < 4; ++b) {
     if (w[b] == 0.0) continue;
     double da = 0.0, de = 0.0;
-    r += w[b] * slice_radius(slices_[first + b], azimuth, elevation, &da, &de);
+    r += w[b] * slice_radius(slices_[first + b].radii, azimuth, elevation, &da, &de);
     ra += w[b] * da;
     re += w[b] * de;
   }

@@ -375,6 +375,84 @@ CurvePoint LimitSurface::point(CorAxis axis, double d) const {
   return {d, axis_force(axis, w), w.mz};
 }
 
+Wrench LimitSurface::boundary_along(const Wrench& d) const {
+  const double norm = std::sqrt(d.fx * d.fx + d.fy * d.fy + d.mz * d.mz);
+  if (!(norm > 0.0) || !std::isfinite(norm)) throw std::invalid_argument("direction: must be finite and not zero");
+  // In coordinates with the moment divided by lambda the ellipse is the unit sphere and its
+  // normal is the direction itself: the start. The residual is the wrench's direction off the
+  // target, in a basis (e1, e2) of the plane normal to it.
+  const double lambda = pitch();
+  double target[3] = {d.fx / norm, d.fy / norm, d.mz / lambda / norm};
+  const double tn = std::sqrt(target[0] * target[0] + target[1] * target[1] + target[2] * target[2]);
+  for (double& c : target) c /= tn;
+  double e1[3], e2[3];
+  {
+    const int smallest = std::abs(target[0]) < std::abs(target[1]) ? (std::abs(target[0]) < std::abs(target[2]) ? 0 : 2)
+                                                                   : (std::abs(target[1]) < std::abs(target[2]) ? 1 : 2);
+    double axis[3] = {0, 0, 0};
+    axis[smallest] = 1.0;
+    const double along = axis[0] * target[0] + axis[1] * target[1] + axis[2] * target[2];
+    for (int i = 0; i < 3; ++i) e1[i] = axis[i] - along * target[i];
+    const double n1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+    for (double& c : e1) c /= n1;
+    e2[0] = target[1] * e1[2] - target[2] * e1[1];
+    e2[1] = target[2] * e1[0] - target[0] * e1[2];
+    e2[2] = target[0] * e1[1] - target[1] * e1[0];
+  }
+  const auto wrench_at = [&](double azimuth, double elevation) {
+    const double ux = std::cos(elevation) * std::cos(azimuth), uy = std::cos(elevation) * std::sin(azimuth);
+    return wrench(Twist{ux, uy, std::sin(elevation) / lambda});
+  };
+  const auto residual = [&](const Wrench& w, double r[2]) {
+    const double q[3] = {w.fx, w.fy, w.mz / lambda};
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    r[0] = (q[0] * e1[0] + q[1] * e1[1] + q[2] * e1[2]) / n;
+    r[1] = (q[0] * e2[0] + q[1] * e2[1] + q[2] * e2[2]) / n;
+    return q[0] * target[0] + q[1] * target[1] + q[2] * target[2];  // > 0: the right side
+  };
+  double azimuth = std::atan2(target[1], target[0]);
+  double elevation = std::asin(std::clamp(target[2], -1.0, 1.0));
+  Wrench w = wrench_at(azimuth, elevation);
+  double r[2];
+  residual(w, r);
+  constexpr double h = 1e-6;
+  for (int step = 0; step < 60; ++step) {
+    if (std::hypot(r[0], r[1]) < 1e-9) return w;
+    double ra[2], re[2];
+    residual(wrench_at(azimuth + h, elevation), ra);
+    residual(wrench_at(azimuth, elevation + h), re);
+    const double j00 = (ra[0] - r[0]) / h, j10 = (ra[1] - r[1]) / h;
+    const double j01 = (re[0] - r[0]) / h, j11 = (re[1] - r[1]) / h;
+    const double det = j00 * j11 - j01 * j10;
+    if (!(std::abs(det) > 0.0)) break;
+    double da = -(j11 * r[0] - j01 * r[1]) / det, de = -(-j10 * r[0] + j00 * r[1]) / det;
+    // Damped: at most 0.2 rad a step, halved until the residual falls.
+    const double largest = std::max(std::abs(da), std::abs(de));
+    if (largest > 0.2) {
+      da *= 0.2 / largest;
+      de *= 0.2 / largest;
+    }
+    bool improved = false;
+    for (int halving = 0; halving < 30 && !improved; ++halving, da *= 0.5, de *= 0.5) {
+      const Wrench next = wrench_at(azimuth + da, std::clamp(elevation + de, -0.5 * std::numbers::pi, 0.5 * std::numbers::pi));
+      double rn[2];
+      const double side = residual(next, rn);
+      if (side > 0.0 && std::hypot(rn[0], rn[1]) < std::hypot(r[0], r[1])) {
+        azimuth += da;
+        elevation = std::clamp(elevation + de, -0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
+        w = next;
+        r[0] = rn[0];
+        r[1] = rn[1];
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+  if (std::hypot(r[0], r[1]) < 1e-9) return w;
+  throw std::runtime_error("boundary_along: no sliding twist found for the direction (" + std::to_string(d.fx) + ", " +
+                           std::to_string(d.fy) + ", " + std::to_string(d.mz) + ")");
+}
+
 double LimitSurface::pitch() const {
   // COR at the centre (Eq. 20 with the erratum of docs/model.md section 7): only m_z remains,
   //   rectangle: lambda = C_k / (pi beta) int_0^1 w(y) [beta S + y^2 asinh(beta / y)] dy,

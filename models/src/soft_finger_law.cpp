@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "softfinger/models/integrated_limit_surface.hpp"
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/models/pitch_table.hpp"
 
@@ -39,6 +40,15 @@ SoftFingerLaw::SoftFingerLaw(const FingertipDescription& fingertip, PitchSource 
     log_disc_pitch_ = std::log(disc_pitch_);
   } else if (source_ == PitchSource::table)
     table_ = &PitchTable::shared(fingertip_.k);
+  if (fingertip_.limit_surface == LimitSurfaceKind::integrated)
+    integrated_ = &IntegratedLimitSurface::shared(fingertip_.shape, fingertip_.k);
+}
+
+double PatchLimits::level(double f_axis, double f_across, double moment) const {
+  if (integrated == nullptr || !(surface.force_limit > 0.0) || !(surface.moment_limit > 0.0))
+    return surface.level(std::hypot(f_axis, f_across), moment);
+  const Eigen::Vector3d q(f_axis / surface.force_limit, f_across / surface.force_limit, moment / surface.moment_limit);
+  return integrated->level(q, log_beta);
 }
 
 double SoftFingerLaw::pitch(double beta) const {
@@ -61,6 +71,8 @@ PatchLimits SoftFingerLaw::patch(double normal_force, double half_length) const 
     p.half_length = p.half_width;
   }
   p.pitch = pitch(p.beta);
+  p.log_beta = rectangular() && p.beta > 0.0 ? std::log(p.beta) : 0.0;
+  p.integrated = integrated_;
   p.surface.force_limit = fingertip_.mu * normal_force;
   p.surface.moment_limit = p.pitch * p.half_width * p.surface.force_limit;
   return p;
@@ -78,12 +90,14 @@ double SoftFingerLaw::log_pitch(double log_beta, double* slope) const {
 }
 
 double SoftFingerLaw::log_pitch_times_half_width(double log_normal_force, double log_half_length,
-                                                 double* exponent) const {
+                                                 double* exponent, double* log_beta) const {
   const double log_a = log_c_ + size_.gamma * log_normal_force;
   if (!rectangular()) {
     if (exponent != nullptr) *exponent = size_.gamma;
+    if (log_beta != nullptr) *log_beta = 0.0;
     return log_disc_pitch_ + log_a;
   }
+  if (log_beta != nullptr) *log_beta = log_half_length - log_a;
   double slope = 0.0;
   const double log_lambda = log_pitch(log_half_length - log_a, exponent != nullptr ? &slope : nullptr);
   if (exponent != nullptr) *exponent = size_.gamma * (1.0 - slope);

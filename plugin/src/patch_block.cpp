@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "softfinger/plugin/ellipsoid_projection.hpp"
+#include "softfinger/plugin/surface_projection.hpp"
 
 namespace softfinger::plugin {
 
@@ -49,29 +50,48 @@ void PatchBlock::prepare(const Eigen::Matrix3d& K) {
   inverse_effective_mass = regularised.inverse();
 }
 
-Eigen::Vector3d PatchBlock::warm_start(const Eigen::Vector3d& previous, double F, double M) {
+double PatchBlock::Limit::level(const Eigen::Vector3d& p) const {
+  if (surface != nullptr) return integrated_surface_level(*surface, log_beta, p, force, moment);
+  return std::sqrt(limit_ellipsoid_level(p, force, moment));
+}
+
+bool PatchBlock::Limit::inside(const Eigen::Vector3d& p) const {
+  if (surface != nullptr) return integrated_surface_level(*surface, log_beta, p, force, moment) <= 1.0;
+  return limit_ellipsoid_level(p, force, moment) <= 1.0;
+}
+
+Eigen::Vector3d PatchBlock::warm_start(const Eigen::Vector3d& previous, const Limit& limit) {
   impulse.setZero();
   clamped = false;
-  if (!active || !(F > 0.0) || !(M > 0.0)) return impulse;
+  if (!active || !(limit.force > 0.0) || !(limit.moment > 0.0)) return impulse;
   // Radial clamp, not the K-metric projection: there is no twist to be normal to yet.
-  const double level = limit_ellipsoid_level(previous, F, M);
-  impulse = level > 1.0 ? Eigen::Vector3d(previous / std::sqrt(level)) : previous;
+  const double level = limit.level(previous);
+  impulse = level > 1.0 ? Eigen::Vector3d(previous / level) : previous;
   return impulse;
 }
 
-Eigen::Vector3d PatchBlock::solve(const Eigen::Vector3d& twist, double F, double M) {
+Eigen::Vector3d PatchBlock::solve(const Eigen::Vector3d& twist, const Limit& limit) {
   if (!active) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d trial = impulse - inverse_effective_mass * twist;
-  if (F > 0.0 && M > 0.0 && limit_ellipsoid_level(trial, F, M) <= 1.0) {  // stick: the common case
+  if (limit.force > 0.0 && limit.moment > 0.0 && limit.inside(trial)) {  // stick: the common case
     const Eigen::Vector3d delta = trial - impulse;
     impulse = trial;
     clamped = false;
     return delta;
   }
-  const EllipsoidProjection projected = project_onto_limit_ellipsoid(effective_mass, trial, F, M);
-  const Eigen::Vector3d delta = projected.impulse - impulse;
-  impulse = projected.impulse;
-  clamped = projected.clamped;
+  Eigen::Vector3d projected;
+  if (limit.surface != nullptr) {
+    const SurfaceProjection p = project_onto_integrated_surface(*limit.surface, limit.log_beta, effective_mass, trial,
+                                                                limit.force, limit.moment);
+    projected = p.impulse;
+    clamped = p.clamped;
+  } else {
+    const EllipsoidProjection p = project_onto_limit_ellipsoid(effective_mass, trial, limit.force, limit.moment);
+    projected = p.impulse;
+    clamped = p.clamped;
+  }
+  const Eigen::Vector3d delta = projected - impulse;
+  impulse = projected;
   return delta;
 }
 

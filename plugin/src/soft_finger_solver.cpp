@@ -182,6 +182,7 @@ SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btColl
   p.solver_body_object = solver_body_object;
   p.mu = f.description.mu;
   p.law = &f.law;
+  p.surface = f.law.integrated_surface();
   return p;
 }
 
@@ -340,8 +341,7 @@ bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
     Patch& p = patches_[grasp.patches[i]];
     const double impulse = normal_impulse(p);
     if (!(impulse > 0.0)) return false;
-    const double moment_limit = torsion_per_impulse(p, impulse, dt) * impulse;
-    if (limit_ellipsoid_level(next.segment<3>(3 * i), p.mu * impulse, moment_limit) > 1.0) return false;
+    if (!limit_at(p, impulse, dt).inside(next.segment<3>(3 * i))) return false;
   }
   const GraspBlock::Vector change = next - impulses;
   for (int i = 0; i < k; ++i) {
@@ -472,14 +472,14 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
       patch.cached_impulse = w.cached_impulse;
       patch.cached_torsion = w.cached_torsion;
       patch.cached_exponent = w.cached_exponent;
+      patch.cached_log_beta = w.cached_log_beta;
     }
     const Eigen::Vector3d linear = to_eigen(w.linear), angular = to_eigen(w.angular);
     const Eigen::Vector3d previous(linear.dot(patch.frame.tangent1), linear.dot(patch.frame.tangent2),
                                    angular.dot(patch.frame.normal));
     const double impulse = normal_impulse(patch);
     if (impulse > 0.0) {
-      const double moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
-      const Eigen::Vector3d start = patch.block.warm_start(previous, patch.mu * impulse, moment_limit);
+      const Eigen::Vector3d start = patch.block.warm_start(previous, limit_at(patch, impulse, info.m_timeStep));
       apply(patch, start);
       // The joints take the warm start over at once (they have none of their own).
       if (patch.support.chain().count > 0) {
@@ -630,11 +630,18 @@ double SoftFingerSolver::torsion_per_impulse(Patch& patch, double impulse, doubl
     const double change = impulse / patch.cached_impulse - 1.0;
     if (std::abs(change) <= 1e-3) return patch.cached_torsion * (1.0 + patch.cached_exponent * change);
   }
-  const double log_pitch_a =
-      patch.law->log_pitch_times_half_width(std::log(impulse / dt), patch.log_half_length, &patch.cached_exponent);
+  // ln(beta) is kept with it: within |dN / N| <= 1e-3 it moves by at most gamma 1e-3, and the
+  // integrated surface's shape by far less than its table's error.
+  const double log_pitch_a = patch.law->log_pitch_times_half_width(
+      std::log(impulse / dt), patch.log_half_length, &patch.cached_exponent, &patch.cached_log_beta);
   patch.cached_impulse = impulse;
   patch.cached_torsion = std::exp(log_pitch_a) * patch.mu;
   return patch.cached_torsion;
+}
+
+PatchBlock::Limit SoftFingerSolver::limit_at(Patch& patch, double impulse, double dt) {
+  const double moment = torsion_per_impulse(patch, impulse, dt) * impulse;
+  return PatchBlock::Limit{patch.mu * impulse, moment, patch.surface, patch.cached_log_beta};
 }
 
 // The law's limits at the patch's normal impulse, in impulses (force x dt: docs/model.md section 6).
@@ -645,6 +652,7 @@ SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt)
   const models::PatchLimits p = patch.law->patch(l.normal_impulse / dt, patch.half_length);
   l.half_width = p.half_width;
   l.beta = p.beta;
+  l.log_beta = p.log_beta;
   l.pitch = p.pitch;
   l.force_limit = p.force_limit() * dt;
   l.moment_limit = p.moment_limit() * dt;
@@ -703,16 +711,13 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
   for (Patch& patch : patches_) {
     if (!patch.block.active || patch.held) continue;
     const double impulse = normal_impulse(patch);
-    double force_limit = 0.0, moment_limit = 0.0;
-    if (impulse > 0.0) {
-      force_limit = patch.mu * impulse;
-      moment_limit = torsion_per_impulse(patch, impulse, info.m_timeStep) * impulse;
-    }
+    const PatchBlock::Limit limit = impulse > 0.0 ? limit_at(patch, impulse, info.m_timeStep) : PatchBlock::Limit{};
+    const double force_limit = limit.force, moment_limit = limit.moment;
     const SupportChain& chain = patch.support.chain();
     SupportChain::Vector* error = chain.count > 0 ? &chain_error(chain) : nullptr;
     Eigen::Vector3d twist_seen = twist(patch);
     if (error != nullptr) twist_seen -= patch.support.response * *error;
-    const Eigen::Vector3d delta = patch.block.solve(twist_seen, force_limit, moment_limit);
+    const Eigen::Vector3d delta = patch.block.solve(twist_seen, limit);
     // A change below 1e-9 of the limits does nothing a float (or double) body would notice,
     // and applying it would push denormal numbers through Bullet's float arithmetic (slow).
     if (std::abs(delta.x()) + std::abs(delta.y()) <= 1e-9 * force_limit && std::abs(delta.z()) <= 1e-9 * moment_limit)
@@ -792,7 +797,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     r.friction_force = to_bullet((p.x() * f.tangent1 + p.y() * f.tangent2) / dt);
     r.friction_moment = p.z() / dt;
     if (l.force_limit > 0.0 && l.moment_limit > 0.0)
-      r.utilisation = std::sqrt(limit_ellipsoid_level(p, l.force_limit, l.moment_limit));
+      r.utilisation = PatchBlock::Limit{l.force_limit, l.moment_limit, patch.surface, l.log_beta}.level(p);
     r.slip_velocity = to_bullet(w.x() * f.tangent1 + w.y() * f.tangent2);
     r.slip_spin = w.z();
     const double sliding = std::hypot(w.x(), w.y()) + l.half_width * std::abs(w.z());
@@ -805,7 +810,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     if (native) continue;
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
-                          patch.cached_impulse, patch.cached_torsion, patch.cached_exponent,
+                          patch.cached_impulse, patch.cached_torsion, patch.cached_exponent, patch.cached_log_beta,
                           patch.log_half_length});
   }
   patches_.clear();

@@ -51,28 +51,56 @@ Measured measure(FingertipShape shape, double k, int samples) {
   return m;
 }
 
-// The requirement is 0.5 %; measured (default grid, 150 twists each): 0.16-0.25 % for the
-// rectangle and 0.16-0.22 % for the disc. The bound sits just above the measurement.
+// Every direction of (f_x, f_y, m_z): the boundary point along random wrench directions, found by
+// integration alone (LimitSurface::boundary_along), against the table's radius there. The
+// requirement is 0.5 %; measured (default grid, 300 directions each): up to 0.28 % for the
+// rectangle (k = 1, 2, inf) and 0.05 % for the disc. The bound sits just above the measurement.
+TEST(IntegratedLimitSurface, RadialErrorInEveryDirection) {
+  for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
+    for (const double k : {1.0, 2.0, kInf}) {
+      const IntegratedLimitSurface& table = IntegratedLimitSurface::shared(shape, k);
+      std::mt19937 rng(21);
+      std::uniform_real_distribution<double> component(-1.0, 1.0), log_beta(std::log(0.05), std::log(50.0));
+      double worst = 0.0;
+      for (int n = 0; n < 300; ++n) {
+        const double lb = shape == FingertipShape::hemicylinder ? log_beta(rng) : 0.0;
+        const LimitSurface truth = LimitSurface::for_shape(shape, k, std::exp(lb));
+        const double lambda = truth.pitch();
+        const Eigen::Vector3d q = Eigen::Vector3d(component(rng), component(rng), component(rng)).normalized();
+        const Wrench w = truth.boundary_along(Wrench{q.x(), q.y(), q.z() * lambda});
+        const double r_true = Eigen::Vector3d(w.fx, w.fy, w.mz / lambda).norm();
+        worst = std::max(worst, std::abs(table.radius(q, lb) / r_true - 1.0));
+      }
+      RecordProperty(std::string(to_string(shape)) + "_k" + std::to_string(k) + "_every_direction_pct",
+                     std::to_string(100 * worst));
+      EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 0.0035 : 0.001) << to_string(shape) << " k " << k;
+    }
+  }
+}
+
+// The same at the boundary points of random sliding twists (weighted where the surface bends).
+// Measured: up to 0.32 % (rectangle, near translation across the axis), 0.05 % (disc).
 TEST(IntegratedLimitSurface, RadialErrorAgainstIntegration) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     for (const double k : {1.0, 2.0, kInf}) {
       const Measured m = measure(shape, k, 150);
       RecordProperty(std::string(to_string(shape)) + "_k" + std::to_string(k) + "_radial_pct", std::to_string(100 * m.radial));
-      EXPECT_LE(m.radial, 0.0035) << to_string(shape) << " k " << k;
+      EXPECT_LE(m.radial, shape == FingertipShape::hemicylinder ? 0.004 : 0.001) << to_string(shape) << " k " << k;
     }
   }
 }
 
-// The table's normals (the gradient of its gauge) against the twists. Not yet at the 1 degree the
-// solver will need: measured up to 4.5 degrees for the rectangle (where the surface of a long
-// patch bends sharply, near translation across its axis) and 1.9 for the disc, 600 twists each.
+// The table's normals (the gradient of its gauge) against the twists: measured up to 3.9 degrees
+// for the rectangle (where the surface of a long patch bends sharply, near translation across its
+// axis) and 0.6 for the disc, 600 twists each. The solver's sliding direction comes from the
+// point table instead (surface_projection.hpp); these are the normals of the stick test's surface.
 TEST(IntegratedLimitSurface, NormalsAlongTheSlidingTwist) {
   const Measured rectangle = measure(FingertipShape::hemicylinder, 2.0, 600);
   const Measured disc = measure(FingertipShape::hemisphere, 2.0, 600);
   RecordProperty("rectangle_normal_deg", std::to_string(rectangle.normal_deg));
   RecordProperty("disc_normal_deg", std::to_string(disc.normal_deg));
-  EXPECT_LE(rectangle.normal_deg, 5.0);
-  EXPECT_LE(disc.normal_deg, 2.2);
+  EXPECT_LE(rectangle.normal_deg, 4.5);
+  EXPECT_LE(disc.normal_deg, 0.8);
 }
 
 // In these coordinates the paper's ellipse is the unit sphere, and the integrated surface meets
@@ -88,13 +116,14 @@ TEST(IntegratedLimitSurface, MeetsTheEllipseAtPureSpinAndPureTranslation) {
   const IntegratedLimitSurface& disc = IntegratedLimitSurface::shared(FingertipShape::hemisphere, 2.0);
   EXPECT_NEAR(disc.radius({0, 0, -1}, 0.0), 1.0, 1e-6);
   EXPECT_NEAR(disc.radius({1, 0, 0}, 0.0), 1.0, 1e-6);
-  // Between the integrated twists the tangent planes meet outside the surface: on the unit circle
-  // of translations by at most 1 / cos(h / 2) - 1 for twists h = 90 / 16 degrees apart.
-  const double envelope = 1.0 / std::cos(0.5 * (0.5 * std::numbers::pi / 16.0)) - 1.0;
+  // Between the tangent planes' azimuths (64 over a quadrant) they meet outside the surface: on
+  // the unit circle of translations by at most 1 / cos(h / 2) - 1; the interpolation between the
+  // table's nodes adds its own 1e-5.
+  const double envelope = 1.0 / std::cos(0.5 * (0.5 * std::numbers::pi / 64.0)) - 1.0;
   for (const double azimuth : {0.2, 0.6, 0.93, 1.3}) {
     const double r = disc.radius({std::cos(azimuth), std::sin(azimuth), 0.0}, 0.0);
-    EXPECT_GE(r, 1.0 - 1e-6) << azimuth;
-    EXPECT_LE(r, 1.0 + envelope) << azimuth;
+    EXPECT_GE(r, 1.0 - 1e-5) << azimuth;
+    EXPECT_LE(r, 1.0 + envelope + 1e-5) << azimuth;
   }
 }
 
@@ -126,7 +155,8 @@ TEST(IntegratedLimitSurface, EllipseOverestimatesTwistAcrossTheAxisAtHighForce) 
 
 // Convex, so that a projection onto it has one answer: the midpoint of two nearby points of the
 // surface lies inside it. Cubic interpolation does not guarantee that; measured, the midpoints
-// stay within 4e-4 of the surface (rectangle and disc, 20000 pairs 0.1 to 6 degrees apart).
+// stay within 6.2e-4 of the surface for the rectangle and 1e-7 for the disc (20000 pairs 0.1 to 6
+// degrees apart).
 TEST(IntegratedLimitSurface, ConvexToTheInterpolation) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     const IntegratedLimitSurface& table = IntegratedLimitSurface::shared(shape, 2.0);
@@ -143,7 +173,7 @@ TEST(IntegratedLimitSurface, ConvexToTheInterpolation) {
       const Eigen::Vector3d mid = 0.5 * (table.radius(d1, lb) * d1 + table.radius(d2, lb) * d2);
       worst = std::max(worst, table.level(mid, lb) - 1.0);
     }
-    EXPECT_LE(worst, 6e-4) << to_string(shape);
+    EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 8e-4 : 1e-6) << to_string(shape);
   }
 }
 

@@ -16,6 +16,7 @@
 // throws std::invalid_argument "fingertip <name>.<field>: <reason> (got <value>)".
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "softfinger/models/contact_size.hpp"
 #include "softfinger/models/fingertip_shape.hpp"
@@ -49,6 +50,15 @@ struct ContactSizeSpec {
   }
 };
 
+// Which limit surface a fingertip's patches slide on (docs/model.md sections 5, 6 and 10).
+//   ellipse     the paper's Eq. 19 through pure spin and pure translation: the default, to
+//               reproduce the paper;
+//   integrated  the surface of the pressure distribution itself (integrated_limit_surface.hpp).
+enum class LimitSurfaceKind { ellipse, integrated };
+std::string_view to_string(LimitSurfaceKind kind);
+// "ellipse" or "integrated"; throws std::invalid_argument naming the value otherwise.
+LimitSurfaceKind parse_limit_surface(std::string_view name);
+
 struct FingertipDescription {
   FingertipShape shape = FingertipShape::hemicylinder;
   double radius = 0.010;  // R, m, > 0
@@ -59,6 +69,7 @@ struct FingertipDescription {
   double mu = 0.8;  // >= 0
   double k = 2.0;   // 0.1 <= k <= inf (kMinShapeFactor, fingertip_shape.hpp)
   ContactSizeSpec contact_size = ContactSizeSpec::hertz(1.0e6, 0.5);
+  LimitSurfaceKind limit_surface = LimitSurfaceKind::ellipse;
   std::string name;  // optional, used in messages and reports
 };
 

@@ -36,11 +36,11 @@ class IntegratedLimitSurface {
   static constexpr double kBetaMax = 50.0;
 
   struct Grid {
-    int twist_azimuths = 17;     // integrated twists per octant: azimuths over [0, pi/2], >= 2
-    int twist_elevations = 17;   // and elevations over [0, pi/2], >= 2
+    int twist_azimuths = 13;     // integrated twists per octant: azimuths over [0, pi/2], >= 2
+    int twist_elevations = 13;   // and elevations over [0, pi/2], >= 2 (edges refined)
     int azimuths = 25;           // radial table nodes over [0, pi/2] of the azimuth, >= 4
     int elevations = 25;         // and of the elevation, >= 4
-    int betas_per_decade = 5;    // rectangle only, >= 2
+    int betas_per_decade = 3;    // rectangle only, >= 2
     double tolerance = 1e-8;     // of each integration
   };
 
@@ -55,6 +55,12 @@ class IntegratedLimitSurface {
   FingertipShape shape() const { return shape_; }
   double k() const { return k_; }
 
+  // The boundary point whose outward normal is the twist u (any non-zero vector; only its direction
+  // counts) at ln(beta) (ignored for the disc): the integrated wrench of that sliding twist,
+  // interpolated between the twists the table was built from (cubic in their azimuth and
+  // elevation and in ln(beta)). With jacobian: dP/du (3x3; u in its null space). For the solver's
+  // projection (the twist is its unknown); the stick test and the level take the radial table.
+  Eigen::Vector3d point(const Eigen::Vector3d& twist, double log_beta, Eigen::Matrix3d* jacobian = nullptr) const;
   // The radial function along q (any non-zero vector) at ln(beta) (ignored for the disc).
   double radius(const Eigen::Vector3d& q, double log_beta) const;
   // The gauge |q| / r(q): below 1 inside (the patch sticks), 1 on the surface; 0 for q = 0.
@@ -66,7 +72,13 @@ class IntegratedLimitSurface {
   // r and its derivatives in the octant angles, in one beta slice.
   double slice_radius(const std::vector<double>& radii, double azimuth, double elevation, double* d_azimuth,
                       double* d_elevation) const;
-  std::vector<double> build_slice(double beta) const;
+  struct Slice {
+    std::vector<double> radii;            // [elevation][azimuth] of the radial table
+    std::vector<Eigen::Vector3d> points;  // [elevation][azimuth] of the integrated twists
+  };
+  Slice build_slice(double beta) const;
+  Eigen::Vector3d slice_point(const std::vector<Eigen::Vector3d>& points, double azimuth, double elevation,
+                              Eigen::Vector3d* d_azimuth, Eigen::Vector3d* d_elevation) const;
   // The (up to four) beta slices around ln(beta) and their weights.
   int beta_stencil(double log_beta, double weights[4]) const;
   double octant_radius(const Eigen::Vector3d& a, double log_beta, double* d_azimuth, double* d_elevation) const;
@@ -75,7 +87,7 @@ class IntegratedLimitSurface {
   double k_;
   Grid grid_;
   double log_beta0_ = 0.0, log_beta_step_ = 1.0;
-  std::vector<std::vector<double>> slices_;  // radii [elevation][azimuth] per beta node
+  std::vector<Slice> slices_;  // per beta node
 };
 
 }  // namespace softfinger::models

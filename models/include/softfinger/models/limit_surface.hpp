@@ -90,6 +90,13 @@ class LimitSurface {
   // lambda = m_z,max / (a mu N): the characteristic pitch (Eq. 18), COR at the centre.
   double pitch() const;
 
+  // The boundary point along a wrench direction (not all zero; the units above): the wrench of
+  // the sliding twist whose wrench points that way, found by Newton's method on the twist's two
+  // angles with finite-difference derivatives (about 20 integrations). The radial function of the
+  // integrated surface by integration alone, the oracle for its tables. Throws std::runtime_error
+  // if it does not converge to 1e-9 in direction.
+  Wrench boundary_along(const Wrench& direction) const;
+
   // The boundary curve from pure rotation (d = 0) to pure translation (d = inf), n >= 2
   // points. Points are spaced evenly in the direction of the twist in the ellipse's
   // normalised plane, d = lambda cot(theta), so both ends of the curve are resolved.

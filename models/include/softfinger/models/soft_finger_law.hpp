@@ -25,6 +25,7 @@
 namespace softfinger::models {
 
 class PitchTable;
+class IntegratedLimitSurface;
 
 enum class PitchSource { table, integration };
 
@@ -42,12 +43,20 @@ struct EllipticLimitSurface {
 
 // One patch under the law.
 struct PatchLimits {
+  // The level of a friction load on the fingertip's limit surface: below 1 the patch sticks, 1 on
+  // the surface. f_axis, f_across: the tangential force along the cylinder axis and across it (N;
+  // any two orthogonal directions for a hemisphere), m_z: the moment about the normal (N m). The
+  // ellipse's level is EllipticLimitSurface::level of (|f|, m_z).
+  double level(double f_axis, double f_across, double moment) const;
+
   double normal_force = 0.0;  // N, N
   double half_width = 0.0;    // a, m
   double half_length = 0.0;   // l, m (the rectangle's, as given; a for the disc)
   double beta = 1.0;          // l / a (1 for the disc)
   double pitch = 0.0;         // lambda
-  EllipticLimitSurface surface;
+  double log_beta = 0.0;      // ln(beta), for the integrated surface (0 for the disc)
+  EllipticLimitSurface surface;  // the limits, and the ellipse through them
+  const IntegratedLimitSurface* integrated = nullptr;  // the fingertip's, if it slides on it
   double force_limit() const { return surface.force_limit; }
   double moment_limit() const { return surface.moment_limit; }
 };
@@ -63,6 +72,9 @@ class SoftFingerLaw {
   const ContactSizeLaw& contact_size() const { return size_; }
   PitchSource pitch_source() const { return source_; }
   bool rectangular() const { return fingertip_.shape == FingertipShape::hemicylinder; }
+  // The integrated surface of the fingertip's shape and k if its limit_surface is integrated
+  // (built on first use of that shape and k, about 20 ms), else null: the ellipse.
+  const IntegratedLimitSurface* integrated_surface() const { return integrated_; }
 
   // lambda(k, beta) for beta >= 0 (the rectangle's; the disc's ignores beta).
   double pitch(double beta) const;
@@ -73,8 +85,9 @@ class SoftFingerLaw {
   // disc; -inf or very negative for l = 0). With exponent: also d ln(lambda a) / d ln N =
   // gamma (1 - d ln lambda / d ln beta) there. No allocation; with PitchSource::table one
   // interpolation and no transcendental call.
+  // With log_beta: also ln(beta) = ln l - ln a (0 for the disc).
   double log_pitch_times_half_width(double log_normal_force, double log_half_length,
-                                    double* exponent = nullptr) const;
+                                    double* exponent = nullptr, double* log_beta = nullptr) const;
 
  private:
   double log_pitch(double log_beta, double* slope) const;
@@ -83,6 +96,7 @@ class SoftFingerLaw {
   ContactSizeLaw size_;
   PitchSource source_;
   const PitchTable* table_ = nullptr;  // rectangle with PitchSource::table
+  const IntegratedLimitSurface* integrated_ = nullptr;
   double disc_pitch_ = 0.0;            // disc
   double log_c_ = 0.0, log_disc_pitch_ = 0.0;
 };

@@ -18,12 +18,15 @@
 //
 // One iteration (the standard sequential-impulse step for a block, Box2D/Jolt "solve"):
 //   trial  t = p - K^-1 w        (the impulse that would stop the twist)
-//   p_new  = projection of t onto the limit ellipsoid in the K metric (ellipsoid_projection.hpp)
+//   p_new  = projection of t onto the limit set in the K metric: the ellipsoid
+//            (ellipsoid_projection.hpp) or the integrated surface (surface_projection.hpp)
 //   apply  p_new - p to both bodies.
 // Limits F = mu N dt and M = lambda a mu N dt come from the patch's normal impulse N dt of the
 // same iteration (docs/model.md section 6).
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
+
+#include "softfinger/models/integrated_limit_surface.hpp"
 
 namespace softfinger::plugin {
 
@@ -67,13 +70,31 @@ struct PatchBlock {
   // which changes the stick solution by that relative amount only in directions that cannot move.
   void prepare(const Eigen::Matrix3d& K);
 
-  // Stage 2: start from a previous impulse clamped into the current ellipsoid; returns the
+  // The limit set: the ellipsoid of F and M, or with surface the integrated limit surface scaled
+  // by F and M at ln(beta) (surface_projection.hpp).
+  struct Limit {
+    double force = 0.0;   // F, N s
+    double moment = 0.0;  // M, N m s
+    const models::IntegratedLimitSurface* surface = nullptr;
+    double log_beta = 0.0;
+    // 1 on the boundary, below 1 inside (for the ellipsoid, its level's square root). F, M > 0.
+    double level(const Eigen::Vector3d& impulse) const;
+    bool inside(const Eigen::Vector3d& impulse) const;  // level <= 1, without the ellipsoid's sqrt
+  };
+
+  // Stage 2: start from a previous impulse clamped into the current limit set; returns the
   // impulse to apply to the bodies (the new accumulated impulse).
-  Eigen::Vector3d warm_start(const Eigen::Vector3d& previous, double force_limit, double moment_limit);
+  Eigen::Vector3d warm_start(const Eigen::Vector3d& previous, const Limit& limit);
+  Eigen::Vector3d warm_start(const Eigen::Vector3d& previous, double force_limit, double moment_limit) {
+    return warm_start(previous, Limit{force_limit, moment_limit});
+  }
 
   // Stage 3 (every iteration): twist w as defined above, limits F (N s) and M (N m s). Returns
   // the change of impulse to apply.
-  Eigen::Vector3d solve(const Eigen::Vector3d& twist, double force_limit, double moment_limit);
+  Eigen::Vector3d solve(const Eigen::Vector3d& twist, const Limit& limit);
+  Eigen::Vector3d solve(const Eigen::Vector3d& twist, double force_limit, double moment_limit) {
+    return solve(twist, Limit{force_limit, moment_limit});
+  }
 };
 
 }  // namespace softfinger::plugin

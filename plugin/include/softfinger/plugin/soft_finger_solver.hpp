@@ -215,6 +215,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double mu = 0.0;
     double log_half_length = 0.0;             // ln(l), for the law's logarithmic form
     const models::SoftFingerLaw* law = nullptr;  // the fingertip's
+    const models::IntegratedLimitSurface* surface = nullptr;  // null: the ellipse
     PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block
     // The patch's normal rows as one row with the joint rows behind the fingertip (see
@@ -228,6 +229,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     // lambda a mu at normal impulse cached_impulse and its exponent e = d ln(lambda a)/d ln N,
     // for the iterations (see torsion_per_impulse).
     double cached_impulse = -1.0, cached_torsion = 0.0, cached_exponent = 0.0;
+    double cached_log_beta = 0.0;  // ln(beta) at cached_impulse, for the integrated surface
   };
 
   // The patches on one object and the joint rows behind their fingertips (grasp_block.hpp).
@@ -244,14 +246,14 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   };
 
   struct Limits {
-    double normal_impulse, half_width, beta, pitch, force_limit, moment_limit;
+    double normal_impulse, half_width, beta, log_beta, pitch, force_limit, moment_limit;
   };
   struct WarmStart {
     const btCollisionObject* fingertip;
     const btCollisionObject* object;
     btVector3 linear;  // N s, world
     btVector3 angular; // N m s, world (spin about the old normal)
-    double cached_impulse, cached_torsion, cached_exponent;  // Patch's, carried over
+    double cached_impulse, cached_torsion, cached_exponent, cached_log_beta;  // Patch's, carried over
     double log_half_length;                                   // the l they were computed for
   };
 
@@ -268,6 +270,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   Limits limits(const Patch& patch, double time_step) const;
   double normal_impulse(const Patch& patch) const;
   static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
+  // The patch's limit set at a normal impulse > 0 (its surface scaled by mu N dt and m_z,max dt).
+  static PatchBlock::Limit limit_at(Patch& patch, double normal_impulse, double time_step);
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
   // Bullet's friction, rolling and spinning impulses on the patch's points as (t1, t2, moment

@@ -1,0 +1,64 @@
+#include "softfinger/plugin/surface_projection.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace softfinger::plugin {
+
+SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitSurface& surface, double log_beta,
+                                                  const Eigen::Matrix3d& K, const Eigen::Vector3d& t, double F,
+                                                  double M) {
+  SurfaceProjection result;
+  if (!(F > 0.0) || !(M > 0.0)) {
+    result.clamped = t.squaredNorm() > 0.0;
+    return result;  // no friction available: p* = 0
+  }
+  const Eigen::Vector3d scale(F, F, M);
+  const Eigen::Vector3d z = t.cwiseQuotient(scale);
+  const double level = surface.level(z, log_beta);
+  if (level <= 1.0) {
+    result.impulse = t;  // inside: the patch sticks
+    return result;
+  }
+  result.clamped = true;
+  const Eigen::Matrix3d Ks = scale.asDiagonal() * K * scale.asDiagonal();  // K' = S K S
+
+  // Start: the twist that the radial projection z / level would leave.
+  const Eigen::Vector3d radial = z / level;
+  Eigen::Vector3d v = Ks * (z - radial);
+  Eigen::Matrix3d dP;
+  Eigen::Vector3d P = surface.point(v, log_beta, &dP);
+  Eigen::Vector3d R = v + Ks * (P - z);
+  // |R| relative to |K' z|, the size of the twists involved: 1e-12 is far below float Bullet.
+  const double tolerance = 1e-12 * (Ks * z).norm();
+  constexpr int kMaxSteps = 30;
+  for (int step = 0; step < kMaxSteps && R.norm() > tolerance; ++step) {
+    result.newton_steps = step + 1;
+    const Eigen::Matrix3d J = Eigen::Matrix3d::Identity() + Ks * dP;
+    const Eigen::Vector3d change = J.partialPivLu().solve(-R);
+    // Backtracking: halve the step until |R| falls (at most 20 times); v must stay non-zero.
+    double fraction = 1.0;
+    Eigen::Vector3d v_next, P_next, R_next;
+    Eigen::Matrix3d dP_next;
+    bool improved = false;
+    for (int halving = 0; halving < 20; ++halving, fraction *= 0.5) {
+      v_next = v + fraction * change;
+      if (!(v_next.squaredNorm() > 0.0)) continue;
+      P_next = surface.point(v_next, log_beta, &dP_next);
+      R_next = v_next + Ks * (P_next - z);
+      if (R_next.norm() < R.norm()) {
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;  // at the table's resolution: keep the best point found
+    v = v_next;
+    P = P_next;
+    dP = dP_next;
+    R = R_next;
+  }
+  result.impulse = P.cwiseProduct(scale);
+  return result;
+}
+
+}  // namespace softfinger::plugin

@@ -1,0 +1,111 @@
+// The projection onto the integrated limit surface against a brute-force minimiser over the same
+// table's surface points, and its KKT condition (sliding along the surface normal).
+#include "softfinger/plugin/surface_projection.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <random>
+
+namespace softfinger::plugin {
+namespace {
+
+using models::FingertipShape;
+using models::IntegratedLimitSurface;
+
+Eigen::Matrix3d random_metric(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix3d A;
+  for (int i = 0; i < 9; ++i) A(i) = u(rng);
+  return A * A.transpose() + 0.05 * Eigen::Matrix3d::Identity();
+}
+
+// min over many twists u of (P(u) - z)^T K' (P(u) - z): the same surface, searched exhaustively.
+double brute_force(const IntegratedLimitSurface& s, double lb, const Eigen::Matrix3d& Ks, const Eigen::Vector3d& z) {
+  double best = INFINITY;
+  Eigen::Vector3d best_u(0, 0, 1);
+  const int n = 60;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double el = -0.5 * M_PI + M_PI * i / n, az = M_PI * j / n;
+      const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d d = s.point(u, lb) - z;
+      if (d.dot(Ks * d) < best) {
+        best = d.dot(Ks * d);
+        best_u = u;
+      }
+    }
+  // Refine around the best direction by shrinking random searches.
+  double radius = M_PI / n;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int round = 0; round < 40; ++round, radius *= 0.8)
+    for (int k = 0; k < 40; ++k) {
+      const Eigen::Vector3d u = (best_u + radius * Eigen::Vector3d(g(rng), g(rng), g(rng))).normalized();
+      const Eigen::Vector3d d = s.point(u, lb) - z;
+      if (d.dot(Ks * d) < best) {
+        best = d.dot(Ks * d);
+        best_u = u;
+      }
+    }
+  return best;
+}
+
+TEST(SurfaceProjection, InsideSticksOutsideReachesTheNearestPointInTheMetric) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), lb(std::log(0.05), std::log(50.0));
+  for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
+    const IntegratedLimitSurface& s = IntegratedLimitSurface::shared(shape, 2.0);
+    int steps = 0;
+    double worst_excess = 0.0;
+    for (int n = 0; n < 40; ++n) {
+      const double log_beta = lb(rng);
+      const double F = 0.3, M = 0.004;
+      const Eigen::Matrix3d K = random_metric(rng);
+      const Eigen::Vector3d direction = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      // Inside: returned unchanged.
+      const Eigen::Vector3d inside_q = 0.97 * s.radius(direction, log_beta) * direction;
+      const Eigen::Vector3d inside = inside_q.cwiseProduct(Eigen::Vector3d(F, F, M));
+      const SurfaceProjection stick = project_onto_integrated_surface(s, log_beta, K, inside, F, M);
+      EXPECT_FALSE(stick.clamped);
+      EXPECT_EQ(stick.impulse, inside);
+      // Outside: the metric's nearest point of the surface.
+      const Eigen::Vector3d z = (1.2 + 2.0 * std::abs(u(rng))) * s.radius(direction, log_beta) * direction;
+      const Eigen::Vector3d t = z.cwiseProduct(Eigen::Vector3d(F, F, M));
+      const SurfaceProjection r = project_onto_integrated_surface(s, log_beta, K, t, F, M);
+      ASSERT_TRUE(r.clamped);
+      steps = std::max(steps, r.newton_steps);
+      const Eigen::Vector3d scale(F, F, M);
+      const Eigen::Matrix3d Ks = scale.asDiagonal() * K * scale.asDiagonal();
+      const Eigen::Vector3d q = r.impulse.cwiseQuotient(scale);
+      const double found = (q - z).dot(Ks * (q - z));
+      const double best = brute_force(s, log_beta, Ks, z);
+      // The table's P is not exactly the gradient of a convex support function, so its KKT point
+      // and the nearest of its points differ slightly: measured up to 1.4e-3 of the distance^2
+      // (7e-4 of the distance) for the rectangle, 3e-5 for the disc.
+      worst_excess = std::max(worst_excess, found / best - 1.0);
+      EXPECT_LE(found, best * (1.0 + 3e-3)) << to_string(shape) << " case " << n;
+      EXPECT_NEAR(s.level(q, log_beta), 1.0, 4e-3);  // on the surface (the two tables agree)
+      // KKT: the twist left, -K'(q - z), has the same direction as the twist whose point q is.
+      const Eigen::Vector3d v = Ks * (z - q);
+      EXPECT_LT((s.point(v, log_beta) - q).norm(), 1e-8 * q.norm());
+    }
+    RecordProperty(std::string(to_string(shape)) + "_newton_steps", steps);
+    RecordProperty(std::string(to_string(shape)) + "_excess", std::to_string(worst_excess));
+    EXPECT_LE(steps, 20) << to_string(shape);  // measured 15 (rectangle), 10 (disc) over random metrics
+  }
+}
+
+TEST(SurfaceProjection, NoFrictionGivesNoImpulse) {
+  const IntegratedLimitSurface& s = IntegratedLimitSurface::shared(FingertipShape::hemisphere, 2.0);
+  const SurfaceProjection r =
+      project_onto_integrated_surface(s, 0.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 2, 3), 0.0, 0.0);
+  EXPECT_TRUE(r.clamped);
+  EXPECT_EQ(r.impulse, Eigen::Vector3d::Zero());
+}
+
+}  // namespace
+}  // namespace softfinger::plugin
