@@ -375,7 +375,7 @@ CurvePoint LimitSurface::point(CorAxis axis, double d) const {
   return {d, axis_force(axis, w), w.mz};
 }
 
-Wrench LimitSurface::boundary_along(const Wrench& d) const {
+Wrench LimitSurface::boundary_along(const Wrench& d, Twist* twist) const {
   const double norm = std::sqrt(d.fx * d.fx + d.fy * d.fy + d.mz * d.mz);
   if (!(norm > 0.0) || !std::isfinite(norm)) throw std::invalid_argument("direction: must be finite and not zero");
   // In coordinates with the moment divided by lambda the ellipse is the unit sphere and its
@@ -416,8 +416,13 @@ Wrench LimitSurface::boundary_along(const Wrench& d) const {
   double r[2];
   residual(w, r);
   constexpr double h = 1e-6;
+  const auto found = [&] {
+    if (twist != nullptr)
+      *twist = Twist{std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+    return w;
+  };
   for (int step = 0; step < 60; ++step) {
-    if (std::hypot(r[0], r[1]) < 1e-9) return w;
+    if (std::hypot(r[0], r[1]) < 1e-9) return found();
     double ra[2], re[2];
     residual(wrench_at(azimuth + h, elevation), ra);
     residual(wrench_at(azimuth, elevation + h), re);
@@ -448,7 +453,7 @@ Wrench LimitSurface::boundary_along(const Wrench& d) const {
     }
     if (!improved) break;
   }
-  if (std::hypot(r[0], r[1]) < 1e-9) return w;
+  if (std::hypot(r[0], r[1]) < 1e-9) return found();
   throw std::runtime_error("boundary_along: no sliding twist found for the direction (" + std::to_string(d.fx) + ", " +
                            std::to_string(d.fy) + ", " + std::to_string(d.mz) + ")");
 }

@@ -1,6 +1,7 @@
 // `softfinger pinch`: the canonical pinch scene (sim/pinch_scene.hpp): slip onset of
 // a box held between two fingertips under a combined tangential force and torque, creep at 90 %
 // of capacity, and the sliding direction; with the soft-finger plugin or Bullet's own friction.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -23,7 +24,9 @@ struct PinchCommandOptions {
   double k = 2.0;
   double mass = 0.1;
   double load_angle = 45.0;
+  double load_azimuth = 0.0;
   std::string friction = "soft";
+  std::string limit_surface = "ellipse";
   std::string format = "text";
 };
 
@@ -38,8 +41,13 @@ softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
   if (!(o.load_angle >= 0.0 && o.load_angle <= 90.0))
     throw std::invalid_argument("--load-angle: must be in [0, 90] degrees (got " +
                                 sim::exact_number(o.load_angle) + ")");
+  if (!std::isfinite(o.load_azimuth))
+    throw std::invalid_argument("--load-azimuth: must be a finite number of degrees (got " +
+                                sim::exact_number(o.load_azimuth) + ")");
   scene.fingertip.mu = o.mu;
   scene.fingertip.k = o.k;
+  scene.fingertip.limit_surface = models::parse_limit_surface(o.limit_surface);
+  scene.load_azimuth_deg = o.load_azimuth;
   scene.grip_force = o.grip_force;
   scene.box_mass = o.mass;
   scene.load_angle_deg = o.load_angle;
@@ -64,6 +72,8 @@ nlohmann::json to_json(const softfinger::sim::PinchResult& r) {
   out["force_capacity"] = json_number(r.capacity.force);
   out["torque_capacity"] = json_number(r.capacity.torque);
   out["load_angle_deg"] = json_number(r.scene.load_angle_deg);
+  out["load_azimuth_deg"] = json_number(r.scene.load_azimuth_deg);
+  out["predicted_load_fraction"] = json_number(r.capacity.predicted_load_fraction);
   out["slip_load_fraction"] = optional_number(r.slip_load_fraction);
   out["creep"] = {{"load_fraction", json_number(r.creep.load_fraction)},
                   {"duration_s", json_number(r.creep.duration_s)},
@@ -90,7 +100,10 @@ std::string to_text(const softfinger::sim::PinchResult& r) {
   line("lambda", exact_number(r.capacity.pitch));
   line("force capacity (N)", exact_number(r.capacity.force));
   line("torque capacity (N m)", exact_number(r.capacity.torque));
+  line("limit surface", std::string(softfinger::models::to_string(r.scene.fingertip.limit_surface)));
   line("load angle (deg)", exact_number(r.scene.load_angle_deg));
+  line("load azimuth (deg)", exact_number(r.scene.load_azimuth_deg));
+  line("predicted slip load fraction", exact_number(r.capacity.predicted_load_fraction));
   line("slip load fraction", r.slip_load_fraction ? exact_number(*r.slip_load_fraction) : "none");
   line("creep at 90 % for 1 s: slide (m)", exact_number(r.creep.slide_m));
   line("creep at 90 % for 1 s: spin (rad)", exact_number(r.creep.spin_rad));
@@ -121,7 +134,12 @@ void setup_pinch(CLI::App& parent) {
   command->add_option("--load-angle", options->load_angle,
                       "Direction theta of the load in the normalised limit-surface plane (deg)")
       ->capture_default_str();
+  command->add_option("--load-azimuth", options->load_azimuth,
+                      "Direction alpha of the tangential load in the contact plane, from across the "
+                      "hemicylinder's axis towards along it (deg)")
+      ->capture_default_str();
   softfinger::app::add_friction_option(*command, options->friction, "Bullet's");
+  softfinger::app::add_limit_surface_option(*command, options->limit_surface);
   command->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();

@@ -32,4 +32,13 @@ inline void add_friction_option(CLI::App& command, std::string& friction, const 
       ->capture_default_str();
 }
 
+// --limit-surface ellipse|integrated: the surface the fingertips' patches slide on.
+inline void add_limit_surface_option(CLI::App& command, std::string& limit_surface) {
+  command
+      .add_option("--limit-surface", limit_surface,
+                  "ellipse (the paper's Eq. 19) or integrated (the pressure distribution's own surface)")
+      ->check(CLI::IsMember({"ellipse", "integrated"}))
+      ->capture_default_str();
+}
+
 }  // namespace softfinger::app

@@ -15,6 +15,7 @@ nlohmann::json fingertip_json(const plugin::FingertipDescription& f) {
   out["k"] = json_number(f.k);
   out["c"] = json_number(law.c);
   out["gamma"] = json_number(law.gamma);
+  out["limit_surface"] = std::string(models::to_string(f.limit_surface));
   return out;
 }
 

@@ -25,6 +25,9 @@ void validate(const PinchSceneOptions& o) {
   models::require_positive(o.box_edge, "box_edge");
   models::require_positive(o.fingertip_mass, "fingertip_mass");
   models::require_positive(o.time_step, "dt");
+  if (!std::isfinite(o.load_azimuth_deg))
+    throw std::invalid_argument("load_azimuth_deg: must be a finite number of degrees (got " +
+                                std::to_string(o.load_azimuth_deg) + ")");
   if (!(o.load_angle_deg >= 0.0 && o.load_angle_deg <= 90.0))
     throw std::invalid_argument("load_angle_deg: must be in [0, 90] (got " +
                                 std::to_string(o.load_angle_deg) + ")");
@@ -56,6 +59,16 @@ PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   cap.pitch = patch.pitch;
   cap.force = 2.0 * patch.force_limit();
   cap.torque = 2.0 * patch.moment_limit();
+  if (f.limit_surface == models::LimitSurfaceKind::integrated) {
+    // Each patch carries half the load: in the surface's coordinates (x along the cylinder axis,
+    // world y; y across it, world z; the moment over lambda) the direction below at s = 1.
+    const double theta = o.load_angle_deg * kDegree, alpha = o.load_azimuth_deg * kDegree;
+    const models::LimitSurface surface = models::LimitSurface::for_shape(f.shape, f.k, cylinder ? cap.beta : 1.0);
+    const double lambda = surface.pitch();
+    const models::Wrench w = surface.boundary_along(
+        {std::cos(theta) * std::sin(alpha), std::cos(theta) * std::cos(alpha), std::sin(theta) * lambda});
+    cap.predicted_load_fraction = std::sqrt(w.fx * w.fx + w.fy * w.fy + (w.mz / lambda) * (w.mz / lambda));
+  }
   return cap;
 }
 
@@ -147,8 +160,9 @@ void PinchScene::step(double s) { step(s, options_.grip_force); }
 void PinchScene::step(double s, double N) {
   fingertips_[0]->applyCentralForce(btVector3(btScalar(N), 0, 0));
   fingertips_[1]->applyCentralForce(btVector3(btScalar(-N), 0, 0));
-  const double theta = options_.load_angle_deg * kDegree;
-  box_->applyCentralForce(btVector3(0, 0, btScalar(s * capacity_.force * std::cos(theta))));
+  const double theta = options_.load_angle_deg * kDegree, alpha = options_.load_azimuth_deg * kDegree;
+  const double force = s * capacity_.force * std::cos(theta);
+  box_->applyCentralForce(btVector3(0, btScalar(force * std::sin(alpha)), btScalar(force * std::cos(alpha))));
   box_->applyTorque(btVector3(btScalar(s * capacity_.torque * std::sin(theta)), 0, 0));
   const btScalar dt = btScalar(options_.time_step);
   world_->stepSimulation(dt, 0, dt);
@@ -187,7 +201,7 @@ PinchScene::Pose PinchScene::box_pose() const {
 }
 
 double PinchScene::slide_between(const Pose& from, const Pose& to) {
-  return std::abs(double(to.position.z() - from.position.z()));
+  return std::hypot(double(to.position.y() - from.position.y()), double(to.position.z() - from.position.z()));
 }
 
 double PinchScene::spin_between(const Pose& from, const Pose& to) {
@@ -197,42 +211,65 @@ double PinchScene::spin_between(const Pose& from, const Pose& to) {
 
 namespace {
 
-// Angle between the box's slip twist (v, rho omega) and the normalised friction (or load)
-// direction, in degrees ("Sliding direction").
+// Angle between the box's slip twist (v, rho omega) and the outward normal of the limit surface
+// at the friction (or, with Bullet's friction, the load) direction, in degrees ("Sliding
+// direction"). Coordinates of the surface: along the cylinder axis (world y), across it (world z),
+// the moment about the normal (world x), forces over their limit and the moment over its limit;
+// the twist in their dual, rho = m_z,max / f_max = lambda a. The ellipse's normal is the
+// direction itself; the integrated surface's comes from integration (the sliding twist whose
+// wrench points along the friction, LimitSurface::boundary_along), not from the solver's table.
 double normality_angle(PinchScene& scene) {
   const PinchCapacity& cap = scene.capacity();
-  const double vz = scene.box().getLinearVelocity().z();
+  const PinchSceneOptions& o = scene.options();
+  const btVector3& v = scene.box().getLinearVelocity();
   const double wx = scene.box().getAngularVelocity().x();
-  double fz = 0.0, mx = 0.0, rho = cap.pitch * cap.half_width;
+  double q[3] = {0.0, 0.0, 0.0}, rho = cap.pitch * cap.half_width;
   if (plugin::SoftFingerSolver* solver = scene.soft_solver()) {
-    double force_limit = 0.0, moment_limit = 0.0, friction_z = 0.0, friction_x = 0.0;
+    double force_limit = 0.0, moment_limit = 0.0, friction_y = 0.0, friction_z = 0.0, friction_x = 0.0;
     for (const plugin::PatchReport& r : solver->patch_reports()) {
       if (r.object != &scene.box()) continue;
       force_limit += r.force_limit;
       moment_limit += r.moment_limit;
+      friction_y += r.friction_force.y();
       friction_z += r.friction_force.z();
       friction_x += r.friction_moment * r.normal.x();
     }
     if (force_limit > 0.0 && moment_limit > 0.0) {
-      // Friction opposes the slip: compare the twist with minus the friction.
-      fz = -friction_z / force_limit;
-      mx = -friction_x / moment_limit;
+      // Friction opposes the slip: compare the twist with the normal at minus the friction.
+      q[0] = -friction_y / force_limit;
+      q[1] = -friction_z / force_limit;
+      q[2] = -friction_x / moment_limit;
       rho = moment_limit / force_limit;  // lambda a of the patches themselves
     }
   } else {
-    const double theta = scene.options().load_angle_deg * kDegree;
-    fz = std::cos(theta);
-    mx = std::sin(theta);
+    const double theta = o.load_angle_deg * kDegree, alpha = o.load_azimuth_deg * kDegree;
+    q[0] = std::cos(theta) * std::sin(alpha);
+    q[1] = std::cos(theta) * std::cos(alpha);
+    q[2] = std::sin(theta);
   }
-  const double tz = vz, tx = rho * wx;
-  const double dot = tz * fz + tx * mx;
-  const double norms = std::hypot(tz, tx) * std::hypot(fz, mx);
+  double n[3] = {q[0], q[1], q[2]};
+  if (o.fingertip.limit_surface == models::LimitSurfaceKind::integrated &&
+      q[0] * q[0] + q[1] * q[1] + q[2] * q[2] > 0.0) {
+    const bool cylinder = o.fingertip.shape == models::FingertipShape::hemicylinder;
+    const models::LimitSurface surface = models::LimitSurface::for_shape(o.fingertip.shape, o.fingertip.k,
+                                                                         cylinder ? cap.beta : 1.0);
+    const double lambda = surface.pitch();
+    models::Twist normal;
+    surface.boundary_along({q[0], q[1], q[2] * lambda}, &normal);
+    n[0] = normal.vx;
+    n[1] = normal.vy;
+    n[2] = normal.omega;
+  }
+  const double t[3] = {double(v.y()), double(v.z()), rho * wx};
+  const double dot = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+  const double norms = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   if (!(norms > 0.0)) return 180.0;
   return std::acos(std::clamp(dot / norms, -1.0, 1.0)) / kDegree;
 }
 
 bool slipping(PinchScene& scene, const PinchProtocol& p) {
-  return std::abs(double(scene.box().getLinearVelocity().z())) > p.slip_speed ||
+  const btVector3& v = scene.box().getLinearVelocity();
+  return std::hypot(double(v.y()), double(v.z())) > p.slip_speed ||
          std::abs(double(scene.box().getAngularVelocity().x())) > p.slip_spin;
 }
 
@@ -271,14 +308,16 @@ PinchResult run_pinch(const PinchSceneOptions& options, const PinchProtocol& p) 
     PinchScene scene(options);
     const double dt = options.time_step;
     scene.settle(p.settle_s);
+    // Creep is measured below the predicted onset: creep_load_fraction of it (on the ellipse
+    // s = creep_load_fraction).
+    const double load = p.creep_load_fraction * scene.capacity().predicted_load_fraction;
     const long fast_steps = std::lround(p.fast_ramp_s / dt);
-    for (long i = 1; i <= fast_steps; ++i)
-      scene.step(p.creep_load_fraction * double(i) / double(fast_steps));
+    for (long i = 1; i <= fast_steps; ++i) scene.step(load * double(i) / double(fast_steps));
     const PinchScene::Pose start = scene.box_pose();
     const long hold_steps = std::lround(p.creep_duration_s / dt);
-    for (long i = 0; i < hold_steps; ++i) scene.step(p.creep_load_fraction);
+    for (long i = 0; i < hold_steps; ++i) scene.step(load);
     const PinchScene::Pose end = scene.box_pose();
-    result.creep = {p.creep_load_fraction, p.creep_duration_s, PinchScene::slide_between(start, end),
+    result.creep = {load, p.creep_duration_s, PinchScene::slide_between(start, end),
                     PinchScene::spin_between(start, end)};
     result.steps += scene.steps();
   }

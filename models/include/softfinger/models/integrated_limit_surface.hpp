@@ -36,8 +36,8 @@ class IntegratedLimitSurface {
   static constexpr double kBetaMax = 50.0;
 
   struct Grid {
-    int twist_azimuths = 13;     // integrated twists per octant: azimuths over [0, pi/2], >= 2
-    int twist_elevations = 13;   // and elevations over [0, pi/2], >= 2 (edges refined)
+    int twist_azimuths = 17;     // integrated twists per octant: azimuths over [0, pi/2], >= 2
+    int twist_elevations = 17;   // and elevations over [0, pi/2], >= 2 (edges refined)
     int azimuths = 25;           // radial table nodes over [0, pi/2] of the azimuth, >= 4
     int elevations = 25;         // and of the elevation, >= 4
     int betas_per_decade = 3;    // rectangle only, >= 2

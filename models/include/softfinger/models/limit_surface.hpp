@@ -94,8 +94,10 @@ class LimitSurface {
   // the sliding twist whose wrench points that way, found by Newton's method on the twist's two
   // angles with finite-difference derivatives (about 20 integrations). The radial function of the
   // integrated surface by integration alone, the oracle for its tables. Throws std::runtime_error
-  // if it does not converge to 1e-9 in direction.
-  Wrench boundary_along(const Wrench& direction) const;
+  // if it does not converge to 1e-9 in direction. With twist: that sliding twist, the surface's
+  // outward normal there (in the dual of the coordinates with the moment divided by lambda:
+  // (v_x, v_y, lambda omega)).
+  Wrench boundary_along(const Wrench& direction, Twist* twist = nullptr) const;
 
   // The boundary curve from pure rotation (d = 0) to pure translation (d = inf), n >= 2
   // points. Points are spaced evenly in the direction of the twist in the ellipse's

@@ -1,13 +1,14 @@
 #pragma once
 // The canonical pinch scene: a free box squeezed along x between two fingertips, then
-// loaded along z (tangential) and about x (the patch normal) in the direction theta of the
-// normalised limit-surface plane,
+// loaded tangentially and about x (the patch normal) in the direction (alpha, theta) of the
+// normalised limit-surface space,
 //
-//     force  = s * 2 mu N cos(theta)          (along z, on the box)
+//     force  = s * 2 mu N cos(theta) (sin(alpha) y + cos(alpha) z)   (on the box)
 //     torque = s * 2 m_z,max sin(theta)       (about x), m_z,max = lambda a mu N,
 //
-// with s the load fraction. The soft-finger model (docs/model.md section 6) predicts slip at s = 1
-// for every theta. No URDF: the bodies are built here.
+// with s the load fraction. On the ellipse (docs/model.md section 6) the model predicts slip at
+// s = 1 for every direction; on the integrated surface (section 10) at its radius along the
+// direction (PinchCapacity::predicted_load_fraction). No URDF: the bodies are built here.
 //
 // Geometry (SI). Box: edge 40 mm, centre at the origin, free in all six directions, gravity off.
 // Fingertips at -x and +x, each pushed onto the box with a constant force N and free to move only
@@ -24,8 +25,9 @@
 //
 // Slip onset (the measurement). After the grip settles, s ramps quickly to `ramp_start` and then
 // slowly at `ramp_rate` per second (slip is watched for from s = 0). Slip is the first step at which the box moves relative to
-// the fingertips faster than `slip_speed` (m/s, along z) or `slip_spin` (rad/s, about x); the
-// fingertips cannot move along z or turn, so the box's own velocity is the relative one. Below
+// the fingertips faster than `slip_speed` (m/s, in the contact plane y-z) or `slip_spin` (rad/s,
+// about x); the fingertips cannot move along y or z or turn, so the box's own velocity is the
+// relative one. Below
 // onset the box is held (no creep: tested), so the thresholds only have to exceed the solver's
 // noise; their lag (the time the box needs to reach them once s > 1) is about
 // sqrt(2 threshold / (ramp_rate * acceleration per unit s)), well under 0.5 % of s for the
@@ -50,6 +52,9 @@ struct PinchSceneOptions {
   double box_edge = 0.04;       // m
   double fingertip_mass = 0.05; // kg
   double load_angle_deg = 45.0; // theta, [0, 90]
+  // alpha: direction of the tangential load in the contact plane, degrees from across the
+  // hemicylinder's axis (world z) towards along it (world y); finite, any sign.
+  double load_azimuth_deg = 0.0;
   PinchFriction friction = PinchFriction::soft;
   double time_step = 1.0 / 1000.0;  // s
   int solver_iterations = 10;
@@ -64,6 +69,10 @@ struct PinchCapacity {
   double pitch = 0.0;           // lambda
   double force = 0.0;           // 2 mu N (N), the pair
   double torque = 0.0;          // 2 lambda a mu N (N m), the pair
+  // The load fraction s at which the fingertip's limit surface predicts slip: 1 on the ellipse;
+  // on the integrated surface its radius along the load direction, by integration
+  // (models::LimitSurface::boundary_along, not the solver's table).
+  double predicted_load_fraction = 1.0;
 };
 PinchCapacity pinch_capacity(const PinchSceneOptions& options);
 
@@ -91,7 +100,7 @@ class PinchScene {
   plugin::SoftFingerSolver* soft_solver() { return soft_solver_; }
   long steps() const { return steps_; }
 
-  // Box motion relative to its pose at `reference`: slide along z (m) and rotation angle (rad).
+  // Box motion relative to its pose at `reference`: slide in the y-z plane (m) and rotation angle (rad).
   struct Pose {
     btVector3 position;
     btQuaternion orientation;
@@ -128,7 +137,7 @@ struct PinchProtocol {
   double slip_spin = 1e-3;      // rad/s
   double sliding_s = 0.05;      // after onset: load held, box slides, normality measured
   bool measure_creep = true;
-  double creep_load_fraction = 0.9;
+  double creep_load_fraction = 0.9;  // of the predicted slip load fraction
   double creep_duration_s = 1.0;
 };
 
