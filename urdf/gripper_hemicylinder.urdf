@@ -29,7 +29,8 @@
   other URDF tools (check_urdf passes):
     softfinger:fingertip  soft-finger parameters of a fingertip link (shape, radius, length and
                           axis in the link frame, mu, k, and either modulus/poisson for Hertz or
-                          c/gamma for a measured fit of a = c N^gamma)
+                          c/gamma for a measured fit of a = c N^gamma; optionally
+                          limit_surface="ellipse" (the default) or "integrated")
     softfinger:drive      how the simulation drives a joint: "kinematic" (position set directly)
                           or "effort" (a motor whose force is a setpoint); joints without one are
                           passive

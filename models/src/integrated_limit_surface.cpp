@@ -151,6 +151,8 @@ IntegratedLimitSurface::Slice IntegratedLimitSurface::build_slice(double beta) c
   // meet well outside the surface: by about c d / 8 for tangent points a chord c apart with
   // normals d radians apart (the sagitta of the arc). Each grid edge is halved with one more
   // integrated twist until that is below kEnvelopeError (at most 4 times).
+  // The disc integrates one column of twists only: it affords a tighter envelope.
+  const double envelope_error = rectangle ? kEnvelopeError : kEnvelopeError / 8.0;
   const auto wrench_of = [&](const Eigen::Vector3d& u) {
     const Wrench w = surface.wrench(Twist{u.x(), u.y(), u.z() / lambda});
     return Eigen::Vector3d(w.fx, w.fy, w.mz / lambda);
@@ -158,7 +160,7 @@ IntegratedLimitSurface::Slice IntegratedLimitSurface::build_slice(double beta) c
   const auto refine = [&](auto&& self, const Eigen::Vector3d& ua, const Eigen::Vector3d& qa, const Eigen::Vector3d& ub,
                           const Eigen::Vector3d& qb, int depth) -> void {
     const double angle = std::acos(std::clamp(ua.dot(ub), -1.0, 1.0));
-    if (depth >= 4 || (qa - qb).norm() * angle / 8.0 <= kEnvelopeError) return;
+    if (depth >= 4 || (qa - qb).norm() * angle / 8.0 <= envelope_error) return;
     const Eigen::Vector3d um = (ua + ub).normalized();
     const Eigen::Vector3d qm = wrench_of(um);
     normals.push_back(um);

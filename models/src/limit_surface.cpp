@@ -399,9 +399,11 @@ Wrench LimitSurface::boundary_along(const Wrench& d, Twist* twist) const {
     e2[1] = target[2] * e1[0] - target[0] * e1[2];
     e2[2] = target[0] * e1[1] - target[1] * e1[0];
   }
-  const auto wrench_at = [&](double azimuth, double elevation) {
-    const double ux = std::cos(elevation) * std::cos(azimuth), uy = std::cos(elevation) * std::sin(azimuth);
-    return wrench(Twist{ux, uy, std::sin(elevation) / lambda});
+  // The twist in a chart around the target (the ellipse's answer): u = target + a e1 + b e2,
+  // regular everywhere (angles would not be at pure spin).
+  const auto twist_at = [&](double a, double b) {
+    return Twist{target[0] + a * e1[0] + b * e2[0], target[1] + a * e1[1] + b * e2[1],
+                 (target[2] + a * e1[2] + b * e2[2]) / lambda};
   };
   const auto residual = [&](const Wrench& w, double r[2]) {
     const double q[3] = {w.fx, w.fy, w.mz / lambda};
@@ -410,41 +412,43 @@ Wrench LimitSurface::boundary_along(const Wrench& d, Twist* twist) const {
     r[1] = (q[0] * e2[0] + q[1] * e2[1] + q[2] * e2[2]) / n;
     return q[0] * target[0] + q[1] * target[1] + q[2] * target[2];  // > 0: the right side
   };
-  double azimuth = std::atan2(target[1], target[0]);
-  double elevation = std::asin(std::clamp(target[2], -1.0, 1.0));
-  Wrench w = wrench_at(azimuth, elevation);
+  double a = 0.0, b = 0.0;
+  Wrench w = wrench(twist_at(a, b));
   double r[2];
   residual(w, r);
-  constexpr double h = 1e-6;
   const auto found = [&] {
-    if (twist != nullptr)
-      *twist = Twist{std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+    if (twist != nullptr) {
+      const Twist t = twist_at(a, b);
+      const double n = std::sqrt(t.vx * t.vx + t.vy * t.vy + t.omega * lambda * t.omega * lambda);
+      *twist = Twist{t.vx / n, t.vy / n, t.omega * lambda / n};
+    }
     return w;
   };
+  constexpr double h = 1e-6;
   for (int step = 0; step < 60; ++step) {
     if (std::hypot(r[0], r[1]) < 1e-9) return found();
-    double ra[2], re[2];
-    residual(wrench_at(azimuth + h, elevation), ra);
-    residual(wrench_at(azimuth, elevation + h), re);
+    double ra[2], rb[2];
+    residual(wrench(twist_at(a + h, b)), ra);
+    residual(wrench(twist_at(a, b + h)), rb);
     const double j00 = (ra[0] - r[0]) / h, j10 = (ra[1] - r[1]) / h;
-    const double j01 = (re[0] - r[0]) / h, j11 = (re[1] - r[1]) / h;
+    const double j01 = (rb[0] - r[0]) / h, j11 = (rb[1] - r[1]) / h;
     const double det = j00 * j11 - j01 * j10;
     if (!(std::abs(det) > 0.0)) break;
-    double da = -(j11 * r[0] - j01 * r[1]) / det, de = -(-j10 * r[0] + j00 * r[1]) / det;
-    // Damped: at most 0.2 rad a step, halved until the residual falls.
-    const double largest = std::max(std::abs(da), std::abs(de));
-    if (largest > 0.2) {
-      da *= 0.2 / largest;
-      de *= 0.2 / largest;
+    double da = -(j11 * r[0] - j01 * r[1]) / det, db = -(-j10 * r[0] + j00 * r[1]) / det;
+    // Damped: at most 0.5 a step in the chart, halved until the residual falls.
+    const double largest = std::max(std::abs(da), std::abs(db));
+    if (largest > 0.5) {
+      da *= 0.5 / largest;
+      db *= 0.5 / largest;
     }
     bool improved = false;
-    for (int halving = 0; halving < 30 && !improved; ++halving, da *= 0.5, de *= 0.5) {
-      const Wrench next = wrench_at(azimuth + da, std::clamp(elevation + de, -0.5 * std::numbers::pi, 0.5 * std::numbers::pi));
+    for (int halving = 0; halving < 30 && !improved; ++halving, da *= 0.5, db *= 0.5) {
+      const Wrench next = wrench(twist_at(a + da, b + db));
       double rn[2];
       const double side = residual(next, rn);
       if (side > 0.0 && std::hypot(rn[0], rn[1]) < std::hypot(r[0], r[1])) {
-        azimuth += da;
-        elevation = std::clamp(elevation + de, -0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
+        a += da;
+        b += db;
         w = next;
         r[0] = rn[0];
         r[1] = rn[1];

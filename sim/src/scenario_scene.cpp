@@ -129,6 +129,12 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
           "--fingertip: " + std::string(models::to_string(scenario_.options.shape)) + ", but " +
           scenario_.gripper_urdf.string() + " has " +
           std::string(models::to_string(description.shape)) + " fingertips");
+    // The scenarios' predictions are the ellipse's (scenario_predictions.cpp): an integrated
+    // fingertip would be measured against the wrong model, so it is refused, not run.
+    if (description.limit_surface != models::LimitSurfaceKind::ellipse)
+      throw std::invalid_argument(scenario_.gripper_urdf.string() + ": fingertip '" + description.name +
+                                  "' has limit_surface=\"integrated\"; the grasp scenarios predict on the "
+                                  "ellipse only so far (pinch --limit-surface integrated has both)");
     if (scenario_.options.mu) description.mu = *scenario_.options.mu;
     if (scenario_.options.k) description.k = *scenario_.options.k;
     solver_->register_fingertip(*tip.body, description);

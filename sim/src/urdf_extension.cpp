@@ -129,6 +129,13 @@ FingertipElement read_fingertip(const tinyxml2::XMLElement& element, const std::
   d.mu = reader.number("mu");
   d.k = reader.number("k");
   d.contact_size = read_contact_size(reader);
+  if (reader.has("limit_surface")) {  // optional: the ellipse unless it says integrated
+    try {
+      d.limit_surface = models::parse_limit_surface(reader.text("limit_surface"));
+    } catch (const std::invalid_argument& e) {
+      reader.fail(std::string("attribute 'limit_surface': ") + e.what());
+    }
+  }
   reader.reject_unknown_attributes();
   try {
     plugin::validate(d);

@@ -53,8 +53,8 @@ Measured measure(FingertipShape shape, double k, int samples) {
 
 // Every direction of (f_x, f_y, m_z): the boundary point along random wrench directions, found by
 // integration alone (LimitSurface::boundary_along), against the table's radius there. The
-// requirement is 0.5 %; measured (default grid, 300 directions each): up to 0.28 % for the
-// rectangle (k = 1, 2, inf) and 0.05 % for the disc. The bound sits just above the measurement.
+// requirement is 0.5 %; measured (default grid, 300 directions each): up to 0.18 % for the
+// rectangle (k = 1, 2, inf) and 0.011 % for the disc. The bound sits just above the measurement.
 TEST(IntegratedLimitSurface, RadialErrorInEveryDirection) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     for (const double k : {1.0, 2.0, kInf}) {
@@ -73,26 +73,26 @@ TEST(IntegratedLimitSurface, RadialErrorInEveryDirection) {
       }
       RecordProperty(std::string(to_string(shape)) + "_k" + std::to_string(k) + "_every_direction_pct",
                      std::to_string(100 * worst));
-      EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 0.0035 : 0.001) << to_string(shape) << " k " << k;
+      EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 0.0022 : 0.00015) << to_string(shape) << " k " << k;
     }
   }
 }
 
 // The same at the boundary points of random sliding twists (weighted where the surface bends).
-// Measured: up to 0.32 % (rectangle, near translation across the axis), 0.05 % (disc).
+// Measured: up to 0.12 % (rectangle), 0.01 % (disc).
 TEST(IntegratedLimitSurface, RadialErrorAgainstIntegration) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     for (const double k : {1.0, 2.0, kInf}) {
       const Measured m = measure(shape, k, 150);
       RecordProperty(std::string(to_string(shape)) + "_k" + std::to_string(k) + "_radial_pct", std::to_string(100 * m.radial));
-      EXPECT_LE(m.radial, shape == FingertipShape::hemicylinder ? 0.004 : 0.001) << to_string(shape) << " k " << k;
+      EXPECT_LE(m.radial, shape == FingertipShape::hemicylinder ? 0.0015 : 0.00015) << to_string(shape) << " k " << k;
     }
   }
 }
 
-// The table's normals (the gradient of its gauge) against the twists: measured up to 3.9 degrees
+// The table's normals (the gradient of its gauge) against the twists: measured up to 4.1 degrees
 // for the rectangle (where the surface of a long patch bends sharply, near translation across its
-// axis) and 0.6 for the disc, 600 twists each. The solver's sliding direction comes from the
+// axis) and 0.07 for the disc, 600 twists each. The solver's sliding direction comes from the
 // point table instead (surface_projection.hpp); these are the normals of the stick test's surface.
 TEST(IntegratedLimitSurface, NormalsAlongTheSlidingTwist) {
   const Measured rectangle = measure(FingertipShape::hemicylinder, 2.0, 600);
@@ -100,7 +100,7 @@ TEST(IntegratedLimitSurface, NormalsAlongTheSlidingTwist) {
   RecordProperty("rectangle_normal_deg", std::to_string(rectangle.normal_deg));
   RecordProperty("disc_normal_deg", std::to_string(disc.normal_deg));
   EXPECT_LE(rectangle.normal_deg, 4.5);
-  EXPECT_LE(disc.normal_deg, 0.8);
+  EXPECT_LE(disc.normal_deg, 0.1);
 }
 
 // In these coordinates the paper's ellipse is the unit sphere, and the integrated surface meets
@@ -155,8 +155,8 @@ TEST(IntegratedLimitSurface, EllipseOverestimatesTwistAcrossTheAxisAtHighForce) 
 
 // Convex, so that a projection onto it has one answer: the midpoint of two nearby points of the
 // surface lies inside it. Cubic interpolation does not guarantee that; measured, the midpoints
-// stay within 6.2e-4 of the surface for the rectangle and 1e-7 for the disc (20000 pairs 0.1 to 6
-// degrees apart).
+// stay within 5.8e-4 of the surface for the rectangle and inside it for the disc (20000 pairs 0.1
+// to 6 degrees apart).
 TEST(IntegratedLimitSurface, ConvexToTheInterpolation) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     const IntegratedLimitSurface& table = IntegratedLimitSurface::shared(shape, 2.0);
@@ -173,7 +173,7 @@ TEST(IntegratedLimitSurface, ConvexToTheInterpolation) {
       const Eigen::Vector3d mid = 0.5 * (table.radius(d1, lb) * d1 + table.radius(d2, lb) * d2);
       worst = std::max(worst, table.level(mid, lb) - 1.0);
     }
-    EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 8e-4 : 1e-6) << to_string(shape);
+    EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 7e-4 : 1e-6) << to_string(shape);
   }
 }
 

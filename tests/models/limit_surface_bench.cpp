@@ -4,6 +4,8 @@
 // across noisy machines.
 #include <benchmark/benchmark.h>
 
+#include <limits>
+
 #include "softfinger/models/integrated_limit_surface.hpp"
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/models/pitch_table.hpp"
@@ -63,7 +65,6 @@ void BM_disc_curve_256(benchmark::State& state) {
 }
 BENCHMARK(BM_disc_curve_256)->Unit(benchmark::kMillisecond);
 
-}  // namespace
 
 // The integrated limit surface's table for one fingertip (target: built in at most 50 ms), against
 // the pitch table of the same k built in the same run (193 integrations of lambda).
@@ -75,6 +76,16 @@ BENCHMARK(BM_pitch_table_build)->Unit(benchmark::kMillisecond);
 void BM_integrated_limit_surface_build(benchmark::State& state) {
   const auto shape = state.range(0) == 0 ? softfinger::models::FingertipShape::hemicylinder
                                          : softfinger::models::FingertipShape::hemisphere;
-  for (auto _ : state) benchmark::DoNotOptimize(softfinger::models::IntegratedLimitSurface(shape, 2.0));
+  const double k = state.range(1) == 0 ? std::numeric_limits<double>::infinity() : double(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(softfinger::models::IntegratedLimitSurface(shape, k));
 }
-BENCHMARK(BM_integrated_limit_surface_build)->ArgName("disc")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_integrated_limit_surface_build)
+    ->ArgNames({"disc", "k"})
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({0, 0})  // k = inf
+    ->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace

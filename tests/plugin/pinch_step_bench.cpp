@@ -64,9 +64,10 @@ struct BenchScene {
   btRigidBody* pushed[2] = {nullptr, nullptr};
   double force = 0, torque = 0;
 
-  BenchScene(bool soft, int iterations, bool jointed = false) {
+  BenchScene(bool soft, int iterations, bool jointed = false, bool integrated = false) {
     plugin::FingertipDescription tip;
     tip.axis = {0, 1, 0};
+    if (integrated) tip.limit_surface = models::LimitSurfaceKind::integrated;
     const models::PatchLimits patch = models::SoftFingerLaw(tip).patch(5.0, 0.5 * tip.length);  // 5 N grip
     force = 2 * patch.force_limit();
     torque = 2 * patch.moment_limit();
@@ -155,8 +156,8 @@ struct BenchScene {
   }
 };
 
-void pinch_step(benchmark::State& state, bool soft, bool jointed = false) {
-  BenchScene scene(soft, int(state.range(0)), jointed);
+void pinch_step(benchmark::State& state, bool soft, bool jointed = false, bool integrated = false) {
+  BenchScene scene(soft, int(state.range(0)), jointed, integrated);
   for (int i = 0; i < 100; ++i) scene.step(0.0);  // reach steady state before counting
   const long before = g_allocations.load();
   long steps = 0;
@@ -174,11 +175,15 @@ void soft(benchmark::State& state) { pinch_step(state, true); }
 void native(benchmark::State& state) { pinch_step(state, false); }
 
 void jointed_soft(benchmark::State& state) { pinch_step(state, true, true); }
+// The fingertips on the integrated limit surface (its stick test every iteration) instead of the
+// ellipse, in the same run.
+void soft_integrated(benchmark::State& state) { pinch_step(state, true, false, true); }
 void jointed_native(benchmark::State& state) { pinch_step(state, false, true); }
 
 BENCHMARK(soft)->Name("pinch_step/soft")->Arg(10)->Arg(50);
 BENCHMARK(native)->Name("pinch_step/native")->Arg(10)->Arg(50);
 BENCHMARK(jointed_soft)->Name("pinch_step/jointed_soft")->Arg(10);
+BENCHMARK(soft_integrated)->Name("pinch_step/soft_integrated")->Arg(10);
 BENCHMARK(jointed_native)->Name("pinch_step/jointed_native")->Arg(10);
 
 }  // namespace

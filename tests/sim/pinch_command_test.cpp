@@ -49,6 +49,24 @@ TEST(PinchCommand, JsonReportsTheIssuesFields) {
   EXPECT_EQ(j["force_capacity"], 2 * 0.8 * 2.0);
 }
 
+// The integrated limit surface: chosen, reported, and its own prediction next to the measured
+// onset (the ellipse predicts 1 in every direction).
+TEST(PinchCommand, IntegratedSurfaceIsAnOptionWithItsOwnPrediction) {
+  const CommandRun r = run("--fingertip hemicylinder --limit-surface integrated --load-azimuth 0 --load-angle 60 --format json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["fingertip"]["limit_surface"], "integrated");
+  EXPECT_EQ(j["load_azimuth_deg"], 0.0);
+  const double predicted = j["predicted_load_fraction"].get<double>();
+  EXPECT_LT(predicted, 0.99);  // across the axis with torsion the integrated surface is inside the ellipse
+  EXPECT_NEAR(j["slip_load_fraction"].get<double>() / predicted, 1.0, 0.005);
+  const CommandRun ellipse = run("--fingertip hemicylinder --load-azimuth 0 --load-angle 60 --format json");
+  ASSERT_EQ(ellipse.code, 0) << ellipse.err;
+  const nlohmann::json e = nlohmann::json::parse(ellipse.out);
+  EXPECT_EQ(e["fingertip"]["limit_surface"], "ellipse");
+  EXPECT_EQ(e["predicted_load_fraction"], 1.0);
+}
+
 TEST(PinchCommand, SameInputsGiveIdenticalJson) {
   const std::string args = "--fingertip hemicylinder --load-angle 60 --format json";
   const CommandRun a = run(args), b = run(args);
@@ -65,7 +83,9 @@ TEST(PinchCommand, BadInputExitsWithCodeTwoAndOneLine) {
                                    std::string("--fingertip hemisphere --grip-force 0"),
                                    std::string("--fingertip hemisphere --mass -1"),
                                    std::string("--fingertip hemisphere --load-angle 91"),
-                                   std::string("--fingertip hemisphere --friction sticky")}) {
+                                   std::string("--fingertip hemisphere --friction sticky"),
+                                   std::string("--fingertip hemisphere --limit-surface polygon"),
+                                   std::string("--fingertip hemisphere --load-azimuth nan")}) {
     const CommandRun r = run(args);
     EXPECT_EQ(r.code, 2) << args;
     ASSERT_FALSE(r.err.empty()) << args;

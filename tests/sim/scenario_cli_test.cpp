@@ -165,6 +165,27 @@ INSTANTIATE_TEST_SUITE_P(
 
 // --trace never replaces what is not a regular file (it writes a temporary file and renames it
 // over the target): a FIFO and a directory are refused before the simulation, and survive.
+// A gripper whose fingertips slide on the integrated limit surface is refused by simulate, whose
+// predictions are the ellipse's, rather than run against the wrong model.
+TEST(SimulateCli, RefusesIntegratedFingertipsItCannotPredict) {
+  TemporaryDirectory dir;
+  std::ifstream in(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string attribute = "limit_surface=\"integrated\" ";
+  int inserted = 0;
+  for (std::size_t at = urdf.find("poisson=\"0.5\""); at != std::string::npos;
+       at = urdf.find("poisson=\"0.5\"", at + attribute.size() + 1), ++inserted)
+    urdf.insert(at, attribute);
+  ASSERT_EQ(inserted, 2);  // both fingertips
+  const auto path = dir.path() / "gripper_integrated.urdf";
+  std::ofstream(path) << urdf;
+  const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--urdf", path.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("limit_surface"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gripper_integrated.urdf"), std::string::npos) << r.err;
+}
+
 TEST(SimulateCli, TraceRefusesATargetThatIsNotARegularFile) {
   TemporaryDirectory dir;
   const auto fifo = dir.path() / "pipe";

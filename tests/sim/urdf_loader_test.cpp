@@ -515,6 +515,15 @@ TEST(UrdfLoader, MeasuredFitAndInfiniteShapeFactorAreRead) {
   EXPECT_DOUBLE_EQ(d.mu, 0.6);
 }
 
+TEST(UrdfLoader, LimitSurfaceIsTheEllipseUnlessTheFingertipSaysIntegrated) {
+  World w;
+  const UrdfModel integrated = UrdfModel::load(kBadDir + "/fingertip_integrated.urdf", w.world);
+  EXPECT_EQ(integrated.fingertip("tip").description.limit_surface, models::LimitSurfaceKind::integrated);
+  World w2;
+  const UrdfModel fit = UrdfModel::load(kBadDir + "/fingertip_fit.urdf", w2.world);
+  EXPECT_EQ(fit.fingertip("tip").description.limit_surface, models::LimitSurfaceKind::ellipse);
+}
+
 // ---- bad input ---------------------------------------------------------------------------------
 
 struct BadFile {
@@ -551,6 +560,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"fingertip_bad_number.urdf",
                 {"fingertip 'tip'", "attribute 'k'", "not a number", "two"}},
         BadFile{"fingertip_unknown_shape.urdf", {"fingertip 'tip'", "attribute 'shape'", "cone"}},
+        BadFile{"fingertip_unknown_limit_surface.urdf",
+                {"fingertip 'tip'", "attribute 'limit_surface'", "polygon", "ellipse or integrated"}},
         BadFile{"drive_unknown_joint.urdf", {"drive 'no_such_joint'", "unknown joint"}},
         BadFile{"unknown_extension_element.urdf",
                 {"softfinger:fingertips", "unknown softfinger element"}},

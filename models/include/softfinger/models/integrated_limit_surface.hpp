@@ -12,17 +12,20 @@
 // boundary point P(u) whose outward normal is u (maximum dissipation): P is the gradient of the
 // support function D(u) = u . P(u), the patch's dissipation.
 //
-// Representation. The radial function r(q / |q|), the distance from the origin to the surface
-// along q, tabulated per shape and k over wrench directions (azimuth of (q_x, q_y), elevation of
-// q_z) in one octant (the surface is symmetric under each sign flip of q) and, for the rectangle,
-// over ln(beta) in [ln kBetaMin, ln kBetaMax] (the disc has no beta). Built from boundary points
-// integrated at a grid of sliding twists u: each gives the surface's tangent plane
-// {q : u . q = D(u)}, and r at a node direction omega is min over those planes of
-// D(u) / (u . omega): the planes' envelope, from outside, within (spacing of the twists)^2 / 8 of
-// the curvature radius. Interpolation: cubic Lagrange polynomials in each angle (the grid extended
-// across the octant's faces and the pole by the symmetry) and in ln(beta); outside the beta range
-// the end of the table is used. Measured errors and build times: tests/models and docs/model.md
-// section 10.
+// Representation (docs/model.md section 10). Per shape and k, over ln(beta) in
+// [ln kBetaMin, ln kBetaMax] for the rectangle (the disc has no beta), in one octant (the surface
+// is symmetric under each sign flip of q), two tables:
+//   radial   r(q / |q|), the distance from the origin to the surface along q, over wrench
+//            directions: the stick test and the level;
+//   point    P(u), the boundary point of a sliding twist u, over twist directions: the sliding
+//            solve (surface_projection.hpp in the plugin).
+// Both come from a grid of sliding twists, each integrated: each gives the true point P(u) and the
+// tangent plane {q : u . q = D(u)}. r at a node direction omega is min over the planes of
+// D(u) / (u . omega), their envelope from outside; where the surface is nearly flat the grid's
+// edges are halved with more integrated twists until neighbouring planes meet within
+// kEnvelopeError of it. Interpolation: cubic Lagrange in each angle (the grids extended across the
+// octant's faces and the pole by the symmetry) and in ln(beta); outside the beta range the end of
+// the table is used.
 #include <Eigen/Core>
 #include <vector>
 
