@@ -217,38 +217,6 @@ const IntegratedLimitSurface& IntegratedLimitSurface::shared(FingertipShape shap
   return *it->second;
 }
 
-// r at octant angles from the 4 x 4 nodes around them; nodes beyond the octant's faces and the pole
-// are the mirrored octant nodes (r is the same under each sign flip of q).
-double IntegratedLimitSurface::slice_radius(const std::vector<double>& radii, double azimuth, double elevation,
-                                            double* d_azimuth, double* d_elevation) const {
-  const int na = grid_.azimuths, ne = grid_.elevations;
-  const double ha = kQuarter / (na - 1), hs = 1.0 / (ne - 1);
-  double slope = 1.0;
-  const double s = elevation_parameter(elevation, slope);
-  double ta, te, wa[4], we[4], da[4], de[4];
-  const int ca = cell(azimuth, ha, na, ta), ce = cell(s, hs, ne, te);
-  lagrange(ta, wa, da);
-  lagrange(te, we, de);
-  double value = 0.0, by_azimuth = 0.0, by_elevation = 0.0;
-  for (int e = 0; e < 4; ++e) {
-    int i = ce - 1 + e;
-    if (i < 0) i = -i;
-    if (i > ne - 1) i = 2 * (ne - 1) - i;
-    for (int a = 0; a < 4; ++a) {
-      int j = ca - 1 + a;
-      if (j < 0) j = -j;
-      if (j > na - 1) j = 2 * (na - 1) - j;
-      const double node = radii[i * na + j];
-      value += wa[a] * we[e] * node;
-      by_azimuth += da[a] * we[e] * node;
-      by_elevation += wa[a] * de[e] * node;
-    }
-  }
-  if (d_azimuth) *d_azimuth = by_azimuth / ha;
-  if (d_elevation) *d_elevation = by_elevation / (hs * slope);
-  return value;
-}
-
 // P at twist angles from the 4 x 4 integrated twists around them (a uniform grid in azimuth and
 // elevation); twists beyond the octant's faces and the pole are mirrored (each P_i changes sign
 // with u_i; past the pole u_x and u_y both flip).
@@ -340,23 +308,49 @@ int IntegratedLimitSurface::beta_stencil(double log_beta, double weights[4]) con
   return c - 1;
 }
 
+// The 4 x 4 radial nodes around the angles are folded into the octant once and blended over the
+// (up to four) beta slices node by node: one set of weights for all slices.
 double IntegratedLimitSurface::octant_radius(const Eigen::Vector3d& a, double log_beta, double* d_azimuth,
                                              double* d_elevation) const {
   double azimuth, elevation;
   octant_angles(a, azimuth, elevation);
-  double w[4];
-  const int first = beta_stencil(log_beta, w);
-  double r = 0.0, ra = 0.0, re = 0.0;
-  for (int b = 0; b < 4; ++b) {
-    if (w[b] == 0.0) continue;
-    double da = 0.0, de = 0.0;
-    r += w[b] * slice_radius(slices_[first + b].radii, azimuth, elevation, &da, &de);
-    ra += w[b] * da;
-    re += w[b] * de;
+  const int na = grid_.azimuths, ne = grid_.elevations;
+  const double ha = kQuarter / (na - 1), hs = 1.0 / (ne - 1);
+  double slope = 1.0;
+  const double s = elevation_parameter(elevation, slope);
+  double ta, te, wa[4], we[4], da[4], de[4];
+  const int ca = cell(azimuth, ha, na, ta), ce = cell(s, hs, ne, te);
+  const bool slopes = d_azimuth != nullptr || d_elevation != nullptr;
+  lagrange(ta, wa, slopes ? da : nullptr);
+  lagrange(te, we, slopes ? de : nullptr);
+  double wb[4];
+  const int first = beta_stencil(log_beta, wb);
+  int used = 0;
+  const double* slice[4];
+  double weight[4];
+  for (int b = 0; b < 4; ++b)
+    if (wb[b] != 0.0) slice[used] = slices_[first + b].radii.data(), weight[used++] = wb[b];
+  double value = 0.0, by_azimuth = 0.0, by_elevation = 0.0;
+  for (int e = 0; e < 4; ++e) {
+    int i = ce - 1 + e;
+    if (i < 0) i = -i;
+    if (i > ne - 1) i = 2 * (ne - 1) - i;
+    for (int k = 0; k < 4; ++k) {
+      int j = ca - 1 + k;
+      if (j < 0) j = -j;
+      if (j > na - 1) j = 2 * (na - 1) - j;
+      double node = 0.0;
+      for (int b = 0; b < used; ++b) node += weight[b] * slice[b][i * na + j];
+      value += wa[k] * we[e] * node;
+      if (slopes) {
+        by_azimuth += da[k] * we[e] * node;
+        by_elevation += wa[k] * de[e] * node;
+      }
+    }
   }
-  if (d_azimuth) *d_azimuth = ra;
-  if (d_elevation) *d_elevation = re;
-  return r;
+  if (d_azimuth) *d_azimuth = by_azimuth / ha;
+  if (d_elevation) *d_elevation = by_elevation / (hs * slope);
+  return value;
 }
 
 double IntegratedLimitSurface::radius(const Eigen::Vector3d& q, double log_beta) const {

@@ -72,9 +72,6 @@ class IntegratedLimitSurface {
   double level(const Eigen::Vector3d& q, double log_beta, Eigen::Vector3d* gradient = nullptr) const;
 
  private:
-  // r and its derivatives in the octant angles, in one beta slice.
-  double slice_radius(const std::vector<double>& radii, double azimuth, double elevation, double* d_azimuth,
-                      double* d_elevation) const;
   struct Slice {
     std::vector<double> radii;            // [elevation][azimuth] of the radial table
     std::vector<Eigen::Vector3d> points;  // [elevation][azimuth] of the integrated twists
@@ -84,6 +81,7 @@ class IntegratedLimitSurface {
                               Eigen::Vector3d* d_azimuth, Eigen::Vector3d* d_elevation) const;
   // The (up to four) beta slices around ln(beta) and their weights.
   int beta_stencil(double log_beta, double weights[4]) const;
+  // r at a direction with non-negative components, and its derivatives in the octant angles.
   double octant_radius(const Eigen::Vector3d& a, double log_beta, double* d_azimuth, double* d_elevation) const;
 
   FingertipShape shape_;
