@@ -1,8 +1,12 @@
 // The `softfinger` command. Subcommands register themselves (command_registry.hpp); this file
 // only builds the app, parses and maps errors to exit codes (0 ok, 1 environment, 2 bad input).
 #include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "command_registry.hpp"
 
@@ -21,6 +25,32 @@ void require_a_subcommand(const CLI::App& app) {
                               "; see --help)");
 }
 
+// A number a double cannot hold (1e400, a 5000-digit integer, 1e-400) would reach the commands
+// as inf or 0 from the conversion, and an empty value as 0; "inf" itself is a valid k or COR
+// distance. Both are refused here, once for every option, naming the option.
+void refuse_values_a_double_cannot_hold(int argc, char** argv) {
+  std::string option = "argument";
+  for (int i = 1; i < argc; ++i) {
+    std::string_view token = argv[i];
+    std::string_view value = token;
+    if (token.starts_with("--")) {
+      const std::size_t equals = token.find('=');
+      option = std::string(token.substr(0, equals));
+      if (equals == std::string_view::npos) continue;
+      value = token.substr(equals + 1);
+    }
+    if (value.empty()) throw std::invalid_argument(option + ": empty value");
+    const std::string text(value);
+    char* end = nullptr;
+    errno = 0;
+    std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0') continue;  // not a number: the option checks it
+    if (errno == ERANGE)
+      throw std::invalid_argument(option + ": " + (text.size() > 40 ? text.substr(0, 40) + "..." : text) +
+                                  " is outside the range of a double");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,6 +65,7 @@ int main(int argc, char** argv) {
       "2 bad input (one line on stderr naming the argument).");
   return softfinger::app::run_with_exit_codes(app, [&] {
     softfinger::app::setup_registered_commands(app);
+    refuse_values_a_double_cannot_hold(argc, argv);
     app.parse(argc, argv);
     require_a_subcommand(app);
   });

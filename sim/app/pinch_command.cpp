@@ -2,6 +2,8 @@
 // a box held between two fingertips under a combined tangential force and torque, creep at 90 %
 // of capacity, and the sliding direction; with the soft-finger plugin or Bullet's own friction.
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,6 +12,7 @@
 
 #include "command_registry.hpp"
 #include "solver_options.hpp"
+#include "softfinger/models/fingertip.hpp"
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/fingertip_json.hpp"
@@ -48,6 +51,21 @@ softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
   scene.fingertip.k = o.k;
   scene.fingertip.limit_surface = models::parse_limit_surface(o.limit_surface);
   scene.load_azimuth_deg = o.load_azimuth;
+  // The contact-size law holds for a small patch (docs/model.md section 9: a <= R/2); beyond it
+  // the pinch would report a model it is not.
+  const models::ContactSizeLaw law = models::contact_size_law(scene.fingertip);
+  const double largest = law.normal_force(0.5 * scene.fingertip.radius);
+  if (law.half_width(o.grip_force) > 0.5 * scene.fingertip.radius) {
+    const auto short_number = [](double v) {
+      std::ostringstream out;
+      out << std::setprecision(4) << v;
+      return out.str();
+    };
+    throw std::invalid_argument("--grip-force: " + short_number(o.grip_force) + " N gives a contact half-width of " +
+                                short_number(law.half_width(o.grip_force)) + " m, beyond the model's R/2 = " +
+                                short_number(0.5 * scene.fingertip.radius) + " m: at most " + short_number(largest) +
+                                " N for this fingertip");
+  }
   scene.grip_force = o.grip_force;
   scene.box_mass = o.mass;
   scene.load_angle_deg = o.load_angle;

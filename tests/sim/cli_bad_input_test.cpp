@@ -40,6 +40,11 @@ const std::vector<BadInput> kBadInputs{
     {"pitch_k_not_a_number", {"pitch", "--shape", "hemisphere", "--k", "two"}, "--k"},
     {"limit_surface_k_zero", {"limit-surface", "--shape", "hemisphere", "--k", "0"}, "--k"},
     {"limit_surface_k_nan", {"limit-surface", "--shape", "hemicylinder", "--k", "NaN"}, "--k"},
+    // numbers a double cannot hold, and empty values (they would arrive as inf or 0)
+    {"pitch_k_overflows", {"pitch", "--shape", "hemicylinder", "--k", "1e400"}, "--k"},
+    {"pitch_k_5000_digits", {"pitch", "--shape", "hemicylinder", "--k", std::string(5000, '7')}, "--k"},
+    {"pinch_grip_force_underflows", {"pinch", "--fingertip", "hemisphere", "--grip-force=1e-400"}, "--grip-force"},
+    {"limit_surface_cor_empty", {"limit-surface", "--shape", "hemisphere", "--k", "2", "--cor", ""}, "--cor"},
     // aspect ratio beta
     {"pitch_k_too_small_for_a_double", {"pitch", "--shape", "hemicylinder", "--k", "0.001"}, "--k"},
     {"limit_surface_k_too_small_for_a_double",

@@ -85,7 +85,8 @@ TEST(PinchCommand, BadInputExitsWithCodeTwoAndOneLine) {
                                    std::string("--fingertip hemisphere --load-angle 91"),
                                    std::string("--fingertip hemisphere --friction sticky"),
                                    std::string("--fingertip hemisphere --limit-surface polygon"),
-                                   std::string("--fingertip hemisphere --load-azimuth nan")}) {
+                                   std::string("--fingertip hemisphere --load-azimuth nan"),
+                                   std::string("--fingertip hemisphere --grip-force 1e9")}) {
     const CommandRun r = run(args);
     EXPECT_EQ(r.code, 2) << args;
     ASSERT_FALSE(r.err.empty()) << args;
