@@ -30,7 +30,7 @@ double worst_error(double k, int samples) {
 TEST(PitchTable, AccurateOverRangeForDefaultProfile) {
   const double worst = worst_error(2.0, 300);
   std::printf("k = 2: worst relative error %.3g\n", worst);
-  EXPECT_LT(worst, 1e-6);  // the accuracy the header states; the issue requires 1e-4
+  EXPECT_LT(worst, 1e-6);  // the accuracy the header states; 1e-4 is required
 }
 
 TEST(PitchTable, AccurateForOtherProfiles) {

@@ -113,7 +113,7 @@ TEST(UrdfLoader, EveryModelInUrdfDirLoads) {
     }
     loaded.insert(file);
   }
-  // The five models, so that an empty or renamed urdf/ cannot pass.
+  // The five models shipped, so that an empty or renamed urdf/ cannot pass.
   for (const char* file : {"gripper_hemicylinder.urdf", "gripper_hemisphere.urdf", "box.urdf",
                            "cylinder.urdf", "bar.urdf"})
     EXPECT_EQ(loaded.count(file), 1u) << file;

@@ -12,7 +12,7 @@
 //
 // Accuracy: relative error below 1e-6 over [beta_min, beta_max] (measured 3e-7 for k = 1, 2, 4,
 // inf), checked against the integration at off-node points by tests/models/pitch_table_test.cpp
-// (the issue asks 1e-4). Outside the range (where models/ does not integrate): beta < beta_min
+// (1e-4 is required). Outside the range (where models/ does not integrate): beta < beta_min
 // returns lambda(beta_min), the strip limit (error below 1e-5, bounded in the test);
 // beta > beta_max continues with the long-patch asymptote lambda(beta_max) + (beta - beta_max)/2
 // (m_z -> mu N l / 2; the slope at beta_max is 1/2 to 1e-4). The pinch scene's beta runs from
