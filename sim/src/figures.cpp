@@ -206,11 +206,49 @@ FigureSpec anisotropy_figure() {
   return figure;
 }
 
+// A section of the integrated surface through the moment axis, the tangential force at angle
+// alpha from the cylinder axis, by integration alone (LimitSurface::boundary_along): the points
+// along directions evenly spaced in the ellipse's normalised plane, from pure spin to pure
+// translation.
+PlotSeries section_series(const LimitSurface& surface, double alpha, std::string title, int colour) {
+  PlotSeries series{std::move(title), SeriesStyle::integrated, colour, {}};
+  const double lambda = surface.pitch();
+  constexpr int kSectionPoints = 41;
+  for (int i = 0; i < kSectionPoints; ++i) {
+    const double t = 0.5 * std::numbers::pi * i / (kSectionPoints - 1);
+    const models::Wrench w =
+        surface.boundary_along({std::sin(t) * std::cos(alpha), std::sin(t) * std::sin(alpha), std::cos(t) * lambda});
+    series.points.push_back({std::hypot(w.fx, w.fy), w.mz});
+  }
+  return series;
+}
+
+// The integrated limit surface of the hemicylinder against the paper's ellipse (docs/model.md
+// section 10): three sections through the moment axis at beta = 1 and at 7.2 (the default
+// fingertip at 4 N).
+FigureSpec integrated_surface_figure() {
+  FigureSpec figure{"integrated-surface",
+                    "Integrated limit surface of the rectangular patch against the ellipse (k = 2)", 1200, 560, {}};
+  for (const double beta : {1.0, 7.2}) {
+    PlotPanel panel = limit_surface_panel("hemicylinder, k = 2, {/Symbol b} = l/a = " + short_number(beta));
+    const LimitSurface surface = LimitSurface::rectangle(2.0, beta);
+    const double lambda = surface.pitch();
+    panel.series.push_back(section_series(surface, 0.5 * std::numbers::pi, "force across the axis, N.I.", 0));
+    panel.series.push_back(section_series(surface, 0.25 * std::numbers::pi, "force at 45 deg, N.I.", 2));
+    panel.series.push_back(section_series(surface, 0.0, "force along the axis, N.I.", 1));
+    panel.series.push_back(ellipse_series(lambda, "E.A. (" + lambda_note(lambda) + ")", 6));
+    make_room_for_key(panel, lambda);
+    figure.panels.push_back(std::move(panel));
+  }
+  return figure;
+}
+
 using FigureBuilder = FigureSpec (*)();
 const std::map<std::string, FigureBuilder, std::less<>>& figure_builders() {
   static const std::map<std::string, FigureBuilder, std::less<>> builders{
       {"anisotropy", anisotropy_figure},
       {"aspect", aspect_figure},
+      {"integrated-surface", integrated_surface_figure},
       {"limit-surface", limit_surface_figure},
       {"pressure", pressure_figure},
       {"shapes", shapes_figure}};

@@ -26,9 +26,40 @@ const PlotSeries& series_titled(const PlotPanel& panel, const std::string& prefi
   throw std::runtime_error("no series titled " + prefix);
 }
 
-TEST(Figures, TheFiveNamesInOrder) {
-  EXPECT_EQ(figure_names(), (std::vector<std::string>{"anisotropy", "aspect", "limit-surface",
-                                                      "pressure", "shapes"}));
+TEST(Figures, TheSixNamesInOrder) {
+  EXPECT_EQ(figure_names(), (std::vector<std::string>{"anisotropy", "aspect", "integrated-surface",
+                                                      "limit-surface", "pressure", "shapes"}));
+}
+
+// The integrated surface's sections meet the ellipse at pure spin and pure translation, and at
+// beta = 7.2 the ellipse holds over twice the twist across the axis at 90 % of the force
+// (docs/model.md section 10: 2.179), less than along it.
+TEST(Figures, IntegratedSurfaceSectionsAgainstTheEllipse) {
+  const FigureSpec figure = build_figure("integrated-surface");
+  ASSERT_EQ(figure.panels.size(), 2u);
+  const PlotPanel& panel = figure.panels.at(1);  // beta = 7.2
+  const PlotSeries& across = series_titled(panel, "force across");
+  const PlotSeries& along = series_titled(panel, "force along");
+  const double lambda = models::rectangle_pitch(2.0, 7.2);
+  for (const PlotSeries* s : {&across, &along}) {
+    EXPECT_NEAR(s->points.front()[0], 0.0, 1e-9);
+    EXPECT_NEAR(s->points.front()[1], lambda, 1e-6 * lambda);
+    EXPECT_NEAR(s->points.back()[0], 1.0, 1e-6);
+    EXPECT_NEAR(s->points.back()[1], 0.0, 1e-6);
+  }
+  // The moment at f_t = 0.9 by linear interpolation between the section's points.
+  const auto moment_at = [](const PlotSeries& s, double ft) {
+    for (std::size_t i = 1; i < s.points.size(); ++i)
+      if (s.points[i][0] >= ft) {
+        const auto& a = s.points[i - 1];
+        const auto& b = s.points[i];
+        return a[1] + (b[1] - a[1]) * (ft - a[0]) / (b[0] - a[0]);
+      }
+    return 0.0;
+  };
+  const double ellipse = lambda * std::sqrt(1.0 - 0.81);
+  EXPECT_NEAR(ellipse / moment_at(across, 0.9), 2.179, 0.003);  // measured 2.1798 from 41 points
+  EXPECT_LT(ellipse / moment_at(along, 0.9), 0.95);
 }
 
 TEST(Figures, UnknownNameThrowsNamingTheArgument) {
