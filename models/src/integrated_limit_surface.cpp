@@ -67,6 +67,14 @@ double elevation_parameter(double elevation, double& slope) {
   return s;
 }
 
+// Gradients of a direction's octant azimuth and elevation with respect to the vector a
+// (components >= 0, not on the pole).
+void angle_gradients(const Eigen::Vector3d& a, Eigen::Vector3d& azimuth, Eigen::Vector3d& elevation) {
+  const double rxy2 = a.x() * a.x() + a.y() * a.y(), rxy = std::sqrt(rxy2), r2 = a.squaredNorm();
+  azimuth = {-a.y() / rxy2, a.x() / rxy2, 0.0};
+  elevation = {-a.z() * a.x() / (rxy * r2), -a.z() * a.y() / (rxy * r2), rxy / r2};
+}
+
 Eigen::Vector3d direction(double azimuth, double elevation) {
   return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
 }
@@ -286,9 +294,8 @@ Eigen::Vector3d IntegratedLimitSurface::point(const Eigen::Vector3d& twist, doub
   if (jacobian != nullptr) {
     // dP/du = dP/d(azimuth) grad(azimuth)^T + dP/d(elevation) grad(elevation)^T in the octant,
     // conjugated by the signs (u_octant = S u, P = S P_octant).
-    const double rxy2 = a.x() * a.x() + a.y() * a.y(), rxy = std::sqrt(rxy2), r2 = a.squaredNorm();
-    const Eigen::Vector3d grad_azimuth(-a.y() / rxy2, a.x() / rxy2, 0.0);
-    const Eigen::Vector3d grad_elevation(-a.z() * a.x() / (rxy * r2), -a.z() * a.y() / (rxy * r2), rxy / r2);
+    Eigen::Vector3d grad_azimuth, grad_elevation;
+    angle_gradients(a, grad_azimuth, grad_elevation);
     const Eigen::Matrix3d J = by_azimuth * grad_azimuth.transpose() + by_elevation * grad_elevation.transpose();
     *jacobian = sign.asDiagonal() * J * sign.asDiagonal();
   }
@@ -375,9 +382,8 @@ double IntegratedLimitSurface::level(const Eigen::Vector3d& q, double log_beta, 
   if (gradient != nullptr) {
     // g = |q| / r(azimuth, elevation): grad g = q / (|q| r) - g / r (r_az grad az + r_el grad el),
     // in the octant; each component then takes the sign of q's.
-    const double rxy2 = a.x() * a.x() + a.y() * a.y(), rxy = std::sqrt(rxy2), r2 = a.squaredNorm();
-    const Eigen::Vector3d grad_azimuth(-a.y() / rxy2, a.x() / rxy2, 0.0);
-    const Eigen::Vector3d grad_elevation(-a.z() * a.x() / (rxy * r2), -a.z() * a.y() / (rxy * r2), rxy / r2);
+    Eigen::Vector3d grad_azimuth, grad_elevation;
+    angle_gradients(a, grad_azimuth, grad_elevation);
     Eigen::Vector3d grad = a / (a.norm() * r) - (g / r) * (r_azimuth * grad_azimuth + r_elevation * grad_elevation);
     for (int i = 0; i < 3; ++i)
       if (q(i) < 0.0) grad(i) = -grad(i);

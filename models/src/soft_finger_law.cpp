@@ -44,13 +44,6 @@ SoftFingerLaw::SoftFingerLaw(const FingertipDescription& fingertip, PitchSource 
     integrated_ = &IntegratedLimitSurface::shared(fingertip_.shape, fingertip_.k);
 }
 
-double PatchLimits::level(double f_axis, double f_across, double moment) const {
-  if (integrated == nullptr || !(surface.force_limit > 0.0) || !(surface.moment_limit > 0.0))
-    return surface.level(std::hypot(f_axis, f_across), moment);
-  const Eigen::Vector3d q(f_axis / surface.force_limit, f_across / surface.force_limit, moment / surface.moment_limit);
-  return integrated->level(q, log_beta);
-}
-
 double SoftFingerLaw::pitch(double beta) const {
   if (!rectangular()) return disc_pitch_;
   if (table_ != nullptr) return (*table_)(beta);
@@ -72,7 +65,6 @@ PatchLimits SoftFingerLaw::patch(double normal_force, double half_length) const 
   }
   p.pitch = pitch(p.beta);
   p.log_beta = rectangular() && p.beta > 0.0 ? std::log(p.beta) : 0.0;
-  p.integrated = integrated_;
   p.surface.force_limit = fingertip_.mu * normal_force;
   p.surface.moment_limit = p.pitch * p.half_width * p.surface.force_limit;
   return p;

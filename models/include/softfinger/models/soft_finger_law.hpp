@@ -43,11 +43,6 @@ struct EllipticLimitSurface {
 
 // One patch under the law.
 struct PatchLimits {
-  // The level of a friction load on the fingertip's limit surface: below 1 the patch sticks, 1 on
-  // the surface. f_axis, f_across: the tangential force along the cylinder axis and across it (N;
-  // any two orthogonal directions for a hemisphere), m_z: the moment about the normal (N m). The
-  // ellipse's level is EllipticLimitSurface::level of (|f|, m_z).
-  double level(double f_axis, double f_across, double moment) const;
 
   double normal_force = 0.0;  // N, N
   double half_width = 0.0;    // a, m
@@ -56,7 +51,6 @@ struct PatchLimits {
   double pitch = 0.0;         // lambda
   double log_beta = 0.0;      // ln(beta), for the integrated surface (0 for the disc)
   EllipticLimitSurface surface;  // the limits, and the ellipse through them
-  const IntegratedLimitSurface* integrated = nullptr;  // the fingertip's, if it slides on it
   double force_limit() const { return surface.force_limit; }
   double moment_limit() const { return surface.moment_limit; }
 };
@@ -70,7 +64,6 @@ class SoftFingerLaw {
 
   const FingertipDescription& fingertip() const { return fingertip_; }
   const ContactSizeLaw& contact_size() const { return size_; }
-  PitchSource pitch_source() const { return source_; }
   bool rectangular() const { return fingertip_.shape == FingertipShape::hemicylinder; }
   // The integrated surface of the fingertip's shape and k if its limit_surface is integrated
   // (built on first use of that shape and k, about 20 ms), else null: the ellipse.
