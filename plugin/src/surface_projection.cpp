@@ -1,5 +1,6 @@
 #include "softfinger/plugin/surface_projection.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
 
@@ -23,9 +24,18 @@ SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitS
   result.clamped = true;
   const Eigen::Matrix3d Ks = scale.asDiagonal() * K * scale.asDiagonal();  // K' = S K S
 
-  // Start: the twist that the radial projection z / level would leave.
+  // Start: the solution for a trial just outside. There q* is near the radial point z / level,
+  // the twist is along that point's normal n and z - q* = c K'^-1 n, whose component along n is
+  // n . (z - z / level): c = n . (z - z / level) / (n^T K'^-1 n). (Starting from K' (z - z / level)
+  // instead, the twist's direction is K' z's, which for an anisotropic K' can be far from any
+  // normal nearby: Newton then lands on the far side of the surface.)
+  Eigen::Vector3d normal;
+  surface.level(z, log_beta, &normal);
   const Eigen::Vector3d radial = z / level;
-  Eigen::Vector3d v = Ks * (z - radial);
+  const Eigen::LDLT<Eigen::Matrix3d> Ks_factor(Ks);
+  const double normal_mobility = normal.dot(Ks_factor.solve(normal));
+  Eigen::Vector3d v = normal * (normal.dot(z - radial) / normal_mobility);
+  if (!(normal_mobility > 0.0) || !(v.squaredNorm() > 0.0)) v = Ks * (z - radial);
   Eigen::Matrix3d dP;
   Eigen::Vector3d P = surface.point(v, log_beta, &dP);
   Eigen::Vector3d R = v + Ks * (P - z);
@@ -46,7 +56,9 @@ SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitS
       if (!(v_next.squaredNorm() > 0.0)) continue;
       P_next = surface.point(v_next, log_beta, &dP_next);
       R_next = v_next + Ks * (P_next - z);
-      if (R_next.norm() < R.norm()) {
+      // A solution has v . (z - P) = (z - P)^T K' (z - P) > 0: a point with v pointing back
+      // towards z is the far side of the surface, however small its |R|.
+      if (R_next.norm() < R.norm() && v_next.dot(z - P_next) > 0.0) {
         improved = true;
         break;
       }

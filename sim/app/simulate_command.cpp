@@ -29,6 +29,7 @@ struct SimulateCommandOptions {
   bool randomize_order = false;
   std::string friction = "soft";
   std::optional<double> native_rolling_friction;
+  std::string limit_surface;  // empty: the URDF's
 };
 
 softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& o) {
@@ -53,6 +54,7 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.joint_coupling = o.solver.joint_coupling == "on";
   s.friction = o.friction == "native" ? plugin::ContactFriction::native : plugin::ContactFriction::soft;
   s.native_rolling_friction = o.native_rolling_friction;
+  if (!o.limit_surface.empty()) s.limit_surface = models::parse_limit_surface(o.limit_surface);
   return s;
 }
 
@@ -110,6 +112,7 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--native-rolling-friction", options->native_rolling_friction,
                       "With --friction native: Bullet's rolling friction of the fingertips (m, "
                       "default the spinning friction; > 0, Bullet's spinning rows need it)");
+  softfinger::app::add_limit_surface_option(*command, options->limit_surface);
   softfinger::app::on_run(*command, [options] { run(*options); });
 }
 

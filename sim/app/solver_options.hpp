@@ -32,13 +32,17 @@ inline void add_friction_option(CLI::App& command, std::string& friction, const 
       ->capture_default_str();
 }
 
-// --limit-surface ellipse|integrated: the surface the fingertips' patches slide on.
+// --limit-surface ellipse|integrated: the surface the fingertips' patches slide on. An empty
+// default means "the URDF's" (said in the help instead of a default value).
 inline void add_limit_surface_option(CLI::App& command, std::string& limit_surface) {
-  command
-      .add_option("--limit-surface", limit_surface,
-                  "ellipse (the paper's Eq. 19) or integrated (the pressure distribution's own surface)")
-      ->check(CLI::IsMember({"ellipse", "integrated"}))
-      ->capture_default_str();
+  const bool urdf_default = limit_surface.empty();
+  auto* option = command.add_option(
+      "--limit-surface", limit_surface,
+      std::string("ellipse (the paper's Eq. 19) or integrated (the pressure distribution's own "
+                  "surface)") +
+          (urdf_default ? " (default: the URDF's)" : ""));
+  option->check(CLI::IsMember({"ellipse", "integrated"}));
+  if (!urdf_default) option->capture_default_str();
 }
 
 }  // namespace softfinger::app

@@ -1,8 +1,9 @@
 // pivot (scenarios.hpp): the bar gripped at distance e from its centre of mass, held horizontal
 // with the grip axis horizontal; the grip force is ramped down until the bar moves in the grasp.
 // Each patch carries half the weight as tangential force and half the moment W e about the grip
-// axis (the patch normal); the prediction is the N* at which the ellipse of docs/model.md section 6
-// is reached with both loads.
+// axis (the patch normal); the prediction is the N* at which the fingertip's limit surface (the
+// ellipse of docs/model.md section 6, or the integrated surface of section 10) is reached with both
+// loads, and the other surface's N* is reported next to it.
 #include <cmath>
 
 #include "scenario_scene.hpp"
@@ -11,8 +12,15 @@ namespace softfinger::sim::detail {
 
 void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double offset = result.offset;
+  const InPlaneDirection load_direction = scene.gravity_in_patch(scene.wrist_pitch());
+  const auto onset_on = [&](models::LimitSurfaceKind surface) {
+    return pivot_onset_force(with_limit_surface(scene.fingertip(), surface), scene.contact_length(),
+                             scene.weight(), offset, load_direction);
+  };
+  const double on_ellipse = onset_on(models::LimitSurfaceKind::ellipse);
+  const double on_integrated = onset_on(models::LimitSurfaceKind::integrated);
   const double predicted =
-      pivot_onset_force(scene.fingertip(), scene.contact_length(), scene.weight(), offset);
+      scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? on_ellipse : on_integrated;
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
   result.predicted = {
@@ -21,7 +29,10 @@ void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) 
       {"beta", capacity.beta},
       {"pitch", capacity.pitch},
       {"moment_capacity_pair", 2.0 * capacity.moment_limit},
-      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
+      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())},
+      {"onset_grip_force_ellipse", on_ellipse},
+      {"onset_grip_force_integrated", on_integrated},
+      {"load_angle_from_axis_rad", load_angle_from_axis(load_direction)}};
   scene.grasp(grip_force);
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
   record_grip_force_onset(onset, grip_force, predicted, onset.before.mean_utilisation, result);

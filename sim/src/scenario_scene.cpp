@@ -116,6 +116,7 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   gripper_model_.emplace(
       UrdfModel::load(scenario_.gripper_urdf.string(), *world_, gripper_options));
   handle_ = std::make_unique<GripperHandle>(*gripper_model_);
+  record_patch_frame_in_palm();
   pitch_ = scenario_.pitch_start;
   handle_->set_wrist_angles(0.0, pitch_);
 
@@ -129,12 +130,7 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
           "--fingertip: " + std::string(models::to_string(scenario_.options.shape)) + ", but " +
           scenario_.gripper_urdf.string() + " has " +
           std::string(models::to_string(description.shape)) + " fingertips");
-    // The scenarios' predictions are the ellipse's (scenario_predictions.cpp): an integrated
-    // fingertip would be measured against the wrong model, so it is refused, not run.
-    if (description.limit_surface != models::LimitSurfaceKind::ellipse)
-      throw std::invalid_argument(scenario_.gripper_urdf.string() + ": fingertip '" + description.name +
-                                  "' has limit_surface=\"integrated\"; the grasp scenarios predict on the "
-                                  "ellipse only so far (pinch --limit-surface integrated has both)");
+    if (scenario_.options.limit_surface) description.limit_surface = *scenario_.options.limit_surface;
     if (scenario_.options.mu) description.mu = *scenario_.options.mu;
     if (scenario_.options.k) description.k = *scenario_.options.k;
     solver_->register_fingertip(*tip.body, description);
@@ -231,6 +227,42 @@ void ScenarioScene::set_wrist_pitch(double pitch) {
 }
 
 void ScenarioScene::set_lift(double z) { handle_->set_lift(z); }
+
+// The patch frame in the palm's, fixed since the fingers slide along the grip axis: the cylinder
+// axis and the normal, for gravity_in_patch(). Read as loaded, while every link is where the URDF
+// puts it (the wrist at 0; the fingertips follow a moved wrist only as the simulation steps).
+void ScenarioScene::record_patch_frame_in_palm() {
+  const btMatrix3x3 palm_basis = gripper_model_->link_world_transform("palm").getBasis();
+  const LoadedFingertip& left = handle_->fingertip(FingerSide::left);
+  const LoadedFingertip& right = handle_->fingertip(FingerSide::right);
+  const std::array<double, 3> a = plugin::unit_axis(left.description);
+  tip_axis_in_palm_ =
+      palm_basis.transpose() * (left.body->getWorldTransform().getBasis() *
+                                btVector3(btScalar(a[0]), btScalar(a[1]), btScalar(a[2])));
+  const btVector3 between = right.body->getCenterOfMassPosition() - left.body->getCenterOfMassPosition();
+  if (between.length2() > btScalar(0)) grip_normal_in_palm_ = palm_basis.transpose() * between.normalized();
+}
+
+plugin::FingertipDescription with_limit_surface(plugin::FingertipDescription fingertip,
+                                                models::LimitSurfaceKind surface) {
+  fingertip.limit_surface = surface;
+  return fingertip;
+}
+
+double load_angle_from_axis(InPlaneDirection direction) {
+  return std::atan2(std::abs(direction.across_axis), std::abs(direction.along_axis));
+}
+
+InPlaneDirection ScenarioScene::gravity_in_patch(double pitch) {
+  // The palm is kinematic: it moves at once, and back before anything has stepped.
+  const double now = pitch_;
+  handle_->set_wrist_angles(0.0, pitch);
+  const btMatrix3x3 palm_basis = gripper_model_->link_world_transform("palm").getBasis();
+  handle_->set_wrist_angles(0.0, now);
+  const btVector3 down = palm_basis.transpose() * btVector3(0, 0, -1);
+  const btVector3 across = grip_normal_in_palm_.cross(tip_axis_in_palm_);
+  return {double(down.dot(tip_axis_in_palm_)), double(down.dot(across))};
+}
 
 void ScenarioScene::step() {
   world_->stepSimulation(btScalar(dt_), 0, btScalar(dt_));

@@ -75,6 +75,10 @@ class ScenarioScene {
   double wrist_pitch() const { return pitch_; }
   void set_wrist_pitch(double pitch);
   void set_lift(double z);
+  // The direction of gravity in the patch plane (along the fingertip's cylinder axis, across it)
+  // with the wrist at `pitch` (roll 0), from the gripper's kinematics alone; for the predictions,
+  // before grasp(): it moves the wrist there and back.
+  InPlaneDirection gravity_in_patch(double pitch);
 
   // Relative to the left fingertip (the slide and turn since grasp(), speed and spin now), or
   // speed and spin relative to the given fingertip (slide and turn then 0).
@@ -91,6 +95,7 @@ class ScenarioScene {
 
  private:
   void record_trace();
+  void record_patch_frame_in_palm();
   void use_native_friction();
   // Unit vector along the line through both fingertips (zero if they coincide). Relative motion
   // along it is the fingertips' indentation changing, not slip, and is left out of speed and
@@ -112,6 +117,7 @@ class ScenarioScene {
   btRigidBody* tips_[2] = {nullptr, nullptr};
   plugin::FingertipDescription fingertip_;
   double contact_length_ = 0.0;
+  btVector3 tip_axis_in_palm_{0, 0, 1}, grip_normal_in_palm_{0, 1, 0};  // unit, palm frame
   double native_spinning_friction_ = 0.0, native_rolling_friction_ = 0.0;
   double mass_ = 0.0;
   double pitch_ = 0.0;
@@ -138,6 +144,13 @@ void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 // half), slide and turn, slipped (gross slip) and the ratio against `predicted_utilisation`.
 void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
                       ScenarioResult& result);
+
+// The fingertip with another limit surface, for the other surface's prediction.
+plugin::FingertipDescription with_limit_surface(plugin::FingertipDescription fingertip,
+                                                models::LimitSurfaceKind surface);
+// The angle of a direction in the patch plane from the cylinder axis, in [0, pi/2] (the surfaces
+// are symmetric about the axis and across it).
+double load_angle_from_axis(InPlaneDirection direction);
 
 // Default grip force (N) of a scenario when --grip-force is not given.
 double default_grip_force(Scenario scenario);

@@ -1,7 +1,8 @@
 // wrist-rotate (scenarios.hpp): the bar hangs below the grip axis and the wrist turns it about
 // the grip axis towards horizontal. Angle theta from hanging: the gravity moment on the pair is
-// W e sin(theta), the tangential load W at every angle. Prediction: the theta* at which the
-// ellipse is reached at the set grip force (wrist_rotate_onset_angle).
+// W e sin(theta), the tangential load W at every angle, its direction in the patch turning with the
+// wrist. Prediction: the theta* at which the fingertip's limit surface (ellipse or integrated) is
+// reached at the set grip force (wrist_rotate_onset_angle), the other surface's next to it.
 //
 // What is measured. Unlike release and pivot, slip here limits itself: past theta* the bar swings
 // back towards hanging as it slips (a pendulum with Coulomb friction at the grip), so the grasp
@@ -44,8 +45,19 @@ double bar_angle(const ScenarioScene& scene) {
 }  // namespace
 
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
-  const std::optional<double> predicted = wrist_rotate_onset_angle(
-      scene.fingertip(), scene.contact_length(), scene.weight(), result.offset, grip_force);
+  // The weight's direction in the patch when the bar hangs and when it is level (the wrist turned
+  // back by pi/2): the integrated surface of a hemicylinder depends on it.
+  const InPlaneDirection hanging = scene.gravity_in_patch(scene.wrist_pitch());
+  const InPlaneDirection level = scene.gravity_in_patch(scene.wrist_pitch() - 0.5 * std::numbers::pi);
+  const auto onset_on = [&](models::LimitSurfaceKind surface) {
+    return wrist_rotate_onset_angle(with_limit_surface(scene.fingertip(), surface),
+                                    scene.contact_length(), scene.weight(), result.offset,
+                                    grip_force, hanging, level);
+  };
+  const std::optional<double> on_ellipse = onset_on(models::LimitSurfaceKind::ellipse);
+  const std::optional<double> on_integrated = onset_on(models::LimitSurfaceKind::integrated);
+  const std::optional<double> predicted =
+      scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? on_ellipse : on_integrated;
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
   result.predicted = {{"half_width", capacity.half_width},
@@ -53,6 +65,9 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
                       {"pitch", capacity.pitch},
                       {"moment_capacity_pair", 2.0 * capacity.moment_limit}};
   if (predicted) result.predicted.insert(result.predicted.begin(), {"onset_angle_rad", *predicted});
+  if (on_ellipse) result.predicted.emplace_back("onset_angle_rad_ellipse", *on_ellipse);
+  if (on_integrated) result.predicted.emplace_back("onset_angle_rad_integrated", *on_integrated);
+  result.predicted.emplace_back("load_angle_from_axis_hanging_rad", load_angle_from_axis(hanging));
   scene.grasp(grip_force);
 
   const double start_pitch = scene.wrist_pitch();  // pi/2: hanging

@@ -99,6 +99,54 @@ TEST(SurfaceProjection, InsideSticksOutsideReachesTheNearestPointInTheMetric) {
   }
 }
 
+// A trial just outside the surface (the common case when a grasp reaches its limit: the load has
+// grown by a fraction of a percent in one step) in the metrics of real patches, whose spin entry
+// is hundreds of times the force entries and coupled to them: the projection lands next to the
+// trial, at the metric's nearest point. (The first recorded failure, from a hemisphere holding an
+// offset bar: a trial 1.0001 outside near the pure-moment pole was projected onto the pure-force
+// equator, and the grasp let go at 0.992 of its capacity.)
+TEST(SurfaceProjection, TrialJustOutsideLandsNextToIt) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), lb(std::log(0.05), std::log(50.0)),
+      log_excess(std::log(1e-4), std::log(0.05)), log_spin(std::log(10.0), std::log(1000.0));
+  for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
+    const IntegratedLimitSurface& s = IntegratedLimitSurface::shared(shape, 2.0);
+    double worst_excess = 0.0, worst_move = 0.0;
+    for (int n = 0; n < 40; ++n) {
+      const double log_beta = lb(rng);
+      // A patch at about 8.6 N, lambda a = 2.3 mm (mu N dt and lambda a mu N dt at dt = 1 ms).
+      const double F = 0.0086, M = 2.0e-5;
+      Eigen::Matrix3d K = 5.0 * Eigen::Matrix3d::Identity() + random_metric(rng);
+      K(2, 2) = std::exp(log_spin(rng));
+      K(1, 2) = K(2, 1) = 0.5 * u(rng) * std::sqrt(K(1, 1) * K(2, 2));
+      const Eigen::Vector3d direction = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      const double excess = std::exp(log_excess(rng));
+      const Eigen::Vector3d z = (1.0 + excess) * s.radius(direction, log_beta) * direction;
+      const Eigen::Vector3d scale(F, F, M);
+      const SurfaceProjection r = project_onto_integrated_surface(s, log_beta, K, z.cwiseProduct(scale), F, M);
+      ASSERT_TRUE(r.clamped);
+      const Eigen::Matrix3d Ks = scale.asDiagonal() * K * scale.asDiagonal();
+      const Eigen::Vector3d q = r.impulse.cwiseQuotient(scale);
+      const double found = (q - z).dot(Ks * (q - z));
+      const double best = brute_force(s, log_beta, Ks, z);
+      worst_excess = std::max(worst_excess, found / best - 1.0);
+      worst_move = std::max(worst_move, (q - z).norm() / (excess * z.norm()));
+      // Measured up to 3.1e-3 (the two tables' small disagreement, as above); the brute force often
+      // finds a worse point than the projection here, its grid being coarse against the distance.
+      EXPECT_LE(found, best * (1.0 + 1e-2)) << to_string(shape) << " case " << n << " excess " << excess;
+      // Measured up to 32 times the radial excess (the metric's nearest point lies along the
+      // surface when K' is anisotropic); the far side of the surface would be 1 / excess.
+      EXPECT_LE((q - z).norm(), 100.0 * excess * z.norm()) << to_string(shape) << " case " << n;
+      // KKT to 4.7e-6 (measured): Newton stops on the tables' interpolation at that level, a
+      // millionth of the limit.
+      const Eigen::Vector3d v = Ks * (z - q);
+      EXPECT_LT((s.point(v, log_beta) - q).norm(), 2e-5 * q.norm()) << to_string(shape) << " case " << n;
+    }
+    RecordProperty(std::string(to_string(shape)) + "_excess", std::to_string(worst_excess));
+    RecordProperty(std::string(to_string(shape)) + "_move_over_radial_excess", std::to_string(worst_move));
+  }
+}
+
 TEST(SurfaceProjection, NoFrictionGivesNoImpulse) {
   const IntegratedLimitSurface& s = IntegratedLimitSurface::shared(FingertipShape::hemisphere, 2.0);
   const SurfaceProjection r =

@@ -165,9 +165,10 @@ INSTANTIATE_TEST_SUITE_P(
 
 // --trace never replaces what is not a regular file (it writes a temporary file and renames it
 // over the target): a FIFO and a directory are refused before the simulation, and survive.
-// A gripper whose fingertips slide on the integrated limit surface is refused by simulate, whose
-// predictions are the ellipse's, rather than run against the wrong model.
-TEST(SimulateCli, RefusesIntegratedFingertipsItCannotPredict) {
+// A gripper whose fingertips slide on the integrated limit surface (the URDF's limit_surface
+// attribute) is simulated on it and predicted on it, the ellipse's prediction next to it;
+// --limit-surface overrides the URDF, and a surface it does not know is refused.
+TEST(SimulateCli, PredictsOnTheFingertipsLimitSurfaceAndShowsTheOther) {
   TemporaryDirectory dir;
   std::ifstream in(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
   std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -179,11 +180,28 @@ TEST(SimulateCli, RefusesIntegratedFingertipsItCannotPredict) {
   ASSERT_EQ(inserted, 2);  // both fingertips
   const auto path = dir.path() / "gripper_integrated.urdf";
   std::ofstream(path) << urdf;
-  const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--urdf", path.string()});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
-  EXPECT_NE(r.err.find("limit_surface"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("gripper_integrated.urdf"), std::string::npos) << r.err;
+  const auto pivot = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"simulate", "--scenario", "pivot", "--fingertip", "hemisphere",
+                                  "--urdf", path.string(), "--format", "json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_softfinger(args);
+  };
+  for (const std::string surface : {"integrated", "ellipse"}) {
+    const CliResult r = surface == "integrated" ? pivot({}) : pivot({"--limit-surface", "ellipse"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["fingertip"]["limit_surface"], surface);
+    const double own = j["predicted"]["onset_grip_force"];
+    EXPECT_EQ(own, j["predicted"]["onset_grip_force_" + surface].get<double>());
+    // The two surfaces give different onsets (the disc's integrated surface lies inside the
+    // ellipse at this load: 0.2 % more grip force).
+    EXPECT_GT(std::abs(j["predicted"]["onset_grip_force_ellipse"].get<double>() /
+                       j["predicted"]["onset_grip_force_integrated"].get<double>() - 1.0), 1e-3);
+  }
+  const CliResult bad = pivot({"--limit-surface", "paraboloid"});
+  EXPECT_EQ(bad.exit_code, 2);
+  ASSERT_EQ(bad.error_lines().size(), 1u) << bad.err;
+  EXPECT_NE(bad.err.find("--limit-surface"), std::string::npos) << bad.err;
 }
 
 TEST(SimulateCli, TraceRefusesATargetThatIsNotARegularFile) {

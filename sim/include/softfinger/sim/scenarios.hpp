@@ -77,6 +77,9 @@ struct ScenarioOptions {
   std::optional<double> k;             // overrides the URDF fingertips' k
   std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
   std::optional<double> offset;        // m, bar only: centre of mass from the grip point
+  // Overrides the URDF fingertips' limit surface (ellipse or integrated, docs/model.md sections 6
+  // and 10); the predictions are on the surface the fingertips have, and on the other one too.
+  std::optional<models::LimitSurfaceKind> limit_surface;
   double time_step = 1e-3;             // s
   // Bullet's solver settings (btContactSolverInfo), at Bullet's own defaults: 10 iterations,
   // warm starting on, split impulse on, the rows in their given order; and the solver's joint
@@ -174,9 +177,14 @@ std::string scenario_text(const ScenarioResult& result);
 void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path);
 
 // ---- Model predictions (scenario_predictions.cpp), all from models/ -----------------------------
+//
+// Each prediction is on the fingertip's own limit surface (FingertipDescription::limit_surface):
+// the ellipse of docs/model.md section 6, or the integrated surface of section 10, evaluated by
+// integration (models::LimitSurface::boundary_along), not by the solver's table. For both, call
+// with a copy of the fingertip whose limit_surface is switched.
 
-// One patch at normal force N: a = c N^gamma, beta = l / a (hemicylinder) or 1, lambda from
-// models::rectangle_pitch / disc_pitch, limits mu N and lambda a mu N (docs/model.md section 6).
+// One patch at normal force N: a = c N^gamma, beta = l / a (hemicylinder) or 1, lambda by
+// integration, limits mu N and lambda a mu N (docs/model.md section 6).
 struct PatchCapacity {
   double half_width = 0.0;  // a (m)
   double beta = 1.0;
@@ -191,15 +199,37 @@ PatchCapacity patch_capacity(const plugin::FingertipDescription& fingertip, doub
 // Ellipse utilisation of one patch carrying tangential force f_t (N) and moment m_z (N m).
 double ellipse_utilisation(const PatchCapacity& capacity, double tangential_force, double moment);
 
+// A direction in the patch plane: components along the hemicylinder's axis and across it (the
+// integrated surface's x and y; any length but zero). The disc's surface is the same in every
+// direction, and so is the ellipse.
+struct InPlaneDirection {
+  double along_axis = 1.0;
+  double across_axis = 0.0;
+};
+// The load one patch carries: tangential force f_t (N) in a direction, moment m_z (N m).
+struct PatchLoad {
+  double tangential_force = 0.0;
+  InPlaneDirection direction;
+  double moment = 0.0;
+};
+// The load's utilisation on the fingertip's limit surface at normal force N: its distance from the
+// origin over the surface's radius in its direction (the ellipse's level for the ellipse).
+double patch_utilisation(const plugin::FingertipDescription& fingertip, double contact_length,
+                         double normal_force, const PatchLoad& load);
+
 // release: N* = W / (2 mu), W = m g (N).
 double release_onset_force(double mu, double weight);
-// pivot: the N* where one patch carrying W / 2 and W e / 2 reaches the ellipse (bisection on N).
+// pivot: the N* where one patch carrying W / 2 (in load_direction) and W e / 2 reaches the
+// fingertip's limit surface (bisection on N).
 double pivot_onset_force(const plugin::FingertipDescription& fingertip, double contact_length,
-                         double weight, double offset);
+                         double weight, double offset, InPlaneDirection load_direction = {});
 // wrist-rotate: theta* (rad from hanging) at grip force N; empty if the grasp holds up to
-// horizontal (pi/2), 0 if it cannot even hold the weight.
+// horizontal (pi/2), 0 if it cannot even hold the weight. The weight's direction in the patch turns
+// with the wrist about the patch normal, from `hanging` (theta = 0) to `level` (theta = pi/2, at
+// right angles to it); only the integrated surface of a hemicylinder depends on it.
 std::optional<double> wrist_rotate_onset_angle(const plugin::FingertipDescription& fingertip,
                                                double contact_length, double weight, double offset,
-                                               double grip_force);
+                                               double grip_force, InPlaneDirection hanging = {},
+                                               InPlaneDirection level = {0.0, 1.0});
 
 }  // namespace softfinger::sim
