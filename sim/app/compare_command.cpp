@@ -26,6 +26,7 @@ struct CompareCommandOptions {
   std::string figure_format = "svg";
   softfinger::app::SolverOptions solver;  // --iterations, --joint-coupling
   int jobs = 0;
+  std::string limit_surface;  // empty: the URDFs'
 };
 
 void run(const CompareCommandOptions& options) {
@@ -40,6 +41,8 @@ void run(const CompareCommandOptions& options) {
   o.solver_iterations = options.solver.iterations;
   o.joint_coupling = options.solver.joint_coupling == "on";
   o.jobs = options.jobs;
+  if (!options.limit_surface.empty())
+    o.limit_surface = softfinger::models::parse_limit_surface(options.limit_surface);
   // On a terminal one line rewritten in place; into a file or pipe one line per simulation.
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   o.progress = [terminal](int done, int total, const std::string& what) {
@@ -73,6 +76,7 @@ void setup_compare(CLI::App& parent) {
   command->add_option("--offset", options->offset, "Bar centre-of-mass offset of the table (m)")
       ->capture_default_str();
   softfinger::app::add_solver_options(*command, options->solver);
+  softfinger::app::add_limit_surface_option(*command, options->limit_surface);
   command
       ->add_option("--jobs", options->jobs,
                    "Simulations run at once, 1 to 256 (0: one per hardware thread; the results do "

@@ -24,6 +24,9 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr int kCurvePoints = 60;
 constexpr double kLargestGripForce = 20.0;  // N, the gripper URDFs' <limit effort>
 constexpr double kLargestOffset = 0.14;     // m, inside the 300 mm bar
+// The integrated torque capacity's bisection stops at this relative width: far below what a
+// figure shows.
+constexpr double kMomentBracket = 1e-7;
 
 // One simulation of the comparison.
 struct Request {
@@ -119,6 +122,7 @@ class Runner {
     o.solver_iterations = options_.solver_iterations;
     o.joint_coupling = options_.joint_coupling;
     o.friction = r.friction;
+    o.limit_surface = options_.limit_surface;
     return o;
   }
   static std::string label(const Request& r) {
@@ -146,7 +150,12 @@ std::optional<double> measured(const ScenarioResult& r, const std::string& name)
 }
 
 CompareEntry entry(const ScenarioResult& r, const std::string& name) {
-  return {named(r.predicted, name), measured(r, name), std::nullopt, false};
+  CompareEntry e;
+  e.predicted = named(r.predicted, name);
+  e.measured = measured(r, name);
+  e.predicted_ellipse = named(r.predicted, name + "_ellipse");
+  e.predicted_integrated = named(r.predicted, name + "_integrated");
+  return e;
 }
 
 // The grip-force ramps report a grasp that slips before they start as slipped_at_start_*.
@@ -157,10 +166,41 @@ void set_native(CompareEntry& e, const ScenarioResult* native, const std::string
                               named(native->measured, "slipped_at_start_grip_force").has_value();
 }
 
-// Moment the pair holds with the weight shared as tangential load (docs/model.md section 6).
-double torque_capacity(const ShapeComparison& s, double weight, double grip_force) {
-  const PatchCapacity cap = patch_capacity(s.fingertip, s.contact_length, grip_force);
-  return 2.0 * models::EllipticLimitSurface{cap.force_limit, cap.moment_limit}.moment_at(0.5 * weight);
+plugin::FingertipDescription on_surface(plugin::FingertipDescription fingertip,
+                                        models::LimitSurfaceKind surface) {
+  fingertip.limit_surface = surface;
+  return fingertip;
+}
+
+// Moment the pair holds with the weight shared as tangential load, each patch carrying W / 2 in
+// `direction`: on the ellipse 2 lambda a mu N sqrt(1 - (W / (2 mu N))^2) (docs/model.md section 6);
+// on the integrated surface (section 10) by bisection on the moment with the surface's radius by
+// integration (patch_utilisation).
+double torque_capacity(const plugin::FingertipDescription& fingertip, double contact_length,
+                       double weight, double grip_force, InPlaneDirection direction) {
+  const PatchCapacity cap = patch_capacity(fingertip, contact_length, grip_force);
+  if (fingertip.limit_surface == models::LimitSurfaceKind::ellipse)
+    return 2.0 * models::EllipticLimitSurface{cap.force_limit, cap.moment_limit}.moment_at(0.5 * weight);
+  if (!(0.5 * weight < cap.force_limit)) return 0.0;
+  const auto utilisation = [&](double moment) {
+    return patch_utilisation(fingertip, contact_length, grip_force, {0.5 * weight, direction, moment});
+  };
+  double low = 0.0, high = cap.moment_limit;
+  while (utilisation(high) <= 1.0) low = high, high *= 2.0;
+  while (high - low > kMomentBracket * high) {
+    const double mid = 0.5 * (low + high);
+    (utilisation(mid) <= 1.0 ? low : high) = mid;
+  }
+  return low + high;  // twice the patch's moment
+}
+
+models::LimitSurfaceKind other_surface(models::LimitSurfaceKind surface) {
+  return surface == models::LimitSurfaceKind::ellipse ? models::LimitSurfaceKind::integrated
+                                                       : models::LimitSurfaceKind::ellipse;
+}
+
+std::string surface_title(models::LimitSurfaceKind surface) {
+  return surface == models::LimitSurfaceKind::ellipse ? "ellipse" : "integrated surface";
 }
 
 int colour(models::FingertipShape shape) {
@@ -207,6 +247,7 @@ CompareResult run_compare(const CompareOptions& options) {
   angle_panel.x_label = "centre-of-mass offset e (mm)";
   angle_panel.y_label = "slip angle from hanging (deg)";
   double weight = 0.0;
+  std::vector<PlotSeries> other_torque, other_angle;  // the other surface's model curves
 
   const models::FingertipShape shapes[] = {models::FingertipShape::hemicylinder,
                                            models::FingertipShape::hemisphere};
@@ -220,6 +261,7 @@ CompareResult run_compare(const CompareOptions& options) {
                runner.native(Scenario::release, s.shape, std::nullopt, std::nullopt),
                "onset_grip_force");
 
+    InPlaneDirection pivot_direction, wrist_hanging, wrist_level;  // the weight in the patch
     PlotSeries torque_measured{shape_name(s.shape) + " measured (pivot onsets)",
                                SeriesStyle::integrated,
                                colour(s.shape),
@@ -228,6 +270,7 @@ CompareResult run_compare(const CompareOptions& options) {
       const ScenarioResult& pivot = runner.run(Scenario::pivot, s.shape, std::nullopt, e);
       s.fingertip = pivot.fingertip;
       s.contact_length = pivot.contact_length;
+      pivot_direction = pivot.weight_direction;
       result.mass = pivot.mass;
       weight = pivot.mass * kGravity;
       if (e == options.offset) {
@@ -244,6 +287,8 @@ CompareResult run_compare(const CompareOptions& options) {
     for (const double e : wrist_offsets) {
       const ScenarioResult& wrist =
           runner.run(Scenario::wrist_rotate, s.shape, options.grip_force, e);
+      wrist_hanging = wrist.weight_direction;
+      wrist_level = wrist.weight_direction_level;
       if (e == options.offset) {
         s.wrist_angle = entry(wrist, "onset_angle_rad");
         set_native(s.wrist_angle,
@@ -258,32 +303,42 @@ CompareResult run_compare(const CompareOptions& options) {
         models::SoftFingerLaw(s.fingertip, models::PitchSource::integration).pitch(1.0);
     s.physical = patch_capacity(s.fingertip, s.contact_length, options.grip_force);
 
-    // Model curves, from just above the release onset (no torque capacity below it).
-    PlotSeries torque_model{
-        shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
-    const double lowest = release_onset_force(s.fingertip.mu, weight);
-    for (int j = 0; j < kCurvePoints; ++j) {
-      const double N =
-          lowest * std::pow(kLargestGripForce / lowest, double(j) / (kCurvePoints - 1));
-      torque_model.points.push_back({N, torque_capacity(s, weight, N)});
+    // Model curves on both surfaces, the fingertips' own first (with the measured points), the
+    // other's after both shapes.
+    for (const models::LimitSurfaceKind surface : {s.fingertip.limit_surface, other_surface(s.fingertip.limit_surface)}) {
+      const plugin::FingertipDescription tip = on_surface(s.fingertip, surface);
+      const SeriesStyle style = surface == models::LimitSurfaceKind::ellipse ? SeriesStyle::ellipse : SeriesStyle::profile;
+      const std::string title = shape_name(s.shape) + " model, " + surface_title(surface);
+      // From just above the release onset (no torque capacity below it).
+      PlotSeries torque_model{title, style, colour(s.shape), {}};
+      const double lowest = release_onset_force(s.fingertip.mu, weight);
+      for (int j = 0; j < kCurvePoints; ++j) {
+        const double N = lowest * std::pow(kLargestGripForce / lowest, double(j) / (kCurvePoints - 1));
+        torque_model.points.push_back({N, torque_capacity(tip, s.contact_length, weight, N, pivot_direction)});
+      }
+      // theta* reaches 90 degrees at e_min = M_cap / W (the weight then in its level direction):
+      // from there, denser where theta* changes fast.
+      PlotSeries angle_model{title, style, colour(s.shape), {}};
+      const double smallest =
+          torque_capacity(tip, s.contact_length, weight, options.grip_force, wrist_level) / weight;
+      angle_model.points.push_back({1e3 * smallest, 90.0});
+      for (int j = 1; j < kCurvePoints; ++j) {
+        const double e = smallest * std::pow(kLargestOffset / smallest, double(j) / (kCurvePoints - 1));
+        if (const auto angle = wrist_rotate_onset_angle(tip, s.contact_length, weight, e, options.grip_force,
+                                                        wrist_hanging, wrist_level))
+          angle_model.points.push_back({1e3 * e, *angle / kDegree});
+      }
+      const bool own = surface == s.fingertip.limit_surface;
+      (own ? torque_panel.series : other_torque).push_back(std::move(torque_model));
+      (own ? angle_panel.series : other_angle).push_back(std::move(angle_model));
+      if (own) {
+        torque_panel.series.push_back(std::move(torque_measured));
+        angle_panel.series.push_back(std::move(angle_measured));
+      }
     }
-    // theta* reaches 90 degrees at e_min = M_cap / W: from there, denser where theta* changes fast.
-    PlotSeries angle_model{
-        shape_name(s.shape) + " model", SeriesStyle::ellipse, colour(s.shape), {}};
-    const double smallest = torque_capacity(s, weight, options.grip_force) / weight;
-    angle_model.points.push_back({1e3 * smallest, 90.0});
-    for (int j = 1; j < kCurvePoints; ++j) {
-      const double e =
-          smallest * std::pow(kLargestOffset / smallest, double(j) / (kCurvePoints - 1));
-      if (const auto angle = wrist_rotate_onset_angle(s.fingertip, s.contact_length, weight, e,
-                                                      options.grip_force))
-        angle_model.points.push_back({1e3 * e, *angle / kDegree});
-    }
-    torque_panel.series.push_back(std::move(torque_model));
-    torque_panel.series.push_back(std::move(torque_measured));
-    angle_panel.series.push_back(std::move(angle_model));
-    angle_panel.series.push_back(std::move(angle_measured));
   }
+  for (PlotSeries& series : other_torque) torque_panel.series.push_back(std::move(series));
+  for (PlotSeries& series : other_angle) angle_panel.series.push_back(std::move(series));
   angle_panel.y_range = {0.0, 90.0};
   result.torque_figure = {"torque-capacity",
                           "Hemicylinder against hemisphere: torque capacity",
@@ -329,6 +384,12 @@ nlohmann::json entry_json(const CompareEntry& e) {
   };
   nlohmann::json out = {{"predicted", number(e.predicted)}, {"measured", number(e.measured)}};
   out["ratio"] = ratio_json(e.predicted, e.measured);
+  out["predicted_ellipse"] = number(e.predicted_ellipse);
+  out["predicted_integrated"] = number(e.predicted_integrated);
+  // How far the paper's ellipse moves the prediction: ellipse / integrated - 1.
+  out["ellipse_shift"] = ratio_json(e.predicted_integrated, e.predicted_ellipse).is_null()
+                             ? nlohmann::json(nullptr)
+                             : json_number(*e.predicted_ellipse / *e.predicted_integrated - 1.0);
   out["native"] = number(e.native);
   out["native_ratio"] = ratio_json(e.predicted, e.native);
   out["native_slipped_at_start"] = e.native_slipped_at_start;
@@ -363,6 +424,32 @@ std::string compare_text(const CompareResult& r) {
       {"scenario", "cyl pred", "cyl meas", "cyl ratio", "cyl native", "nat ratio", "sph pred",
        "sph meas", "sph ratio", "sph native", "nat ratio"},
       rows);
+  text += "\n";
+  std::vector<std::vector<std::string>> surface_rows;
+  const auto add_surfaces = [&](const std::string& what, const CompareEntry ShapeComparison::*field,
+                                double scale, int decimals) {
+    std::vector<std::string> row{what};
+    for (const ShapeComparison* shape : {&c, &s}) {
+      const CompareEntry& e = shape->*field;
+      row.push_back(cell(e.predicted_ellipse, scale, decimals));
+      row.push_back(cell(e.predicted_integrated, scale, decimals));
+      row.push_back(e.predicted_ellipse && e.predicted_integrated && *e.predicted_integrated != 0.0
+                        ? fixed_number(100.0 * (*e.predicted_ellipse / *e.predicted_integrated - 1.0), 2) + " %"
+                        : "-");
+    }
+    surface_rows.push_back(std::move(row));
+  };
+  add_surfaces("release: grip force at slip (N)", &ShapeComparison::release_force, 1.0, 4);
+  add_surfaces("pivot e=" + fixed_number(1e3 * r.options.offset, 0) + " mm: grip force (N)",
+               &ShapeComparison::pivot_force, 1.0, 4);
+  add_surfaces("wrist-rotate N=" + fixed_number(r.options.grip_force, 1) + " N: angle (deg)",
+               &ShapeComparison::wrist_angle, 1.0 / kDegree, 2);
+  text += format_text_table(
+      "The paper's ellipse against the integrated surface (docs/model.md section 10): predicted "
+      "onsets, and how far the ellipse moves them (ellipse / integrated - 1); the fingertips slid on "
+      "the " + surface_title(c.fingertip.limit_surface),
+      {"scenario", "cyl ellipse", "cyl integr.", "cyl shift", "sph ellipse", "sph integr.", "sph shift"},
+      surface_rows);
   text += "\n";
   const double area_c = std::numbers::pi * c.normalised_pitch / 4.0;
   const double area_s = std::numbers::pi * s.normalised_pitch / 4.0;

@@ -12,7 +12,7 @@ namespace softfinger::sim::detail {
 
 void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double offset = result.offset;
-  const InPlaneDirection load_direction = scene.gravity_in_patch(scene.wrist_pitch());
+  const InPlaneDirection load_direction = result.weight_direction;
   const auto onset_on = [&](models::LimitSurfaceKind surface) {
     return pivot_onset_force(with_limit_surface(scene.fingertip(), surface), scene.contact_length(),
                              scene.weight(), offset, load_direction);

@@ -9,9 +9,12 @@ void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result
   const double predicted = release_onset_force(scene.fingertip().mu, scene.weight());
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
+  // Without a moment both surfaces end at the same force limit mu N: one prediction for both.
   result.predicted = {{"onset_grip_force", predicted},
                       {"half_width", capacity.half_width},
-                      {"beta", capacity.beta}};
+                      {"beta", capacity.beta},
+                      {"onset_grip_force_ellipse", predicted},
+                      {"onset_grip_force_integrated", predicted}};
   scene.grasp(grip_force);
   // Floor: a tenth of the prediction, far below any plausible onset (a grasp that holds there
   // is reported as no onset, which the tests flag).

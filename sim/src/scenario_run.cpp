@@ -82,6 +82,7 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.friction = options.friction;
   result.native_spinning_friction = scene.native_spinning_friction();
   result.native_rolling_friction = scene.native_rolling_friction();
+  result.weight_direction = result.weight_direction_level = scene.gravity_in_patch(scene.wrist_pitch());
   switch (options.scenario) {
     case Scenario::hold:
       detail::run_hold(scene, grip_force, result);
@@ -140,6 +141,8 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"split_impulse", r.split_impulse},
                    {"randomize_order", r.randomize_order},
                    {"joint_coupling", r.joint_coupling}};
+  out["weight_direction_in_patch"] = {{"along_axis", json_number(r.weight_direction.along_axis)},
+                                      {"across_axis", json_number(r.weight_direction.across_axis)}};
   out["predicted"] = values_json(r.predicted);
   out["measured"] = values_json(r.measured);
   out["ratio"] = r.ratio ? json_number(*r.ratio) : nlohmann::json(nullptr);

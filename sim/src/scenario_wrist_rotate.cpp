@@ -47,8 +47,9 @@ double bar_angle(const ScenarioScene& scene) {
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   // The weight's direction in the patch when the bar hangs and when it is level (the wrist turned
   // back by pi/2): the integrated surface of a hemicylinder depends on it.
-  const InPlaneDirection hanging = scene.gravity_in_patch(scene.wrist_pitch());
+  const InPlaneDirection hanging = result.weight_direction;
   const InPlaneDirection level = scene.gravity_in_patch(scene.wrist_pitch() - 0.5 * std::numbers::pi);
+  result.weight_direction_level = level;
   const auto onset_on = [&](models::LimitSurfaceKind surface) {
     return wrist_rotate_onset_angle(with_limit_surface(scene.fingertip(), surface),
                                     scene.contact_length(), scene.weight(), result.offset,

@@ -33,6 +33,14 @@ void check_OnsetsAgreeWithTheModels() {
     EXPECT_NEAR(*s.release_force.measured / *s.release_force.predicted, 1.0, 0.01);
     EXPECT_NEAR(*s.pivot_force.measured / *s.pivot_force.predicted, 1.0, 0.01);
     ASSERT_TRUE(s.wrist_angle.predicted && s.wrist_angle.measured);
+    // The URDFs' fingertips slide on the ellipse: its predictions are the table's, the integrated
+    // surface's stand next to them; without a moment (release) the two are the same.
+    for (const sim::CompareEntry* e : {&s.release_force, &s.pivot_force, &s.wrist_angle}) {
+      ASSERT_TRUE(e->predicted_ellipse && e->predicted_integrated);
+      EXPECT_EQ(*e->predicted, *e->predicted_ellipse);
+    }
+    EXPECT_EQ(*s.release_force.predicted_ellipse, *s.release_force.predicted_integrated);
+    EXPECT_NE(*s.pivot_force.predicted_ellipse, *s.pivot_force.predicted_integrated);
   }
 }
 
@@ -69,7 +77,9 @@ void check_NormalisedAndPhysicalComparisonsComeFromTheModels() {
 
 void check_TorqueFigureMeasuredPointsLieOnTheModelCurves() {
   const sim::PlotPanel& panel = compare_result().torque_figure.panels.at(0);
-  ASSERT_EQ(panel.series.size(), 4u);  // model and measured for each shape
+  // Model (the fingertips' surface, the ellipse) and measured for each shape, then the other
+  // surface's model curves.
+  ASSERT_EQ(panel.series.size(), 6u);
   for (int shape = 0; shape < 2; ++shape) {
     const sim::PlotSeries& model = panel.series[2 * shape];
     const sim::PlotSeries& measured = panel.series[2 * shape + 1];
@@ -94,7 +104,7 @@ void check_TorqueFigureMeasuredPointsLieOnTheModelCurves() {
 void check_SlipAngleMeasuredPointsLieOnTheModelCurves() {
   const sim::CompareResult& r = compare_result();
   const sim::PlotPanel& panel = r.angle_figure.panels.at(0);
-  ASSERT_EQ(panel.series.size(), 4u);
+  ASSERT_EQ(panel.series.size(), 6u);
   for (int shape = 0; shape < 2; ++shape) {
     const sim::ShapeComparison& s = r.shapes[shape];
     const sim::PlotSeries& measured = panel.series[2 * shape + 1];
@@ -106,6 +116,32 @@ void check_SlipAngleMeasuredPointsLieOnTheModelCurves() {
       // Wrist-rotate within 2 % (scenario_wrist_rotate_test.cpp has the margins).
       EXPECT_NEAR(degrees * std::numbers::pi / 180.0 / *predicted, 1.0, 0.02)
           << measured.title << " at e = " << e_mm << " mm";
+    }
+  }
+}
+
+// The integrated surface's torque curve, checked from its definition by integration: at each
+// plotted (N, moment of the pair), one patch carrying half of each (the weight along the
+// hemicylinder's axis: the gripper holds the bar with that axis vertical) is on the surface.
+void check_IntegratedTorqueCurveLiesOnTheIntegratedSurface() {
+  const sim::CompareResult& r = compare_result();
+  const sim::PlotPanel& panel = r.torque_figure.panels.at(0);
+  ASSERT_EQ(panel.series.size(), 6u);
+  const double W = r.mass * sim::kGravity;
+  for (int shape = 0; shape < 2; ++shape) {
+    const sim::ShapeComparison& s = r.shapes[shape];
+    const sim::PlotSeries& curve = panel.series[4 + shape];
+    EXPECT_NE(curve.title.find("integrated"), std::string::npos) << curve.title;
+    ASSERT_GE(curve.points.size(), 30u);
+    for (std::size_t i = 1; i < curve.points.size(); i += 7) {
+      const auto [N, moment] = curve.points[i];
+      const sim::PatchCapacity cap = sim::patch_capacity(s.fingertip, s.contact_length, N);
+      const bool rectangle = s.shape == models::FingertipShape::hemicylinder;
+      const models::LimitSurface surface =
+          models::LimitSurface::for_shape(s.shape, s.fingertip.k, rectangle ? cap.beta : 1.0);
+      const models::Wrench q{0.5 * W / cap.force_limit, 0.0, 0.5 * moment / (cap.half_width * cap.force_limit)};
+      const models::Wrench w = surface.boundary_along(q);
+      EXPECT_NEAR(std::hypot(q.fx, q.mz) / std::hypot(w.fx, w.mz), 1.0, 1e-6) << curve.title << " at N = " << N;
     }
   }
 }
@@ -131,6 +167,10 @@ TEST(Compare, TableAndFiguresAgreeWithTheModels) {
   {
     SCOPED_TRACE("SlipAngleMeasuredPointsLieOnTheModelCurves");
     check_SlipAngleMeasuredPointsLieOnTheModelCurves();
+  }
+  {
+    SCOPED_TRACE("IntegratedTorqueCurveLiesOnTheIntegratedSurface");
+    check_IntegratedTorqueCurveLiesOnTheIntegratedSurface();
   }
 }
 
@@ -162,9 +202,31 @@ TEST(Compare, ResultDoesNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(one, three);
 }
 
+// With the fingertips on the integrated surface every onset is measured against that surface's
+// prediction (measured: release -0.11 %, pivot -0.19 % and 0.00 %, wrist-rotate +0.37 % and
+// +0.57 %), and the ellipse's stands next to it.
+TEST(CompareCli, OnTheIntegratedSurface) {
+  const CliResult r = run_softfinger({"compare", "--limit-surface", "integrated", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  int ratios = 0;
+  for (const auto& [shape, rows] : j.at("shapes").items()) {
+    EXPECT_EQ(rows.at("fingertip").at("limit_surface"), "integrated") << shape;
+    for (const auto& [name, row] : rows.items())
+      if (row.is_object() && row.contains("ratio") && row.at("ratio").is_number()) {
+        ++ratios;
+        EXPECT_NEAR(row.at("ratio").get<double>(), 1.0, 0.01) << shape << " " << name;
+        EXPECT_EQ(row.at("predicted"), row.at("predicted_integrated")) << shape << " " << name;
+        EXPECT_TRUE(row.at("predicted_ellipse").is_number()) << shape << " " << name;
+      }
+  }
+  EXPECT_EQ(ratios, 6);
+}
+
 TEST(CompareCli, RefusesBadArguments) {
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"--offset", "-0.01"}, {"--iterations", "0"}, {"--joint-coupling", "maybe"},
+        {"--limit-surface", "paraboloid"},
         {"--jobs", "-1"}, {"--grip-force", "21"}, {"--grip-force", "1e9"}}) {
     std::vector<std::string> args = {"compare"};
     args.insert(args.end(), bad.begin(), bad.end());

@@ -12,6 +12,9 @@
 //                    (model curve), and the measured pivot onsets (N*, W e) at several offsets
 //   slip angle       per shape, theta*(e) of wrist-rotate at the grip force (model curve) and the
 //                    measured angles at several offsets
+// Both figures draw each model curve on the paper's ellipse and on the integrated surface
+// (docs/model.md section 10), and the text has a table of how far the ellipse moves each
+// predicted onset.
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -34,6 +37,9 @@ struct CompareOptions {
   // The scenarios' solver settings (ScenarioOptions).
   int solver_iterations = ScenarioOptions{}.solver_iterations;
   bool joint_coupling = ScenarioOptions{}.joint_coupling;
+  // The fingertips' limit surface in the simulations (ellipse or integrated); empty: the URDFs'.
+  // Both surfaces' predictions are reported either way.
+  std::optional<models::LimitSurfaceKind> limit_surface;
   // The native columns (each table scenario once more with Bullet's own friction).
   bool native_columns = true;
   // Threads for the simulations (independent and each deterministic, so the result does not
@@ -46,6 +52,8 @@ struct CompareOptions {
 
 struct CompareEntry {
   std::optional<double> predicted, measured;  // empty: no onset predicted / found
+  // The prediction on each limit surface (predicted is the one the fingertips slide on).
+  std::optional<double> predicted_ellipse, predicted_integrated;
   // The same scenario with Bullet's own friction (ScenarioOptions::friction native); empty: no
   // onset found, or (native_slipped_at_start) the grasp was already slipping when the ramp began.
   std::optional<double> native;

@@ -107,6 +107,13 @@ struct ScenarioOptions {
   bool record_trace = false;
 };
 
+// A direction in the patch plane: components along the hemicylinder's axis and across it (the
+// integrated surface's x and y; any length but zero). The disc's surface is the same in every
+// direction, and so is the ellipse.
+struct InPlaneDirection {
+  double along_axis = 1.0;
+  double across_axis = 0.0;
+};
 // One row of the time series (--trace).
 struct TracePatch {
   double normal_force = 0.0;      // N
@@ -149,6 +156,10 @@ struct ScenarioResult {
   // deeper than R/5: interference, not a soft contact); the JSON's "outside_model" is their
   // number > 0.
   long steps_outside_model = 0;
+  // The weight's direction in the patch plane (gravity_in_patch of the scene) at the start of the
+  // scenario and, for wrist-rotate, with the bar level: what the integrated surface of a
+  // hemicylinder depends on.
+  InPlaneDirection weight_direction, weight_direction_level;
   NamedValues predicted;
   NamedValues measured;
   // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for
@@ -199,13 +210,6 @@ PatchCapacity patch_capacity(const plugin::FingertipDescription& fingertip, doub
 // Ellipse utilisation of one patch carrying tangential force f_t (N) and moment m_z (N m).
 double ellipse_utilisation(const PatchCapacity& capacity, double tangential_force, double moment);
 
-// A direction in the patch plane: components along the hemicylinder's axis and across it (the
-// integrated surface's x and y; any length but zero). The disc's surface is the same in every
-// direction, and so is the ellipse.
-struct InPlaneDirection {
-  double along_axis = 1.0;
-  double across_axis = 0.0;
-};
 // The load one patch carries: tangential force f_t (N) in a direction, moment m_z (N m).
 struct PatchLoad {
   double tangential_force = 0.0;
