@@ -228,9 +228,12 @@ const IntegratedLimitSurface& IntegratedLimitSurface::shared(FingertipShape shap
 // P at twist angles from the 4 x 4 integrated twists around them (a uniform grid in azimuth and
 // elevation); twists beyond the octant's faces and the pole are mirrored (each P_i changes sign
 // with u_i; past the pole u_x and u_y both flip).
-Eigen::Vector3d IntegratedLimitSurface::slice_point(const std::vector<Eigen::Vector3d>& points, double azimuth,
-                                                    double elevation, Eigen::Vector3d* d_azimuth,
-                                                    Eigen::Vector3d* d_elevation) const {
+// The 4 x 4 twist nodes around the angles are folded into the octant once and blended over the
+// (up to four) beta slices node by node, as octant_radius does: one set of angle weights for all
+// slices.
+Eigen::Vector3d IntegratedLimitSurface::blended_point(int first_slice, const double slice_weights[4],
+                                                      double azimuth, double elevation, Eigen::Vector3d* d_azimuth,
+                                                      Eigen::Vector3d* d_elevation) const {
   const int na = grid_.twist_azimuths, ne = grid_.twist_elevations;
   const double ha = kQuarter / (na - 1), he = kQuarter / (ne - 1);
   double ta, te, wa[4], we[4], da[4], de[4];
@@ -259,7 +262,10 @@ Eigen::Vector3d IntegratedLimitSurface::slice_point(const std::vector<Eigen::Vec
         j = 2 * (na - 1) - j;
         sign.x() = -sign.x();
       }
-      const Eigen::Vector3d node = sign.cwiseProduct(points[i * na + j]);
+      Eigen::Vector3d node = Eigen::Vector3d::Zero();
+      for (int b = 0; b < 4; ++b)
+        if (slice_weights[b] != 0.0) node += slice_weights[b] * slices_[first_slice + b].points[i * na + j];
+      node = sign.cwiseProduct(node);
       value += wa[a] * we[e] * node;
       by_azimuth += da[a] * we[e] * node;
       by_elevation += wa[a] * de[e] * node;
@@ -281,14 +287,8 @@ Eigen::Vector3d IntegratedLimitSurface::point(const Eigen::Vector3d& twist, doub
   octant_angles(a, azimuth, elevation);
   double w[4];
   const int first = beta_stencil(log_beta, w);
-  Eigen::Vector3d value = Eigen::Vector3d::Zero(), by_azimuth = value, by_elevation = value;
-  for (int b = 0; b < 4; ++b) {
-    if (w[b] == 0.0) continue;
-    Eigen::Vector3d da, de;
-    value += w[b] * slice_point(slices_[first + b].points, azimuth, elevation, &da, &de);
-    by_azimuth += w[b] * da;
-    by_elevation += w[b] * de;
-  }
+  Eigen::Vector3d by_azimuth, by_elevation;
+  const Eigen::Vector3d value = blended_point(first, w, azimuth, elevation, &by_azimuth, &by_elevation);
   Eigen::Vector3d sign;
   for (int i = 0; i < 3; ++i) sign(i) = twist(i) < 0.0 ? -1.0 : 1.0;
   if (jacobian != nullptr) {

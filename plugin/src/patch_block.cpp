@@ -73,18 +73,17 @@ Eigen::Vector3d PatchBlock::warm_start(const Eigen::Vector3d& previous, const Li
 Eigen::Vector3d PatchBlock::solve(const Eigen::Vector3d& twist, const Limit& limit) {
   if (!active) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d trial = impulse - inverse_effective_mass * twist;
-  if (limit.force > 0.0 && limit.moment > 0.0 && limit.inside(trial)) {  // stick: the common case
-    const Eigen::Vector3d delta = trial - impulse;
-    impulse = trial;
-    clamped = false;
-    return delta;
-  }
   Eigen::Vector3d projected;
   if (limit.surface != nullptr) {
+    // The projection makes the stick test itself (one level of the radial table).
     const SurfaceProjection p = project_onto_integrated_surface(*limit.surface, limit.log_beta, effective_mass, trial,
-                                                                limit.force, limit.moment);
+                                                                limit.force, limit.moment, sliding_twist);
     projected = p.impulse;
     clamped = p.clamped;
+    if (p.twist.squaredNorm() > 0.0) sliding_twist = p.twist;
+  } else if (limit.force > 0.0 && limit.moment > 0.0 && limit.inside(trial)) {  // stick: the common case
+    projected = trial;
+    clamped = false;
   } else {
     const EllipsoidProjection p = project_onto_limit_ellipsoid(effective_mass, trial, limit.force, limit.moment);
     projected = p.impulse;

@@ -245,11 +245,7 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     }
   }
   gather_grasps();
-  integrated_patches_ = false;
-  for (Patch& patch : patches_) {
-    prepare_patch(patch, info);
-    integrated_patches_ = integrated_patches_ || patch.surface != nullptr;
-  }
+  for (Patch& patch : patches_) prepare_patch(patch, info);
   prepare_grasps(info);
 }
 
@@ -712,12 +708,6 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
     if (!solve_grasp(grasp, info.m_timeStep)) continue;
     for (int i = 0; i < grasp.patch_count; ++i) patches_[grasp.patches[i]].held = true;
   }
-  // On the integrated surface the sliding patches on one object converge more slowly one after
-  // the other than on the ellipse: where the surface is nearly flat a small change of twist moves
-  // the friction far. A second pass over their blocks (no Bullet rows; measured: a hemicylinder
-  // pinch sliding 44 degrees off the normal at 10 iterations with one pass, 0.3 with two) does it.
-  const int passes = integrated_patches_ ? 2 : 1;
-  for (int pass = 0; pass < passes; ++pass) {
   for (Patch& patch : patches_) {
     if (!patch.block.active || patch.held) continue;
     const double impulse = normal_impulse(patch);
@@ -736,7 +726,6 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
     if (error != nullptr) error->noalias() += patch.support.coupling.transpose() * delta;
     // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
     residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
-  }
   }
   carry_pending();
   return btScalar(residual);

@@ -5,10 +5,103 @@
 #include <cmath>
 
 namespace softfinger::plugin {
+namespace {
+
+// One state of Newton's method on R(v) = v + K'(P(v) - z) (surface_projection.hpp).
+struct NewtonState {
+  Eigen::Vector3d v, P, R;
+  Eigen::Matrix3d dP;  // dP/dv at v
+};
+
+class Projection {
+ public:
+  Projection(const models::IntegratedLimitSurface& surface, double log_beta, const Eigen::Matrix3d& Ks,
+             const Eigen::Vector3d& z)
+      : surface_(surface), log_beta_(log_beta), Ks_(Ks), z_(z), size_of_twists_((Ks * z).norm()) {}
+
+  NewtonState at(const Eigen::Vector3d& v) const {
+    NewtonState s;
+    s.v = v;
+    s.P = surface_.point(v, log_beta_, &s.dP);
+    s.R = v + Ks_ * (s.P - z_);
+    return s;
+  }
+
+  // From a previous twist's direction u: P(c u) = P(u) for any c > 0, and the c that best satisfies
+  // R = 0 along u is c = u . K'(z - P(u)) / |u|^2. False if c <= 0 (u points to the far side).
+  bool start_from_direction(const Eigen::Vector3d& u, NewtonState& s) const {
+    s = at(u);
+    const double c = u.dot(Ks_ * (z_ - s.P)) / u.squaredNorm();
+    if (!(c > 0.0)) return false;
+    s.v = c * u;
+    s.dP /= c;  // P depends on the direction only: dP/dv scales as 1 / |v|
+    s.R = s.v + Ks_ * (s.P - z_);
+    return true;
+  }
+
+  // The solution for a trial just outside. There q* is near the radial point z / level, the twist
+  // is along that point's normal n and z - q* = c K'^-1 n, whose component along n is
+  // n . (z - z / level): c = n . (z - z / level) / (n^T K'^-1 n). (Starting from K' (z - z / level)
+  // instead, the twist's direction is K' z's, which for an anisotropic K' can be far from any
+  // normal nearby: Newton then lands on the far side of the surface.)
+  NewtonState start_near_radial_point(double level) const {
+    Eigen::Vector3d normal;
+    surface_.level(z_, log_beta_, &normal);
+    const Eigen::Vector3d radial = z_ / level;
+    const double normal_mobility = normal.dot(Eigen::LDLT<Eigen::Matrix3d>(Ks_).solve(normal));
+    Eigen::Vector3d v = normal * (normal.dot(z_ - radial) / normal_mobility);
+    if (!(normal_mobility > 0.0) || !(v.squaredNorm() > 0.0)) v = Ks_ * (z_ - radial);
+    return at(v);
+  }
+
+  // Converged when |R| is below 1e-8 of the twist (the impulse then has about that relative error,
+  // far below float Bullet) or 1e-12 of |K' z|, the size of the twists involved. The tables'
+  // interpolation puts a floor under |R| near 1e-8 |v| in places (measured 6.5e-9 at pure spin on
+  // a fingertip's metric): asking for less would only spend the backtracking below on noise.
+  bool converged(const NewtonState& s) const {
+    return s.R.norm() <= 1e-12 * size_of_twists_ || s.R.norm() <= 1e-8 * s.v.norm();
+  }
+
+  // Newton's method with backtracking; returns the steps taken.
+  int solve(NewtonState& s) const {
+    constexpr int kMaxSteps = 30;
+    int steps = 0;
+    while (steps < kMaxSteps && !converged(s)) {
+      ++steps;
+      const Eigen::Vector3d change = (Eigen::Matrix3d::Identity() + Ks_ * s.dP).partialPivLu().solve(-s.R);
+      // Halve the step until |R| falls (at most 10 times: a Newton direction that does not reduce
+      // |R| in a thousandth of its length is at the tables' noise). A solution has
+      // v . (z - P) = (z - P)^T K' (z - P) > 0: a point with v pointing back towards z is the far
+      // side of the surface, however small its |R|.
+      bool improved = false;
+      double fraction = 1.0;
+      for (int halving = 0; halving < 10 && !improved; ++halving, fraction *= 0.5) {
+        const Eigen::Vector3d v_next = s.v + fraction * change;
+        if (!(v_next.squaredNorm() > 0.0)) continue;
+        NewtonState next = at(v_next);
+        if (next.R.norm() < s.R.norm() && next.v.dot(z_ - next.P) > 0.0) {
+          s = next;
+          improved = true;
+        }
+      }
+      if (!improved) break;  // at the table's resolution: keep the best point found
+    }
+    return steps;
+  }
+
+ private:
+  const models::IntegratedLimitSurface& surface_;
+  double log_beta_;
+  const Eigen::Matrix3d& Ks_;
+  const Eigen::Vector3d& z_;
+  double size_of_twists_;
+};
+
+}  // namespace
 
 SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitSurface& surface, double log_beta,
                                                   const Eigen::Matrix3d& K, const Eigen::Vector3d& t, double F,
-                                                  double M) {
+                                                  double M, const Eigen::Vector3d& twist_guess) {
   SurfaceProjection result;
   if (!(F > 0.0) || !(M > 0.0)) {
     result.clamped = t.squaredNorm() > 0.0;
@@ -23,53 +116,22 @@ SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitS
   }
   result.clamped = true;
   const Eigen::Matrix3d Ks = scale.asDiagonal() * K * scale.asDiagonal();  // K' = S K S
+  const Projection projection(surface, log_beta, Ks, z);
 
-  // Start: the solution for a trial just outside. There q* is near the radial point z / level,
-  // the twist is along that point's normal n and z - q* = c K'^-1 n, whose component along n is
-  // n . (z - z / level): c = n . (z - z / level) / (n^T K'^-1 n). (Starting from K' (z - z / level)
-  // instead, the twist's direction is K' z's, which for an anisotropic K' can be far from any
-  // normal nearby: Newton then lands on the far side of the surface.)
-  Eigen::Vector3d normal;
-  surface.level(z, log_beta, &normal);
-  const Eigen::Vector3d radial = z / level;
-  const Eigen::LDLT<Eigen::Matrix3d> Ks_factor(Ks);
-  const double normal_mobility = normal.dot(Ks_factor.solve(normal));
-  Eigen::Vector3d v = normal * (normal.dot(z - radial) / normal_mobility);
-  if (!(normal_mobility > 0.0) || !(v.squaredNorm() > 0.0)) v = Ks * (z - radial);
-  Eigen::Matrix3d dP;
-  Eigen::Vector3d P = surface.point(v, log_beta, &dP);
-  Eigen::Vector3d R = v + Ks * (P - z);
-  // |R| relative to |K' z|, the size of the twists involved: 1e-12 is far below float Bullet.
-  const double tolerance = 1e-12 * (Ks * z).norm();
-  constexpr int kMaxSteps = 30;
-  for (int step = 0; step < kMaxSteps && R.norm() > tolerance; ++step) {
-    result.newton_steps = step + 1;
-    const Eigen::Matrix3d J = Eigen::Matrix3d::Identity() + Ks * dP;
-    const Eigen::Vector3d change = J.partialPivLu().solve(-R);
-    // Backtracking: halve the step until |R| falls (at most 20 times); v must stay non-zero.
-    double fraction = 1.0;
-    Eigen::Vector3d v_next, P_next, R_next;
-    Eigen::Matrix3d dP_next;
-    bool improved = false;
-    for (int halving = 0; halving < 20; ++halving, fraction *= 0.5) {
-      v_next = v + fraction * change;
-      if (!(v_next.squaredNorm() > 0.0)) continue;
-      P_next = surface.point(v_next, log_beta, &dP_next);
-      R_next = v_next + Ks * (P_next - z);
-      // A solution has v . (z - P) = (z - P)^T K' (z - P) > 0: a point with v pointing back
-      // towards z is the far side of the surface, however small its |R|.
-      if (R_next.norm() < R.norm() && v_next.dot(z - P_next) > 0.0) {
-        improved = true;
-        break;
-      }
-    }
-    if (!improved) break;  // at the table's resolution: keep the best point found
-    v = v_next;
-    P = P_next;
-    dP = dP_next;
-    R = R_next;
+  // A sliding patch's twist turns little between solver iterations: from its previous direction
+  // Newton needs a step or two. Should that not converge (the load has moved far), the cold start.
+  NewtonState s;
+  bool solved = false;
+  if (twist_guess.squaredNorm() > 0.0 && projection.start_from_direction(twist_guess, s)) {
+    result.newton_steps = projection.solve(s);
+    solved = projection.converged(s);
   }
-  result.impulse = P.cwiseProduct(scale);
+  if (!solved) {
+    s = projection.start_near_radial_point(level);
+    result.newton_steps += projection.solve(s);
+  }
+  result.impulse = s.P.cwiseProduct(scale);
+  result.twist = s.v;
   return result;
 }
 

@@ -58,7 +58,7 @@ void setup_limit_surface(CLI::App& parent) {
       "Friction limit surface (f_t/(mu N), m_z/(a mu N)) against COR distance d/a");
   auto options = std::make_shared<LimitSurfaceOptions>();
   command->add_option("--shape", options->shape, "hemicylinder or hemisphere")->required();
-  command->add_option("--k", options->k, "Pressure shape factor, 0 < k <= inf")->required();
+  command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->required();
   command->add_option("--beta", options->beta,
                       "Aspect ratio l / a of the rectangular patch (hemicylinder; default 1)");
   command->add_option("--axis", options->axis, "COR along x (the cylinder axis) or y (across it)")

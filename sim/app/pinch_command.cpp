@@ -147,7 +147,7 @@ void setup_pinch(CLI::App& parent) {
   command->add_option("--grip-force", options->grip_force, "Grip force N per fingertip (N)")
       ->capture_default_str();
   command->add_option("--mu", options->mu, "Friction coefficient")->capture_default_str();
-  command->add_option("--k", options->k, "Pressure shape factor, 0 < k <= inf")->capture_default_str();
+  command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->capture_default_str();
   command->add_option("--mass", options->mass, "Box mass (kg)")->capture_default_str();
   command->add_option("--load-angle", options->load_angle,
                       "Direction theta of the load in the normalised limit-surface plane (deg)")

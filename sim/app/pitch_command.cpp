@@ -36,7 +36,7 @@ void setup_pitch(CLI::App& parent) {
       parent.add_subcommand("pitch", "Normalised characteristic pitch lambda = m_z,max / (a mu N)");
   auto options = std::make_shared<PitchOptions>();
   command->add_option("--shape", options->shape, "hemicylinder or hemisphere")->required();
-  command->add_option("--k", options->k, "Pressure shape factor, 0 < k <= inf")->required();
+  command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->required();
   command->add_option("--beta", options->beta,
                       "Aspect ratio l / a of the rectangular patch (hemicylinder; default 1)");
   command->add_option("--format", options->format, "Output format")

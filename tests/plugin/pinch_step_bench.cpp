@@ -5,6 +5,8 @@
 // pinch_step/jointed_*: the same squeeze with each fingertip (5 g) on a fixed joint to a 50 g
 // finger that slides along x on a 6-dof joint to the world, pushed at the finger: the joint
 // coupling's path (support chain and grasp block), as in a gripper.
+// pinch_step/soft_integrated*: the fingertips on the integrated limit surface; *_sliding: the box
+// kept sliding (spinning), so that every friction block is projected every iteration.
 //
 // The scene is the one of sim/pinch_scene.hpp rebuilt here with Bullet and the plugin only (the
 // benchmark links softfinger::plugin, not softfinger::sim): a 40 mm, 0.1 kg box squeezed with 5 N
@@ -63,6 +65,7 @@ struct BenchScene {
   std::vector<std::unique_ptr<btTypedConstraint>> joints;
   btRigidBody* pushed[2] = {nullptr, nullptr};
   double force = 0, torque = 0;
+  double sliding_spin = 0;  // rad/s about the grip axis, set on the box before every step (sliding)
 
   BenchScene(bool soft, int iterations, bool jointed = false, bool integrated = false) {
     plugin::FingertipDescription tip;
@@ -152,6 +155,10 @@ struct BenchScene {
     const double c = std::cos(M_PI / 4);
     box->applyCentralForce(btVector3(0, 0, btScalar(s * force * c)));
     box->applyTorque(btVector3(btScalar(s * torque * c), 0, 0));
+    if (sliding_spin != 0) {
+      box->setLinearVelocity(btVector3(0, 0, 0));
+      box->setAngularVelocity(btVector3(btScalar(sliding_spin), 0, 0));
+    }
     world->stepSimulation(1e-3f, 0, 1e-3f);
   }
 };
@@ -171,6 +178,27 @@ void pinch_step(benchmark::State& state, bool soft, bool jointed = false, bool i
   state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
 }
 
+// Sliding: the box is set spinning about the grip axis at 5 rad/s before every step, faster than
+// the patches' torque capacity can stop in one step (I omega = 1.3e-5 N m s for the 0.1 kg box,
+// about 4 times the pair's 2 lambda a mu N dt): both patches slide in every iteration, so every
+// friction block is projected onto its surface, the integrated surface's Newton solve included.
+void pinch_sliding(benchmark::State& state, bool integrated) {
+  BenchScene scene(true, int(state.range(0)), false, integrated);
+  scene.sliding_spin = 5.0;
+  for (int i = 0; i < 100; ++i) scene.step(0.0);  // reach steady sliding before counting
+  const long before = g_allocations.load();
+  long steps = 0;
+  for (auto _ : state) {
+    scene.step(0.0);
+    ++steps;
+  }
+  state.counters["allocs_per_step"] = double(g_allocations.load() - before) / double(steps);
+  // Still between the fingertips, and still sliding after the step.
+  state.counters["box_offset_mm"] = 1e3 * double(scene.box->getCenterOfMassPosition().length());
+  state.counters["box_spin_rad_s"] = double(scene.box->getAngularVelocity().x());
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+}
+
 void soft(benchmark::State& state) { pinch_step(state, true); }
 void native(benchmark::State& state) { pinch_step(state, false); }
 
@@ -179,11 +207,15 @@ void jointed_soft(benchmark::State& state) { pinch_step(state, true, true); }
 // ellipse, in the same run.
 void soft_integrated(benchmark::State& state) { pinch_step(state, true, false, true); }
 void jointed_native(benchmark::State& state) { pinch_step(state, false, true); }
+void soft_sliding(benchmark::State& state) { pinch_sliding(state, false); }
+void soft_integrated_sliding(benchmark::State& state) { pinch_sliding(state, true); }
 
 BENCHMARK(soft)->Name("pinch_step/soft")->Arg(10)->Arg(50);
 BENCHMARK(native)->Name("pinch_step/native")->Arg(10)->Arg(50);
 BENCHMARK(jointed_soft)->Name("pinch_step/jointed_soft")->Arg(10);
 BENCHMARK(soft_integrated)->Name("pinch_step/soft_integrated")->Arg(10);
 BENCHMARK(jointed_native)->Name("pinch_step/jointed_native")->Arg(10);
+BENCHMARK(soft_sliding)->Name("pinch_step/soft_sliding")->Arg(10);
+BENCHMARK(soft_integrated_sliding)->Name("pinch_step/soft_integrated_sliding")->Arg(10);
 
 }  // namespace

@@ -54,8 +54,8 @@ TEST_P(IntegratedPivot, GripForceAtOnsetOnTheIntegratedSurface) {
   const double W = r.mass * sim::kGravity;
   EXPECT_NEAR(integrated_level(r, predicted, angle, 0.5 * W * offset), 1.0, 1e-7);
   const double measured = value(r.measured, "onset_grip_force");
-  // Measured (10 iterations with the joint coupling): hemicylinder -0.19 % (20 mm), -0.15 % (30 mm),
-  // hemisphere +0.003 % (20 mm), +0.045 % (30 mm).
+  // Measured (10 iterations with the joint coupling): hemicylinder -0.18 % (20 mm), -0.13 % (30 mm),
+  // hemisphere +0.015 % (20 mm), +0.057 % (30 mm).
   EXPECT_NEAR(measured / predicted, 1.0, 0.006)
       << "measured " << measured << " N, predicted " << predicted << " N (ellipse "
       << value(r.predicted, "onset_grip_force_ellipse") << " N)";
@@ -83,7 +83,7 @@ TEST_P(IntegratedWristRotate, AngleAtOnsetOnTheIntegratedSurfaceNotTheEllipse) {
   const double W = r.mass * sim::kGravity;
   EXPECT_NEAR(integrated_level(r, grip, hanging - predicted, 0.5 * W * offset * std::sin(predicted)), 1.0, 1e-7);
   const double measured = value(r.measured, "onset_angle_rad");
-  // Measured: hemicylinder +0.38 % (3 N), +0.37 % (4 N); hemisphere +0.57 % (4 N), +0.31 % (8 N),
+  // Measured: hemicylinder +0.40 % (3 N), +0.35 % (4 N); hemisphere +0.59 % (4 N), +0.32 % (8 N),
   // the bar's overshoot past theta* as with the ellipse (scenario_wrist_rotate.cpp).
   EXPECT_NEAR(measured / predicted, 1.0, 0.015)
       << "measured " << measured << " rad, predicted " << predicted << " rad (ellipse " << on_ellipse << ")";

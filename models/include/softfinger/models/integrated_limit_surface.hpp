@@ -77,8 +77,10 @@ class IntegratedLimitSurface {
     std::vector<Eigen::Vector3d> points;  // [elevation][azimuth] of the integrated twists
   };
   Slice build_slice(double beta) const;
-  Eigen::Vector3d slice_point(const std::vector<Eigen::Vector3d>& points, double azimuth, double elevation,
-                              Eigen::Vector3d* d_azimuth, Eigen::Vector3d* d_elevation) const;
+  // P at the octant angles, blended over the beta slices first_slice .. first_slice + 3 with the
+  // given weights (zero weights skipped), and its derivatives in the two angles.
+  Eigen::Vector3d blended_point(int first_slice, const double slice_weights[4], double azimuth, double elevation,
+                                Eigen::Vector3d* d_azimuth, Eigen::Vector3d* d_elevation) const;
   // The (up to four) beta slices around ln(beta) and their weights.
   int beta_stencil(double log_beta, double weights[4]) const;
   // r at a direction with non-negative components, and its derivatives in the octant angles.

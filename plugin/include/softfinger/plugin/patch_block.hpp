@@ -63,6 +63,9 @@ struct PatchBlock {
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();                 // accumulated p
   bool active = false;   // false if neither body can move in the patch's directions
   bool clamped = false;  // the last solve ended on the ellipsoid (sliding)
+  // On the integrated surface: the last sliding twist of the projection (its dual coordinates),
+  // the start of the next one; zero until the patch first slides.
+  Eigen::Vector3d sliding_twist = Eigen::Vector3d::Zero();
 
   // Stage 1 (once per step): store K and its inverse. A K with no stiffness at all (both bodies
   // static or locked in these directions) leaves the block inactive: it then applies nothing.

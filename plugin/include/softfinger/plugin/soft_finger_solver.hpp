@@ -306,7 +306,6 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   std::vector<PatchReport> reports_;       // this step
   std::vector<WarmStart> warm_previous_, warm_next_;
   PendingCarry pending_;
-  bool integrated_patches_ = false;  // some patch of this solve is on the integrated surface
 };
 
 }  // namespace softfinger::plugin

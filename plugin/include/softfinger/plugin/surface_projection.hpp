@@ -25,13 +25,20 @@ struct SurfaceProjection {
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  // p* (N s, N s, N m s)
   bool clamped = false;  // true if t was outside and p* lies on the surface (sliding)
   int newton_steps = 0;  // for tests and diagnostics
+  // The sliding twist v found (in the surface's dual coordinates), zero if the trial sticks: the
+  // next projection of the same patch may start from its direction.
+  Eigen::Vector3d twist = Eigen::Vector3d::Zero();
 };
 
 // log_beta: ln(l / a) of the patch (ignored for the disc). F, M >= 0; K symmetric positive
-// definite. No allocation.
+// definite. No allocation. twist_guess: a previous projection's twist for the same patch (zero:
+// none). A sliding patch's twist turns little from one solver iteration to the next, so Newton
+// started from its direction needs one or two steps; it is used only if it leads towards the
+// trial (v . (z - P(v)) > 0), else the start is the one described above.
 SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitSurface& surface, double log_beta,
                                                   const Eigen::Matrix3d& effective_mass, const Eigen::Vector3d& trial,
-                                                  double force_limit, double moment_limit);
+                                                  double force_limit, double moment_limit,
+                                                  const Eigen::Vector3d& twist_guess = Eigen::Vector3d::Zero());
 
 // The level of an impulse: |q| / r(q) with q = S^-1 p (1 on the surface). F, M > 0.
 inline double integrated_surface_level(const models::IntegratedLimitSurface& surface, double log_beta,

@@ -19,7 +19,7 @@ namespace softfinger::sim {
 // apply to the disc, where it is std::nullopt (JSON null).
 struct PatchSpec {
   models::FingertipShape shape;
-  double k;                    // 0 < k <= inf
+  double k;                    // 0.1 <= k <= inf
   std::optional<double> beta;  // hemicylinder only, > 0
 
   // Checks k and beta naming the options "--k" / "--beta"; a beta given for the hemisphere is
