@@ -40,9 +40,15 @@ install(EXPORT softfingerTargets NAMESPACE softfinger:: FILE softfingerTargets.c
 # The package config is small enough to live here rather than in a cmake/ folder.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake.in [=[
 @PACKAGE_INIT@
+# The installed gripper and object URDFs, relative to this file (the install may have moved). Set
+# before find_dependency: other packages' configs redefine PACKAGE_PREFIX_DIR.
+set_and_check(softfinger_URDF_DIR "@PACKAGE_SOFTFINGER_URDF_INSTALL_DIR@")
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 NO_MODULE)
 find_dependency(Threads)
+# softfinger::sim's public interface: nlohmann_json (its JSON reports); urdfdom, console_bridge
+# and tinyxml2 are linked by name (softfinger_urdf_deps).
+find_dependency(nlohmann_json 3.10)
 set(SOFTFINGER_DOUBLE @SOFTFINGER_DOUBLE@)
 if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")
   include("${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")
@@ -50,9 +56,11 @@ endif()
 include("${CMAKE_CURRENT_LIST_DIR}/softfingerTargets.cmake")
 check_required_components(softfinger)
 ]=])
+set(SOFTFINGER_URDF_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/softfinger/urdf)
 configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softfinger)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softfinger
+  PATH_VARS SOFTFINGER_URDF_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/softfingerConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/softfingerConfig.cmake

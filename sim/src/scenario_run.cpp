@@ -67,6 +67,8 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   ScenarioResult result;
   result.scenario = options.scenario;
   result.object = resolved.object;
+  result.gripper_urdf = resolved.gripper_urdf;
+  result.object_urdf = resolved.object_urdf;
   result.fingertip = scene.fingertip();
   result.contact_length = scene.contact_length();
   result.mass = scene.mass();
@@ -123,6 +125,8 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
   nlohmann::json out;
   out["scenario"] = std::string(to_string(r.scenario));
   out["fingertip"] = fingertip_json(r.fingertip);
+  out["gripper_urdf"] = r.gripper_urdf.string();
+  out["object_urdf"] = r.object_urdf.string();
   out["contact_length"] = json_number(r.contact_length);
   out["object"] = {{"name", std::string(to_string(r.object))},
                    {"mass", json_number(r.mass)},

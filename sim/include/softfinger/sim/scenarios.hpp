@@ -139,6 +139,7 @@ using NamedValues = std::vector<std::pair<std::string, double>>;
 struct ScenarioResult {
   Scenario scenario = Scenario::release;
   GraspObject object = GraspObject::box;
+  std::filesystem::path gripper_urdf, object_urdf;  // the files the scene was built from
   plugin::FingertipDescription fingertip;  // as registered (overrides applied)
   double contact_length = 0.0;             // hemicylinder length in contact (m); 0 for a hemisphere
   double mass = 0.0;                       // kg
