@@ -129,6 +129,16 @@ SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitS
   if (!solved) {
     s = projection.start_near_radial_point(level);
     result.newton_steps += projection.solve(s);
+    solved = projection.converged(s);
+  }
+  // No KKT point: where the point table's surface lies a little outside the radial table's (they
+  // differ by up to a few 1e-3 in level), a trial just outside the radial surface but inside the
+  // point table's has none, and Newton drifts. Then the better of its point and the radial point
+  // z / level in the projection's own objective, (q - z)^T K' (q - z).
+  const Eigen::Vector3d radial = z / level;
+  if (!solved && (radial - z).dot(Ks * (radial - z)) < (s.P - z).dot(Ks * (s.P - z))) {
+    result.impulse = radial.cwiseProduct(scale);
+    return result;  // no sliding twist to start the next projection from
   }
   result.impulse = s.P.cwiseProduct(scale);
   result.twist = s.v;

@@ -221,7 +221,13 @@ namespace {
 double normality_angle(PinchScene& scene) {
   const PinchCapacity& cap = scene.capacity();
   const PinchSceneOptions& o = scene.options();
-  const btVector3& v = scene.box().getLinearVelocity();
+  // The box's velocity where it slides on the fingertips: on the grip axis, midway between them
+  // (the patches' centres lie on it, either side). Not its centre of mass: sliding carries the
+  // centre off the axis, and the spin then adds omega x (axis - centre) to the centre's velocity
+  // (along the cylinder axis for a spin about the grip axis and a slide across it).
+  const btVector3 axis_point =
+      (scene.fingertip(0).getCenterOfMassPosition() + scene.fingertip(1).getCenterOfMassPosition()) * btScalar(0.5);
+  const btVector3 v = scene.box().getVelocityInLocalPoint(axis_point - scene.box().getCenterOfMassPosition());
   const double wx = scene.box().getAngularVelocity().x();
   double q[3] = {0.0, 0.0, 0.0}, rho = cap.pitch * cap.half_width;
   if (plugin::SoftFingerSolver* solver = scene.soft_solver()) {
@@ -283,12 +289,15 @@ PinchResult run_pinch(const PinchSceneOptions& options, const PinchProtocol& p) 
     result.capacity = scene.capacity();
     const double dt = options.time_step;
     scene.settle(p.settle_s);
-    // Fast ramp to ramp_start, then slow: slip is watched for all along (Bullet's own friction
-    // lets go well below s = 1).
+    // Fast ramp to ramp_start of the predicted onset, then slow: slip is watched for all along
+    // (Bullet's own friction lets go well below s = 1). Of the prediction, not of s = 1: the
+    // integrated surface's onset is as low as s = 0.87, and a fast ramp to 0.9 crossed it by
+    // 0.5 % of the load a step.
     const long fast_steps = std::lround(p.fast_ramp_s / dt);
+    const double fast_end = p.ramp_start * result.capacity.predicted_load_fraction;
     double s = 0.0;
     for (long i = 1; i <= fast_steps && !result.slip_load_fraction; ++i) {
-      s = p.ramp_start * double(i) / double(fast_steps);
+      s = fast_end * double(i) / double(fast_steps);
       scene.step(s);
       if (slipping(scene, p)) result.slip_load_fraction = s;
     }

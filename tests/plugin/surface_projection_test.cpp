@@ -147,6 +147,42 @@ TEST(SurfaceProjection, TrialJustOutsideLandsNextToIt) {
   }
 }
 
+// Where the point table's surface lies outside the radial table's (the rectangle's two tables differ
+// by up to about 1e-3 in level), a trial between the two has no KKT point on the point table's
+// surface: it is outside for the stick test but inside every sliding point. The projection then
+// takes the radial point, next to the trial, instead of wherever Newton drifted (in the pinch, a
+// box along the hemicylinder's axis with strong torsion at 20 N was kicked 90 degrees off).
+TEST(SurfaceProjection, TrialBetweenTheTwoTablesStaysNextToIt) {
+  const IntegratedLimitSurface& s = IntegratedLimitSurface::shared(FingertipShape::hemicylinder, 2.0);
+  std::mt19937 rng(5);
+  const double F = 0.0086, M = 2.0e-5;
+  int cases = 0;
+  for (double log_beta : {std::log(1.0), std::log(3.2), std::log(14.5)}) {
+    for (int e = 0; e <= 90; e += 3)
+      for (int a = 0; a <= 90; a += 3) {
+        const double el = e * M_PI / 180, az = a * M_PI / 180;
+        const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        const Eigen::Vector3d P = s.point(u, log_beta);
+        const double outside = s.level(P, log_beta) - 1.0;
+        if (outside < 4e-4) continue;
+        // Halfway between the two surfaces along P's ray.
+        const Eigen::Vector3d z = P * (1.0 - 0.5 * outside / (1.0 + outside));
+        ASSERT_GT(s.level(z, log_beta), 1.0);
+        Eigen::Matrix3d K = 5.0 * Eigen::Matrix3d::Identity() + random_metric(rng);
+        K(2, 2) = 600.0;
+        const Eigen::Vector3d scale(F, F, M);
+        const SurfaceProjection r = project_onto_integrated_surface(s, log_beta, K, z.cwiseProduct(scale), F, M);
+        const Eigen::Vector3d q = r.impulse.cwiseQuotient(scale);
+        EXPECT_LT((q - z).norm(), 2.0 * outside * z.norm()) << "beta " << std::exp(log_beta) << " elevation " << e
+                                                            << " azimuth " << a;
+        EXPECT_LE(s.level(q, log_beta), 1.0 + outside + 1e-9);  // on one of the two surfaces
+        ++cases;
+      }
+  }
+  RecordProperty("cases", cases);
+  EXPECT_GT(cases, 5);  // the tables do differ this way somewhere
+}
+
 TEST(SurfaceProjection, NoFrictionGivesNoImpulse) {
   const IntegratedLimitSurface& s = IntegratedLimitSurface::shared(FingertipShape::hemisphere, 2.0);
   const SurfaceProjection r =

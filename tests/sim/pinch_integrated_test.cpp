@@ -23,7 +23,7 @@ struct Case {
   FingertipShape shape;
   double grip_force;
   double onset_bound;      // |s_slip / s_predicted - 1|
-  double normality_bound;  // degrees; 0: recorded, not asserted (see below)
+  double normality_bound;  // degrees
 };
 
 PinchSceneOptions integrated(FingertipShape shape, double N, double azimuth, double elevation) {
@@ -38,16 +38,11 @@ PinchSceneOptions integrated(FingertipShape shape, double N, double azimuth, dou
 
 class PinchIntegrated : public ::testing::TestWithParam<Case> {};
 
-// Measured at 10 iterations (the default), 37 directions each: onsets within 0.79 / 0.44 / 0.31 %
-// of the prediction for the hemicylinder at 1 / 5 / 20 N and within 0.125 / 0.045 / 0.020 % for the
-// hemisphere. The hemicylinder at 1 N (beta = 14.5) slips late by 0.4 to 0.79 % across its axis
-// with 35 to 50 degrees of torsion, beyond the 0.5 % asked for: the solver's radial table agrees
-// with integration there within 0.05 %, so it is the sliding that starts slowly, not the surface;
-// its bound records that shortfall rather than the requirement.
-// Normality: within 0.40 / 0.55 degrees for the hemicylinder at 1 / 5 N and 0.031 / 0.036 / 0.13
-// degrees for the hemisphere (bounded below). The hemicylinder at 20 N stays within 1.6 degrees
-// except along its axis with 75 degrees of torsion, where the first sliding step moves the box at
-// right angles to the normal (90 degrees): recorded (worst_normality_deg), not asserted.
+// Measured at 10 iterations (the default), 37 directions each: onsets within 0.08 / 0.06 / 0.10 %
+// of the prediction for the hemicylinder at 1 / 5 / 20 N and within 0.13 / 0.05 / 0.02 % for the
+// hemisphere (bounded at 0.3 %); normality within 0.39 / 0.34 / 0.41 degrees for the hemicylinder
+// (bounded at the 1 degree the model asks for) and 0.031 / 0.039 / 0.035 degrees for the
+// hemisphere (bounded at 0.1).
 TEST_P(PinchIntegrated, SlipsWhereTheSurfaceSaysAndSlidesAlongItsNormal) {
   const Case c = GetParam();
   PinchProtocol onset;
@@ -62,9 +57,7 @@ TEST_P(PinchIntegrated, SlipsWhereTheSurfaceSaysAndSlidesAlongItsNormal) {
     const double error = *r.slip_load_fraction / r.capacity.predicted_load_fraction - 1.0;
     EXPECT_LE(std::abs(error), c.onset_bound) << "azimuth " << azimuth << " elevation " << elevation;
     ASSERT_TRUE(r.normality_angle_deg.has_value());
-    if (c.normality_bound > 0.0) {
-      EXPECT_LE(*r.normality_angle_deg, c.normality_bound) << "azimuth " << azimuth << " elevation " << elevation;
-    }
+    EXPECT_LE(*r.normality_angle_deg, c.normality_bound) << "azimuth " << azimuth << " elevation " << elevation;
     worst_onset = std::max(worst_onset, std::abs(error));
     worst_normality = std::max(worst_normality, *r.normality_angle_deg);
   }
@@ -86,12 +79,12 @@ TEST_P(PinchIntegrated, HoldsWithoutCreepBelowTheOnset) {
 
 INSTANTIATE_TEST_SUITE_P(
     ShapesAndGripForces, PinchIntegrated,
-    ::testing::Values(Case{FingertipShape::hemicylinder, 1.0, 0.009, 1.0},
-                      Case{FingertipShape::hemicylinder, 5.0, 0.005, 1.0},
-                      Case{FingertipShape::hemicylinder, 20.0, 0.004, 0.0},
-                      Case{FingertipShape::hemisphere, 1.0, 0.0015, 0.1},
-                      Case{FingertipShape::hemisphere, 5.0, 0.0015, 0.1},
-                      Case{FingertipShape::hemisphere, 20.0, 0.0015, 0.4}),
+    ::testing::Values(Case{FingertipShape::hemicylinder, 1.0, 0.003, 1.0},
+                      Case{FingertipShape::hemicylinder, 5.0, 0.003, 1.0},
+                      Case{FingertipShape::hemicylinder, 20.0, 0.003, 1.0},
+                      Case{FingertipShape::hemisphere, 1.0, 0.003, 0.1},
+                      Case{FingertipShape::hemisphere, 5.0, 0.003, 0.1},
+                      Case{FingertipShape::hemisphere, 20.0, 0.003, 0.1}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return std::string(models::to_string(info.param.shape)) + "_" +
              std::to_string(static_cast<int>(info.param.grip_force)) + "N";

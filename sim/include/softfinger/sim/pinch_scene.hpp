@@ -23,8 +23,8 @@
 // While the grip builds up (settle), the box's rotation is locked: the pinch is statically
 // indeterminate and a tilt caught at first contact would be held by friction.
 //
-// Slip onset (the measurement). After the grip settles, s ramps quickly to `ramp_start` and then
-// slowly at `ramp_rate` per second (slip is watched for from s = 0). Slip is the first step at which the box moves relative to
+// Slip onset (the measurement). After the grip settles, s ramps quickly to `ramp_start` times the
+// predicted onset and then slowly at `ramp_rate` per second (slip is watched for from s = 0). Slip is the first step at which the box moves relative to
 // the fingertips faster than `slip_speed` (m/s, in the contact plane y-z) or `slip_spin` (rad/s,
 // about x); the fingertips cannot move along y or z or turn, so the box's own velocity is the
 // relative one. Below
@@ -129,8 +129,8 @@ class PinchScene {
 // The measurement protocol of `softfinger pinch`.
 struct PinchProtocol {
   double settle_s = 0.2;        // grip only
-  double ramp_start = 0.9;      // s reached at the end of the fast ramp
-  double fast_ramp_s = 0.2;     // duration of the fast ramp 0 -> ramp_start
+  double ramp_start = 0.9;      // end of the fast ramp, as a fraction of the predicted onset
+  double fast_ramp_s = 0.2;     // duration of the fast ramp 0 -> ramp_start (of the prediction)
   double ramp_rate = 0.05;      // 1/s, slow ramp after ramp_start
   double max_load_fraction = 1.5;  // give up (no slip) above this
   double slip_speed = 1e-4;     // m/s
