@@ -13,7 +13,8 @@
 namespace softfinger::test {
 namespace {
 
-sim::ScenarioResult run_integrated(sim::Scenario kind, models::FingertipShape shape, double offset,
+sim::ScenarioResult run_integrated(sim::Scenario kind, models::FingertipShape shape,
+                                   std::optional<double> offset = std::nullopt,
                                    std::optional<double> grip_force = std::nullopt) {
   sim::ScenarioOptions o = scenario(kind, shape);
   o.offset = offset;
@@ -63,6 +64,27 @@ TEST_P(IntegratedPivot, GripForceAtOnsetOnTheIntegratedSurface) {
 
 INSTANTIATE_TEST_SUITE_P(BothShapesTwoOffsets, IntegratedPivot,
                          ::testing::Combine(::testing::ValuesIn(kShapes), ::testing::Values(0.02, 0.03)));
+
+// Without a moment (release, hold) both surfaces end at the same force limit mu N: one prediction,
+// and the integrated fingertips release there and hold without creep as the ellipse's do.
+// Measured: release -0.11 % for both shapes; hold utilisation within 1e-6 of m g / (2 mu N) with
+// the object still (slide below 1e-16 m).
+TEST(IntegratedWithoutMoment, ReleaseAtTheForceLimitAndHoldStill) {
+  for (const models::FingertipShape shape : kShapes) {
+    SCOPED_TRACE(std::string(models::to_string(shape)));
+    const sim::ScenarioResult release = run_integrated(sim::Scenario::release, shape);
+    ASSERT_TRUE(release.slipped);
+    const double predicted = value(release.predicted, "onset_grip_force");
+    EXPECT_EQ(predicted, value(release.predicted, "onset_grip_force_ellipse"));
+    EXPECT_EQ(predicted, value(release.predicted, "onset_grip_force_integrated"));
+    EXPECT_NEAR(value(release.measured, "onset_grip_force") / predicted, 1.0, 0.004);
+    const sim::ScenarioResult hold = run_integrated(sim::Scenario::hold, shape);
+    EXPECT_FALSE(hold.slipped);
+    ASSERT_TRUE(hold.ratio.has_value());
+    EXPECT_NEAR(*hold.ratio, 1.0, 1e-4);
+    EXPECT_LT(value(hold.measured, "slide_m"), 1e-9);
+  }
+}
 
 class IntegratedWristRotate
     : public ::testing::TestWithParam<std::tuple<models::FingertipShape, double>> {};
