@@ -49,4 +49,9 @@ void require_non_negative(double value, std::string_view what) {
   if (!(value >= 0.0) || !std::isfinite(value)) refuse(what, "must be a finite number >= 0", value);
 }
 
+void require_friction_coefficient(double mu, std::string_view what) {
+  if (!(mu >= 0.0 && mu <= kMaxFrictionCoefficient))
+    refuse(what, "must be in [0, 10] (a friction coefficient)", mu);
+}
+
 }  // namespace softfinger::models

@@ -13,6 +13,7 @@
 #include "command_registry.hpp"
 #include "solver_options.hpp"
 #include "softfinger/sim/resources.hpp"
+#include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/compare.hpp"
 #include "softfinger/sim/figures.hpp"
 
@@ -34,6 +35,15 @@ void run(const CompareCommandOptions& options) {
   using namespace softfinger::sim;
   if (!options.figures.empty() && !fs::is_directory(options.figures))
     throw std::invalid_argument("--figures: not a directory: " + options.figures);
+  const std::string extension = "." + options.figure_format;
+  const fs::path torque_path = fs::path(options.figures) / ("torque_capacity" + extension);
+  const fs::path angle_path = fs::path(options.figures) / ("slip_angle" + extension);
+  // The figure files are checked before the first simulation (a directory or device of that name
+  // is refused, not replaced).
+  if (!options.figures.empty()) {
+    require_replaceable_file(torque_path, "--figures");
+    require_replaceable_file(angle_path, "--figures");
+  }
   CompareOptions o;
   o.urdf_dir = softfinger::sim::urdf_directory();
   o.grip_force = options.grip_force;
@@ -53,16 +63,15 @@ void run(const CompareCommandOptions& options) {
   };
   const CompareResult result = run_compare(o);
   if (terminal) std::cerr << "\rcompare: " << result.simulations << " simulations done\x1b[K\n";
-  if (!options.figures.empty()) {
-    const std::string extension = "." + options.figure_format;
-    render_figure(result.torque_figure,
-                  fs::path(options.figures) / ("torque_capacity" + extension));
-    render_figure(result.angle_figure, fs::path(options.figures) / ("slip_angle" + extension));
-  }
+  // The table first: the simulations' result is printed even if gnuplot then fails.
   if (options.format == "json")
     std::cout << compare_json(result).dump(2) << '\n';
   else
     std::cout << compare_text(result);
+  std::cout.flush();
+  // Both figures or neither: an existing pair survives a failure.
+  if (!options.figures.empty())
+    render_figures({{&result.torque_figure, torque_path}, {&result.angle_figure, angle_path}}, "--figures");
 }
 
 void setup_compare(CLI::App& parent) {

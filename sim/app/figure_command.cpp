@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/figures.hpp"
 
 namespace {
@@ -19,6 +20,7 @@ void run_figure(const FigureOptions& options) {
   using namespace softfinger::sim;
   // Check both arguments before the (seconds-long) computation.
   image_format_for(options.out);
+  require_replaceable_file(options.out, "--out");
   const FigureSpec figure = build_figure(options.name);
   render_figure(figure, options.out);
   std::cout << options.out << '\n';

@@ -38,7 +38,7 @@ softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
   sim::PinchSceneOptions scene;
   scene.fingertip.shape = sim::parse_shape_option(o.fingertip, "--fingertip");
   models::require_positive(o.grip_force, "--grip-force");
-  models::require_non_negative(o.mu, "--mu");
+  models::require_friction_coefficient(o.mu, "--mu");
   models::require_shape_factor(o.k, "--k");
   models::require_positive(o.mass, "--mass");
   if (!(o.load_angle >= 0.0 && o.load_angle <= 90.0))
@@ -146,7 +146,7 @@ void setup_pinch(CLI::App& parent) {
   command->add_option("--fingertip", options->fingertip, "hemicylinder or hemisphere")->required();
   command->add_option("--grip-force", options->grip_force, "Grip force N per fingertip (N)")
       ->capture_default_str();
-  command->add_option("--mu", options->mu, "Friction coefficient")->capture_default_str();
+  command->add_option("--mu", options->mu, "Friction coefficient, 0 <= mu <= 10")->capture_default_str();
   command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->capture_default_str();
   command->add_option("--mass", options->mass, "Box mass (kg)")->capture_default_str();
   command->add_option("--load-angle", options->load_angle,

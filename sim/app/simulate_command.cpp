@@ -84,7 +84,7 @@ void setup_simulate(CLI::App& parent) {
                       "box, cylinder or bar (default: bar for pivot and wrist-rotate, else box)");
   command->add_option("--grip-force", options->grip_force,
                       "Grip force per fingertip (N): the set force, or where a ramp starts");
-  command->add_option("--mu", options->mu, "Friction coefficient (default: the URDF's)");
+  command->add_option("--mu", options->mu, "Friction coefficient, 0 <= mu <= 10 (default: the URDF's)");
   command->add_option("--k", options->k,
                       "Pressure shape factor, 0.1 <= k <= inf (default: the URDF's)");
   command->add_option("--mass", options->mass, "Object mass (kg, default: the URDF's)");

@@ -1,5 +1,7 @@
 #include "softfinger/sim/cli_format.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -108,6 +110,41 @@ void require_replaceable_file(const std::filesystem::path& path, std::string_vie
   if (error) kind = "path that cannot be inspected";
   throw std::invalid_argument(std::string(option) + ": " + path.string() + " is a " + kind +
                               ", not a regular file");
+}
+
+ReplacingFile::ReplacingFile(const std::filesystem::path& target, std::string_view option)
+    : target_(target), option_(option) {
+  namespace fs = std::filesystem;
+  require_replaceable_file(target, option);
+  std::error_code error;
+  // A symlink to a regular file: replace the file it points to, and keep the link.
+  replaced_ = fs::is_symlink(fs::symlink_status(target, error)) ? fs::canonical(target, error) : target;
+  if (error) replaced_ = target;
+  const fs::path folder = replaced_.parent_path().empty() ? fs::path(".") : replaced_.parent_path();
+  if (!fs::is_directory(folder, error))
+    throw std::runtime_error(option_ + ": cannot write " + target_.string() + ": no folder " + folder.string());
+  // Hidden, and unique to this process: ".<name>.tmp-<pid>".
+  std::string name = ".";
+  name += replaced_.filename().string();
+  name += ".tmp-";
+  name += std::to_string(static_cast<long>(::getpid()));
+  temporary_ = folder / name;
+}
+
+ReplacingFile::~ReplacingFile() {
+  if (committed_) return;
+  std::error_code ignored;
+  std::filesystem::remove(temporary_, ignored);
+}
+
+void ReplacingFile::commit() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (!fs::is_regular_file(temporary_, error))
+    throw std::runtime_error(option_ + ": cannot write " + target_.string() + ": nothing was written");
+  fs::rename(temporary_, replaced_, error);
+  if (error) throw std::runtime_error(option_ + ": cannot write " + target_.string() + ": " + error.message());
+  committed_ = true;
 }
 
 }  // namespace softfinger::sim

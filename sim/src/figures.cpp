@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <system_error>
@@ -467,28 +468,47 @@ fs::path find_gnuplot() {
   throw ExternalToolError("gnuplot: not found in PATH (install the Debian package gnuplot-nox)");
 }
 
-void render_figure(const FigureSpec& figure, const fs::path& out) {
-  const ImageFormat format = image_format_for(out);
+namespace {
+
+// Draws `figure` with gnuplot into `image` (a temporary file) in `format`; `out` is the target,
+// for messages.
+void draw_figure(const FigureSpec& figure, ImageFormat format, const fs::path& image, const fs::path& out) {
   const fs::path gnuplot = find_gnuplot();
   const DirectoryRemover temporary{make_temporary_directory()};
   write_figure_data(figure, temporary.path);
   const fs::path script = temporary.path / "figure.gp";
   {
     std::ofstream file(script);
-    file << gnuplot_script(figure, format, fs::absolute(out), temporary.path);
-    if (!file) throw ExternalToolError("figure: cannot write " + script.string());
+    file << gnuplot_script(figure, format, fs::absolute(image), temporary.path);
+    if (!file) throw ExternalToolError("figure: cannot write gnuplot's script in " + temporary.path.string());
   }
   const fs::path log = temporary.path / "gnuplot.log";
-  std::error_code ignored;
-  fs::remove(out, ignored);  // so a stale file cannot pass for this run's output
   const int status = run_gnuplot(gnuplot, script, log);
   if (status != 0) {
-    throw ExternalToolError("gnuplot failed (exit " + std::to_string(status) + ")" +
+    throw ExternalToolError("gnuplot failed (exit " + std::to_string(status) + ") drawing " + out.string() +
                             log_excerpt(log));
   }
-  if (!fs::exists(out) || fs::file_size(out) == 0) {
-    throw ExternalToolError("gnuplot wrote no image to " + out.string() + log_excerpt(log));
+  std::error_code error;
+  if (!fs::is_regular_file(image, error) || fs::file_size(image, error) == 0) {
+    throw ExternalToolError("gnuplot wrote no image for " + out.string() + log_excerpt(log));
   }
+}
+
+}  // namespace
+
+void render_figure(const FigureSpec& figure, const fs::path& out, std::string_view option) {
+  render_figures({{&figure, out}}, option);
+}
+
+void render_figures(const std::vector<std::pair<const FigureSpec*, fs::path>>& figures, std::string_view option) {
+  // Every target checked before anything is drawn; every image drawn before any is put in place.
+  std::vector<ImageFormat> formats;
+  for (const auto& [figure, out] : figures) formats.push_back(image_format_for(out));
+  std::vector<std::unique_ptr<ReplacingFile>> files;
+  for (const auto& [figure, out] : figures) files.push_back(std::make_unique<ReplacingFile>(out, option));
+  for (std::size_t i = 0; i < figures.size(); ++i)
+    draw_figure(*figures[i].first, formats[i], files[i]->temporary(), figures[i].second);
+  for (auto& file : files) file->commit();
 }
 
 }  // namespace softfinger::sim

@@ -51,7 +51,7 @@ ResolvedScenario resolve(const ScenarioOptions& options) {
     throw std::invalid_argument("--offset: only the bar has a centre-of-mass offset (object is " +
                                 std::string(to_string(r.object)) + ")");
   if (options.grip_force) models::require_positive(*options.grip_force, "--grip-force");
-  if (options.mu) models::require_non_negative(*options.mu, "--mu");
+  if (options.mu) models::require_friction_coefficient(*options.mu, "--mu");
   if (options.k) models::require_shape_factor(*options.k, "--k");
   if (options.mass) models::require_positive(*options.mass, "--mass");
   if (options.native_rolling_friction) {

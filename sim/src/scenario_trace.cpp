@@ -1,8 +1,6 @@
 // The --trace time series of `softfinger simulate` (scenarios.hpp): CSV, one row per step,
 // written to a temporary file beside the target and renamed, so a failure leaves nothing
 // half-written.
-#include <unistd.h>
-
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -14,12 +12,9 @@
 namespace softfinger::sim {
 
 void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path) {
-  namespace fs = std::filesystem;
-  require_replaceable_file(path, "--trace");
-  const fs::path temporary =
-      path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  ReplacingFile file(path, "--trace");
   {
-    std::ofstream out(temporary);
+    std::ofstream out(file.temporary());
     if (!out) throw std::runtime_error("--trace: cannot write " + path.string());
     out << "time_s,grip_force_N,wrist_angle_rad,slide_m,spin_rad";
     for (const char* side : {"left", "right"})
@@ -42,20 +37,9 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
       out << '\n';
     }
     out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw std::runtime_error("--trace: cannot write " + path.string());
-    }
+    if (!out) throw std::runtime_error("--trace: cannot write " + path.string());
   }
-  std::error_code error;
-  fs::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw std::runtime_error("--trace: cannot write " + path.string() + ": " + error.message());
-  }
+  file.commit();
 }
 
 }  // namespace softfinger::sim

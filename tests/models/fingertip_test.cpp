@@ -78,6 +78,12 @@ TEST(Fingertip, RefusesInvalidDescriptions) {
   bad.mu = std::numeric_limits<double>::quiet_NaN();
   expect_refused(bad, "thumb.mu");
   bad = f;
+  bad.mu = 1e9;  // beyond any material (0 <= mu <= 10)
+  expect_refused(bad, "thumb.mu");
+  bad = f;
+  bad.mu = 10.0;  // the largest accepted
+  EXPECT_NO_THROW(models::validate(bad));
+  bad = f;
   bad.length = 0.0;
   expect_refused(bad, "thumb.length");
   bad = f;

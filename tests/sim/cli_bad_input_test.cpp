@@ -125,6 +125,9 @@ const std::vector<BadInput> kBadInputs{
     {"limit_surface_unknown_format",
      {"limit-surface", "--shape", "hemicylinder", "--k", "2", "--format", "xml"},
      "--format"},
+    // a friction coefficient beyond any material (0 <= mu <= 10)
+    {"pinch_huge_mu", {"pinch", "--fingertip", "hemisphere", "--mu", "1e9"}, "--mu"},
+    {"simulate_huge_mu", {"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--mu", "11"}, "--mu"},
     // output format, figures
     {"tables_unknown_format", {"tables", "--format", "csv"}, "--format"},
     {"figure_unknown_name", {"figure", "fig9", "--out", "unused.png"}, "NAME"},

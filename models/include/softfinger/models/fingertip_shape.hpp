@@ -26,5 +26,9 @@ void require_shape_factor(double k, std::string_view what = "k");      // in [0.
 void require_aspect_ratio(double beta, std::string_view what = "beta");  // in [1e-3, 1e3]
 void require_positive(double value, std::string_view what);             // > 0, finite
 void require_non_negative(double value, std::string_view what);         // >= 0, finite
+// Coulomb friction coefficient mu: 0 <= mu <= 10. Soft fingertips reach 2 to 4 on clean, dry
+// surfaces; a larger mu is a unit or input error, not a material.
+inline constexpr double kMaxFrictionCoefficient = 10.0;
+void require_friction_coefficient(double mu, std::string_view what = "mu");
 
 }  // namespace softfinger::models

@@ -52,6 +52,31 @@ void require_cor_distance(double d, std::string_view option);
 // file: throws std::invalid_argument "<option>: <path> is a <kind>, not a regular file".
 void require_replaceable_file(const std::filesystem::path& path, std::string_view option);
 
+// An output file written whole or not at all. The constructor checks the target
+// (require_replaceable_file) and picks a temporary file in the folder of the file it will replace
+// (a symlink's target, so that the link survives); write to temporary(), then commit() renames it
+// over the target. A ReplacingFile destroyed without commit() removes its temporary file, so a
+// failure at any point leaves an existing target as it was. Errors name `option` and the target:
+// std::invalid_argument for a target that is not replaceable, std::runtime_error for one that
+// cannot be written (its folder missing or not writable).
+class ReplacingFile {
+ public:
+  ReplacingFile(const std::filesystem::path& target, std::string_view option);
+  ~ReplacingFile();
+  ReplacingFile(const ReplacingFile&) = delete;
+  ReplacingFile& operator=(const ReplacingFile&) = delete;
+
+  const std::filesystem::path& temporary() const { return temporary_; }
+  const std::filesystem::path& target() const { return target_; }
+  // Throws std::runtime_error if the temporary file is missing or the rename fails.
+  void commit();
+
+ private:
+  std::filesystem::path target_, replaced_, temporary_;
+  std::string option_;
+  bool committed_ = false;
+};
+
 std::string format_text_table(std::string_view title, const std::vector<std::string>& header,
                               const std::vector<std::vector<std::string>>& rows);
 

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace softfinger::sim {
@@ -80,9 +81,14 @@ void write_figure_data(const FigureSpec& figure, const std::filesystem::path& da
 // The gnuplot executable: $SOFTFINGER_GNUPLOT if set, else `gnuplot` searched in $PATH;
 // throws ExternalToolError if there is none.
 std::filesystem::path find_gnuplot();
-// Writes data and script to a fresh temporary directory, runs gnuplot, removes the directory.
-// Throws std::invalid_argument for a bad extension, ExternalToolError if gnuplot is missing,
-// fails, or does not produce a non-empty `out`.
-void render_figure(const FigureSpec& figure, const std::filesystem::path& out);
+// Writes data and script to a fresh temporary directory and has gnuplot draw the image into a
+// temporary file beside `out`, which replaces `out` only once it is complete (cli_format.hpp,
+// ReplacingFile): a failure leaves an existing `out` as it was. Throws std::invalid_argument
+// naming `option` for a bad extension or a target that is not a regular file, ExternalToolError
+// if gnuplot is missing, fails, or draws nothing.
+void render_figure(const FigureSpec& figure, const std::filesystem::path& out, std::string_view option = "--out");
+// Several figures, all or none: every image is drawn before any target is replaced.
+void render_figures(const std::vector<std::pair<const FigureSpec*, std::filesystem::path>>& figures,
+                    std::string_view option);
 
 }  // namespace softfinger::sim
