@@ -20,6 +20,7 @@
 #include "softfinger/plugin/soft_finger_solver.hpp"
 #include "effort_drive.hpp"
 #include "prismatic_coupling.hpp"
+#include "urdf_check.hpp"
 #include "urdf_extension.hpp"
 
 namespace softfinger::sim {
@@ -746,6 +747,8 @@ UrdfModel UrdfModel::load(const std::string& path, btDiscreteDynamicsWorld& worl
                           const UrdfLoadOptions& options) {
   const std::string text = read_text_file(path);
   const detail::UrdfExtension extension = detail::read_urdf_extension(text, path);
+  // Before urdfdom: what it would drop or misread is refused here, with the line (urdf_check.hpp).
+  detail::check_urdf_structure(text, path);
   const urdf::ModelInterfaceSharedPtr model = parse_urdf(text, path);
   auto impl = std::make_unique<Impl>();
   impl->source = path;

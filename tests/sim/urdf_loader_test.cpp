@@ -544,7 +544,16 @@ INSTANTIATE_TEST_SUITE_P(
     TestsDataUrdf, BadUrdf,
     ::testing::Values(
         BadFile{"malformed.urdf", {"malformed XML at line"}},
-        BadFile{"joint_unknown_link.urdf", {"not a valid URDF", "no_such_link", "hinge"}},
+        BadFile{"joint_unknown_link.urdf", {"joint 'hinge'", "no_such_link", "is not a link"}},
+        // What urdfdom would drop with an "Error:" line and go on without, or misread, or leak on:
+        // refused before it reads the file, naming the file's line and the link or joint.
+        BadFile{"collision_box_nan.urdf", {"collision_box_nan.urdf:20:", "link 'bob'", "not a finite number"}},
+        BadFile{"collision_box_two_numbers.urdf",
+                {"collision_box_two_numbers.urdf:20:", "link 'bob'", "needs 3 numbers (got 2)"}},
+        BadFile{"inertial_mass_inf.urdf", {"inertial_mass_inf.urdf:15:", "link 'bob'", "<mass value=\"inf\">"}},
+        BadFile{"limit_not_a_number.urdf", {"limit_not_a_number.urdf:10:", "joint 'hinge'", "'lots'"}},
+        BadFile{"two_roots.urdf", {"2 trees", "'stray'", "one tree"}},
+        BadFile{"joint_cycle.urdf", {"link 'a'", "not reachable from the root link 'base'", "cycle"}},
         BadFile{"fingertip_without_parameters.urdf",
                 {"fingertip 'tip'", "missing attribute 'radius'"}},
         BadFile{"fingertip_unknown_link.urdf",
