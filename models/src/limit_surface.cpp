@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "elliptic.hpp"
 #include "softfinger/models/pressure_profile.hpp"
@@ -180,34 +181,44 @@ Wrench rectangle_near_field(double k, double beta, double coefficient, double cx
 Wrench rectangle_far_field(double k, double beta, double coefficient, const Twist& twist,
                            const QuadratureOptions& options) {
   const GaussLegendre& gauss = gauss_legendre();
-  auto integrand = [&](double lo, double hi) {
-    return [=, &gauss](double y, double from_lo, double to_hi, double (&out)[3]) {
-      const OuterNode node = outer_node(lo, hi, 0.0, y, from_lo, to_hi);
-      const double weight = pressure_shape_near_edge(k, node.s, node.edge);
-      double fx = 0.0, fy = 0.0, mz = 0.0;
+  // The profile is even in y: the strips at y and -y share one weight, so one integral over
+  // [0, 1] takes both (half the profile's evaluations, which cost four transcendental calls for
+  // a general k).
+  // Over the fixed interval [0, 1] the quadrature visits the same nodes in the same order in
+  // every far-field integral, so the profile's values are kept (per thread, per k) by visit.
+  thread_local double cached_k = std::numeric_limits<double>::quiet_NaN();
+  thread_local std::vector<double> cached_weights;
+  if (!(cached_k == k)) {
+    cached_k = k;
+    cached_weights.clear();
+  }
+  std::size_t visit = 0;
+  auto integrand = [&](double y, double from_lo, double to_hi, double (&out)[3]) {
+    const OuterNode node = outer_node(0.0, 1.0, 0.0, y, from_lo, to_hi);
+    if (visit == cached_weights.size()) cached_weights.push_back(pressure_shape_near_edge(k, node.s, node.edge));
+    const double weight = cached_weights[visit++];
+    double fx = 0.0, fy = 0.0, mz = 0.0;
+    for (const double strip : {node.s, -node.s}) {
       for (int i = 0; i < kGaussPoints; ++i) {
         const double x = beta * gauss.x[i];
-        const double vx = twist.vx - twist.omega * y;
+        const double vx = twist.vx - twist.omega * strip;
         const double vy = twist.vy + twist.omega * x;
-        const double inv_speed = 1.0 / std::hypot(vx, vy);
+        // The far field keeps the COR off the patch: |v| is bounded away from 0 and from
+        // overflow there, and sqrt is several times cheaper than hypot.
+        const double inv_speed = 1.0 / std::sqrt(vx * vx + vy * vy);
         const double w = gauss.w[i] * beta * inv_speed;
         fx += w * vx;
         fy += w * vy;
-        mz += w * (x * vy - y * vx);
+        mz += w * (x * vy - strip * vx);
       }
-      out[0] = weight * fx;
-      out[1] = weight * fy;
-      out[2] = weight * mz;
-    };
+    }
+    out[0] = weight * fx;
+    out[1] = weight * fy;
+    out[2] = weight * mz;
   };
-  double total[3] = {};
-  for (auto [lo, hi] : {std::pair{-1.0, 0.0}, std::pair{0.0, 1.0}}) {
-    double part[3];
-    double magnitude;
-    integrate_tanh_sinh<3>(integrand(lo, hi), lo, hi, options.tolerance, options.max_level, part,
-                           magnitude);
-    for (int j = 0; j < 3; ++j) total[j] += part[j];
-  }
+  double total[3];
+  double magnitude;
+  integrate_tanh_sinh<3>(integrand, 0.0, 1.0, options.tolerance, options.max_level, total, magnitude);
   const double scale = coefficient / (2.0 * kPi * beta);
   return {scale * total[0], scale * total[1], scale * total[2]};
 }
@@ -262,7 +273,7 @@ Wrench disc_far_field(double k, double coefficient, const Twist& twist,
       const double y = radius * angles.s[i];
       const double vx = twist.vx - twist.omega * y;
       const double vy = twist.vy + twist.omega * x;
-      const double inv_speed = 1.0 / std::hypot(vx, vy);
+      const double inv_speed = 1.0 / std::sqrt(vx * vx + vy * vy);  // as in the rectangle's far field
       fx += vx * inv_speed;
       fy += vy * inv_speed;
       mz += (x * vy - y * vx) * inv_speed;

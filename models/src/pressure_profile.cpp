@@ -30,6 +30,7 @@ double pressure_shape_near_edge(double k, double s, double t) {
   if (!(t > 0.0)) return 0.0;
   if (std::isinf(k)) return 1.0;
   if (k == 2.0) return std::sqrt(t * (2.0 - t));
+  if (k == 1.0) return t;  // the linear profile: 1 - |s|, exactly
   const double abs_s = std::abs(s);
   const double one_minus_sk = t < 0.5 ? -std::expm1(k * std::log1p(-t))
                                       : -std::expm1(k * std::log(abs_s));

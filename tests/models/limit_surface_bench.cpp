@@ -73,18 +73,23 @@ void BM_pitch_table_build(benchmark::State& state) {
 }
 BENCHMARK(BM_pitch_table_build)->Unit(benchmark::kMillisecond);
 
+// k given as 10 k (0: k = inf): the profiles with a closed form (k = 1, 2, inf) and general ones,
+// whose every evaluation costs four transcendental calls.
 void BM_integrated_limit_surface_build(benchmark::State& state) {
   const auto shape = state.range(0) == 0 ? softfinger::models::FingertipShape::hemicylinder
                                          : softfinger::models::FingertipShape::hemisphere;
-  const double k = state.range(1) == 0 ? std::numeric_limits<double>::infinity() : double(state.range(1));
+  const double k = state.range(1) == 0 ? std::numeric_limits<double>::infinity() : 0.1 * double(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(softfinger::models::IntegratedLimitSurface(shape, k));
 }
 BENCHMARK(BM_integrated_limit_surface_build)
-    ->ArgNames({"disc", "k"})
-    ->Args({0, 1})
-    ->Args({0, 2})
+    ->ArgNames({"disc", "k10"})
+    ->Args({0, 10})
+    ->Args({0, 15})
+    ->Args({0, 20})
+    ->Args({0, 30})
     ->Args({0, 0})  // k = inf
-    ->Args({1, 2})
+    ->Args({1, 15})
+    ->Args({1, 20})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
