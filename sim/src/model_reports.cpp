@@ -37,7 +37,7 @@ PatchSpec PatchSpec::from_options(models::FingertipShape shape, double k,
     return {shape, k, std::nullopt};
   }
   const double aspect = beta.value_or(1.0);
-  models::require_positive(aspect, "--beta");
+  models::require_aspect_ratio(aspect, "--beta");  // the option as typed, not the model's "beta"
   return {shape, k, aspect};
 }
 

@@ -300,8 +300,9 @@ void ScenarioScene::grasp(double grip_force) {
   };
   while (!closed()) {
     if (++closing > std::lround(kMaxClosingS / dt_))
-      throw std::runtime_error("grasp: the fingertips did not reach the object within " +
-                               exact_number(kMaxClosingS) + " s");
+      throw std::runtime_error(scenario_.gripper_urdf.string() + ": grasp: the fingertips did not reach the " +
+                               std::string(to_string(scenario_.object)) + " (" + scenario_.object_urdf.string() +
+                               ") within " + exact_number(kMaxClosingS) + " s");
     step();
   }
   for (long i = 0; i < settle_steps; ++i) step();

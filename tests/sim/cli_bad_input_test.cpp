@@ -125,6 +125,9 @@ const std::vector<BadInput> kBadInputs{
     {"limit_surface_unknown_format",
      {"limit-surface", "--shape", "hemicylinder", "--k", "2", "--format", "xml"},
      "--format"},
+    // an aspect ratio outside the integrated range, named as the option
+    {"pitch_huge_beta", {"pitch", "--shape", "hemicylinder", "--k", "2", "--beta", "1e4"}, "--beta"},
+    {"limit_surface_tiny_beta", {"limit-surface", "--shape", "hemicylinder", "--k", "2", "--beta", "1e-4"}, "--beta"},
     // a friction coefficient beyond any material (0 <= mu <= 10)
     {"pinch_huge_mu", {"pinch", "--fingertip", "hemisphere", "--mu", "1e9"}, "--mu"},
     {"simulate_huge_mu", {"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--mu", "11"}, "--mu"},

@@ -204,6 +204,27 @@ TEST(SimulateCli, PredictsOnTheFingertipsLimitSurfaceAndShowsTheOther) {
   EXPECT_NE(bad.err.find("--limit-surface"), std::string::npos) << bad.err;
 }
 
+// A gripper whose fingers cannot close on the object (their travel limited to 1 mm) fails the
+// grasp with one line naming the gripper's file and the object's.
+TEST(SimulateCli, AGraspThatCannotCloseNamesTheFiles) {
+  TemporaryDirectory dir;
+  std::ifstream in(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string travel = "upper=\"0.058\"";
+  int changed = 0;
+  for (std::size_t at = urdf.find(travel); at != std::string::npos; at = urdf.find(travel, at), ++changed)
+    urdf.replace(at, travel.size(), "upper=\"0.001\"");
+  ASSERT_EQ(changed, 2);  // both fingers
+  const auto path = dir.path() / "gripper_short_fingers.urdf";
+  std::ofstream(path) << urdf;
+  const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--urdf", path.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("gripper_short_fingers.urdf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("box.urdf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did not reach"), std::string::npos) << r.err;
+}
+
 TEST(SimulateCli, TraceRefusesATargetThatIsNotARegularFile) {
   TemporaryDirectory dir;
   const auto fifo = dir.path() / "pipe";
