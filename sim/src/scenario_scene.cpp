@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
+
 #include "softfinger/sim/cli_format.hpp"
 
 namespace softfinger::sim::detail {
@@ -93,6 +95,10 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                      solver_.get(), collision_configuration_.get());
   solver_->attach(*world_);
+  // One solver call for the whole world instead of one per island: Bullet looks for each island's
+  // constraints by walking the whole sorted list, so a URDF of n links held by joints to a fixed
+  // base (n islands, n constraints) cost n^2 a step (7 s instead of 0.3 s for 1,000 extra links).
+  world_->getSimulationIslandManager()->setSplitIslands(false);
   solver_->set_joint_coupling(scenario_.options.joint_coupling);
   solver_->set_contact_friction(scenario_.options.friction);
   world_->setGravity(btVector3(0, 0, btScalar(-kGravity)));

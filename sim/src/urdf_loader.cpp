@@ -10,6 +10,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -178,6 +180,43 @@ using urdf_loading::CollisionSpec;
 using urdf_loading::JointRecord;
 using urdf_loading::LinkRecord;
 
+// Models without self-collision keep their links apart by a collision-filter bit of their own
+// in the broadphase (constant work per pair; a per-pair ignore list made every pair check walk a
+// list as long as the model, and a model of n links cost n^3). Bullet lets a pair of proxies
+// overlap only if each one's group meets the other's mask: a link's group is its model's bit
+// alone and its mask everything but that bit (and, for a kinematic link, but the static bodies,
+// as Bullet's own filter does), so the model's links never pair with each other and pair with
+// everything else. Bits 6 to 30 (above Bullet's named filters), each taken by at most one model
+// per world at a time.
+namespace {
+class CollisionGroupBits {
+ public:
+  static int take(const btCollisionWorld* world, const std::string& source) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    unsigned& used = used_[world];
+    for (int bit = kFirstBit; bit <= kLastBit; ++bit)
+      if ((used & (1u << bit)) == 0) {
+        used |= 1u << bit;
+        return 1 << bit;
+      }
+    throw std::runtime_error(source + ": more than " + std::to_string(kLastBit - kFirstBit + 1) +
+                             " models without self-collision in one world (each needs a collision-filter bit)");
+  }
+  static void give_back(const btCollisionWorld* world, int group) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = used_.find(world);
+    if (it == used_.end()) return;
+    it->second &= ~static_cast<unsigned>(group);
+    if (it->second == 0) used_.erase(it);
+  }
+
+ private:
+  static constexpr int kFirstBit = 6, kLastBit = 30;
+  static inline std::mutex mutex_;
+  static inline std::map<const btCollisionWorld*, unsigned> used_;
+};
+}  // namespace
+
 struct UrdfModel::Impl {
   btDiscreteDynamicsWorld* world = nullptr;
   std::string name;
@@ -191,6 +230,7 @@ struct UrdfModel::Impl {
   std::map<std::string, int, std::less<>> link_index;
   std::map<std::string, int, std::less<>> joint_index;
   std::vector<LoadedFingertip> fingertips;
+  int collision_group = 0;  // this model's collision-filter bit (0: self-collision on)
 
   ~Impl() {
     if (world == nullptr) return;
@@ -201,6 +241,7 @@ struct UrdfModel::Impl {
     }
     for (auto& link : links)
       if (link.body) world->removeRigidBody(link.body.get());
+    if (collision_group != 0) CollisionGroupBits::give_back(world, collision_group);
   }
 
   [[noreturn]] void fail(const std::string& problem) const {
@@ -564,12 +605,6 @@ void UrdfModel::Impl::create_bodies(const UrdfLoadOptions& options) {
     // pushing; kinematic bodies must never sleep either (Bullet's rule for moving them).
     link.body->setActivationState(DISABLE_DEACTIVATION);
   }
-  if (!options.self_collision)
-    for (std::size_t i = 0; i < links.size(); ++i)
-      for (std::size_t j = i + 1; j < links.size(); ++j) {
-        links[i].body->setIgnoreCollisionCheck(links[j].body.get(), true);
-        links[j].body->setIgnoreCollisionCheck(links[i].body.get(), true);
-      }
 }
 
 void UrdfModel::Impl::create_constraints() {
@@ -756,7 +791,16 @@ UrdfModel UrdfModel::load(const std::string& path, btDiscreteDynamicsWorld& worl
   // Only now, with everything checked, does the world see the model; a failed build has added
   // nothing that would need removing.
   impl->world = &world;
-  for (auto& link : impl->links) world.addRigidBody(link.body.get());
+  if (options.self_collision) {
+    for (auto& link : impl->links) world.addRigidBody(link.body.get());
+  } else {
+    impl->collision_group = CollisionGroupBits::take(&world, path);
+    for (auto& link : impl->links) {
+      const int everything_else = btBroadphaseProxy::AllFilter & ~impl->collision_group;
+      world.addRigidBody(link.body.get(), impl->collision_group,
+                         link.kinematic ? everything_else & ~btBroadphaseProxy::StaticFilter : everything_else);
+    }
+  }
   for (auto& joint : impl->joints) {
     if (joint.constraint) world.addConstraint(joint.constraint.get(), /*disableCollisions=*/true);
     if (joint.effort_drive) world.addConstraint(joint.effort_drive.get(), true);

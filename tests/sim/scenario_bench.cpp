@@ -19,12 +19,23 @@
 //                         iterations; us_per_step = wall / steps of the run, so soft and native
 //                         are compared per step although native slips at once and runs fewer
 //                         steps. One untimed run first builds the pitch table (a one-time 25 ms).
+//   BM_HoldWithExtraLinks/extra:N/dynamic:D  the hold scenario (load, grasp, then 1 s held) with
+//                         the gripper of urdf/gripper_hemicylinder.urdf and N extra links: boxes
+//                         touching their neighbours, fixed to the palm (D = 0) or each on a
+//                         locked joint to the base (D = 1: dynamic links, N more joints for the
+//                         solver). The loader keeps a model's links apart by a collision-filter
+//                         bit and the scene solves the world as one island, so the cost grows
+//                         linearly with N. Counters wall_s and simulated_s per run; extra:0 is the
+//                         baseline in the same run.
 // Run: ./tests/scenario_bench  (Release build; the machine's other load shows in the numbers;
 // --benchmark_repetitions=5 --benchmark_report_aggregates_only=true for medians).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include <chrono>
 
@@ -64,6 +75,61 @@ BENCHMARK(BM_Hold)
     ->Args({10, 0, 0})
     ->Args({10, 1, 0})
     ->Args({10, 0, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// The gripper URDF with `extra` 10 mm boxes of 0.1 g in a row 0.3 m above the grip, each touching
+// its neighbours, written once to a temporary file. Fixed to the palm (kinematic, moved with the
+// wrist), or dynamic: each on a prismatic joint locked at 0 to the gripper's base, so that the
+// links' pairs reach the broadphase and their joints the solver.
+std::filesystem::path gripper_with_extra_links(int extra, bool dynamic) {
+  namespace fs = std::filesystem;
+  std::ifstream in(softfinger::sim::urdf_directory() / "gripper_hemicylinder.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string links;
+  for (int i = 0; i < extra; ++i) {
+    const std::string name = "extra_" + std::to_string(i);
+    const std::string origin = "<origin xyz=\"" + std::to_string(0.01 * i - 0.005 * extra) + " 0 0.3\"/>";
+    links += "  <link name=\"" + name + "\"><inertial><mass value=\"0.0001\"/><inertia ixx=\"1e-9\" ixy=\"0\" "
+             "ixz=\"0\" iyy=\"1e-9\" iyz=\"0\" izz=\"1e-9\"/></inertial><collision><geometry><box "
+             "size=\"0.01 0.01 0.01\"/></geometry></collision></link>\n";
+    links += dynamic ? "  <joint name=\"" + name + "_joint\" type=\"prismatic\"><parent link=\"gripper_base\"/><child link=\"" +
+                           name + "\"/>" + origin +
+                           "<axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"0\" effort=\"1\" velocity=\"1\"/></joint>\n"
+                     : "  <joint name=\"" + name + "_joint\" type=\"fixed\"><parent link=\"palm\"/><child link=\"" + name +
+                           "\"/>" + origin + "</joint>\n";
+  }
+  urdf.insert(urdf.rfind("</robot>"), links);
+  const fs::path path = fs::temp_directory_path() /
+                        ("softfinger-bench-gripper-" + std::to_string(extra) + (dynamic ? "-dynamic" : "") + ".urdf");
+  std::ofstream(path) << urdf;
+  return path;
+}
+
+void BM_HoldWithExtraLinks(benchmark::State& state) {
+  softfinger::sim::ScenarioOptions o;
+  o.scenario = softfinger::sim::Scenario::hold;
+  o.shape = softfinger::models::FingertipShape::hemicylinder;
+  o.urdf_dir = softfinger::sim::urdf_directory();
+  o.gripper_urdf = gripper_with_extra_links(int(state.range(0)), state.range(1) != 0);
+  double wall = 0.0, simulated = 0.0;
+  long runs = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const softfinger::sim::ScenarioResult r = softfinger::sim::run_scenario(o);  // load, grasp, hold
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    simulated += r.sim_time_s;
+    ++runs;
+    if (r.slipped) state.SkipWithError("the grasp slipped");
+  }
+  state.counters["wall_s"] = wall / double(runs);
+  state.counters["simulated_s"] = simulated / double(runs);
+  std::filesystem::remove(o.gripper_urdf);
+}
+BENCHMARK(BM_HoldWithExtraLinks)
+    ->ArgNames({"extra", "dynamic"})
+    ->Args({0, 0})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Compare(benchmark::State& state) {

@@ -5,6 +5,9 @@
 #include <btBulletDynamicsCommon.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <iterator>
+#include <fstream>
 
 #include <algorithm>
 #include <array>
@@ -224,6 +227,46 @@ TEST(UrdfLoader, PassiveRevoluteJointFallsOntoItsLowerLimitAboutItsAxis) {
   EXPECT_NEAR(bob.x(), 0.0, 1e-6);  // nothing acts along x: float rounding only
   EXPECT_NEAR(bob.y(), kArm * std::cos(0.5), 2e-4);
   EXPECT_NEAR(bob.z(), -kArm * std::sin(0.5), 2e-4);
+}
+
+// Self-collision off (the default): a model's links never collide with each other, and collide
+// with every other model's. Two overlapping bobs of one model stay put; two pendulums loaded
+// overlapping the same way push each other's bob away (centres 10 mm apart along z, across the
+// hinges' axis x, so that a contact would turn them). (The loader gives each model a collision-filter
+// bit; the same holds with any number of links.)
+TEST(UrdfLoader, LinksOfOneModelIgnoreEachOtherAndCollideWithOtherModels) {
+  std::ifstream in(kBadDir + "/pendulum.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string twin = R"(  <joint name="hinge2" type="revolute">
+    <parent link="base"/><child link="bob2"/><origin xyz="0 0 0.01"/><axis xyz="1 0 0"/>
+    <limit lower="-0.5" upper="0.5" effort="2" velocity="10"/>
+  </joint>
+  <link name="bob2">
+    <inertial><origin xyz="0 0.2 0"/><mass value="0.5"/><inertia ixx="8e-5" ixy="0" ixz="0" iyy="8e-5" iyz="0" izz="8e-5"/></inertial>
+    <collision><origin xyz="0 0.2 0"/><geometry><sphere radius="0.02"/></geometry></collision>
+  </link>
+)";
+  urdf.insert(urdf.rfind("</robot>"), twin);
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("softfinger-two-bobs-" + std::to_string(::getpid()) + ".urdf");
+  std::ofstream(path) << urdf;
+  {
+    World w;
+    w.world.setGravity(btVector3(0, 0, 0));
+    const UrdfModel one = UrdfModel::load(path.string(), w.world, fixed_at({0, 0, 1}));
+    w.step(100);
+    EXPECT_NEAR(one.joint_position("hinge"), 0.0, 1e-9);
+    EXPECT_NEAR(one.joint_position("hinge2"), 0.0, 1e-9);
+  }
+  std::filesystem::remove(path);
+  World w;
+  w.world.setGravity(btVector3(0, 0, 0));
+  const UrdfModel first = UrdfModel::load(kBadDir + "/pendulum.urdf", w.world, fixed_at({0, 0, 1}));
+  const UrdfModel second = UrdfModel::load(kBadDir + "/pendulum.urdf", w.world, fixed_at({0, 0, 1.01}));
+  w.step(100);
+  // The overlapping bobs (20 mm radius, centres 10 mm apart along z, across the hinges' axis x)
+  // are pushed apart along their circles: they turn by far more than the 1e-9 above.
+  EXPECT_GT(std::abs(first.joint_position("hinge")) + std::abs(second.joint_position("hinge")), 1e-3);
 }
 
 // Angular velocity after 40 ms from rest: (tau - m g L) / I * t while cos(theta) stays near 1.

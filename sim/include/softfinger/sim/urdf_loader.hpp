@@ -73,7 +73,10 @@ struct UrdfLoadOptions {
   // Bullet friction coefficient of every body except fingertips, which get their mu. Bullet
   // multiplies the two bodies' coefficients, so 1 makes a fingertip contact use the fingertip's mu.
   double friction = 1.0;
-  // false: links of this model never collide with each other.
+  // false: links of this model never collide with each other. The model then takes one of 25
+  // collision-filter bits of its world (its links' broadphase group; their mask has every other
+  // bit), so a world holds up to 25 such models at once (load throws std::runtime_error beyond);
+  // bodies of your own whose group or mask uses bits 6 to 30 take part in that filtering.
   bool self_collision = false;
 };
 
