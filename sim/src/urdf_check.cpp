@@ -39,8 +39,9 @@ class Checker {
     std::istringstream words(text);
     for (std::string word; words >> word;) {
       double value = 0.0;
+      const char* begin = word.data() + (word.size() > 1 && word[0] == '+' ? 1 : 0);  // "+0.5", as urdfdom reads it
       const char* end = word.data() + word.size();
-      const auto [ptr, error] = std::from_chars(word.data(), end, value);
+      const auto [ptr, error] = std::from_chars(begin, end, value);
       if (error != std::errc() || ptr != end || !std::isfinite(value))
         fail(element, owner,
              std::string("<") + element.Name() + " " + name + "=\"" + text + "\">: not a finite number ('" + word + "')");
