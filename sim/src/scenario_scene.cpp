@@ -97,7 +97,8 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   solver_->attach(*world_);
   // One solver call for the whole world instead of one per island: Bullet looks for each island's
   // constraints by walking the whole sorted list, so a URDF of n links held by joints to a fixed
-  // base (n islands, n constraints) cost n^2 a step (7 s instead of 0.3 s for 1,000 extra links).
+  // base (n islands, n constraints) cost n^2 a step (scenario_bench, a hold with 1,000 such
+  // links: 7.4 s split into islands, 4.7 s as one).
   world_->getSimulationIslandManager()->setSplitIslands(false);
   solver_->set_joint_coupling(scenario_.options.joint_coupling);
   solver_->set_contact_friction(scenario_.options.friction);
