@@ -1,6 +1,8 @@
 // The solver in small Bullet worlds of its own: robustness (force and time-step ranges, static
 // bodies, one to four points, contacts that come and go, many fingertips, tip on tip), the
-// state it keeps (none global) and the life of a registration, and determinism. The pinch scene's physics is tested in tests/sim/.
+// state it keeps (none global) and the life of a registration, and determinism; and torsion, a
+// combined load and the warm start with a fingertip free to spin, against the model computed here
+// from the fingertip's own values. The pinch scene's physics is tested in tests/sim/.
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -55,6 +57,13 @@ struct World {
   btRigidBody& sphere(double x, double y) {
     btRigidBody& b = add(std::make_unique<btSphereShape>(btScalar(0.01)), 0.05, btVector3(btScalar(x), btScalar(y), 0.01));
     b.setAngularFactor(btVector3(0, 0, 0));
+    return b;
+  }
+  // A fingertip free to slide on the ground and to spin about the normal (z); tipping (a free
+  // sphere would roll) stays locked.
+  btRigidBody& spinning_sphere() {
+    btRigidBody& b = sphere(0, 0);
+    b.setAngularFactor(btVector3(0, 0, 1));
     return b;
   }
   void step(double dt) { world.stepSimulation(btScalar(dt), 0, btScalar(dt)); }
@@ -132,6 +141,132 @@ TEST(SoftFingerSolver, SlidesAtTheModelsLimitNotBullets) {
   EXPECT_NEAR(acceleration, (F - 0.5 * N) / 0.05, 0.01 * (F - 0.5 * N) / 0.05);  // 1 %: float
   EXPECT_EQ(w.solver.patch_reports().at(0).regime, PatchRegime::slip);
   EXPECT_NEAR(w.solver.patch_reports().at(0).utilisation, 1.0, 1e-3);
+}
+
+// The hemisphere's limits from its own description, not from the solver's law or table: Hertz
+// a = (3 N R / (4 E*))^(1/3), E* = E / (1 - nu^2) (docs/model.md section 3), and the disc's
+// lambda(k = 2) = 3 pi / 16 in closed form (section 5).
+struct HemisphereLimits {
+  double force, moment;  // mu N (N), lambda a mu N (N m)
+};
+HemisphereLimits hemisphere_limits(const FingertipDescription& f, double N) {
+  const double e_star = f.contact_size.modulus / (1.0 - f.contact_size.poisson * f.contact_size.poisson);
+  const double a = std::cbrt(3.0 * N * f.radius / (4.0 * e_star));
+  return {f.mu * N, 3.0 * M_PI / 16.0 * a * f.mu * N};
+}
+
+// Torsion in a Bullet world: a fingertip pressed on the ground with N and twisted about the
+// normal holds up to lambda a mu N without turning and, above, spins up at (tau - M) / I, where
+// I = 2/5 m R^2 of the 50 g sphere: the torsional Coulomb law, with the moment limit computed
+// independently above. At Bullet's default 10 iterations with warm starting.
+TEST(SoftFingerSolver, TorsionHoldsBelowTheMomentLimitAndSlidesAtItAbove) {
+  const FingertipDescription f = hemisphere();
+  ASSERT_EQ(f.k, 2.0);
+  const double dt = 1e-3, N = 2.0;
+  const HemisphereLimits limit = hemisphere_limits(f, N);
+  const double inertia = 0.4 * 0.05 * 0.01 * 0.01;
+  for (const double fraction : {0.95, 1.2}) {
+    World w;
+    w.ground();
+    btRigidBody& tip = w.spinning_sphere();
+    w.solver.register_fingertip(tip, f);
+    for (int i = 0; i < 100; ++i) {  // settle under N
+      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+      w.step(dt);
+    }
+    const double torque = fraction * limit.moment;
+    const double spin0 = tip.getAngularVelocity().z();
+    const btQuaternion turn0 = tip.getWorldTransform().getRotation();
+    for (int i = 0; i < 500; ++i) {
+      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+      tip.applyTorque(btVector3(0, 0, btScalar(torque)));
+      w.step(dt);
+    }
+    const double spin = tip.getAngularVelocity().z();
+    const double turned = double(tip.getWorldTransform().getRotation().angleShortestPath(turn0));
+    if (fraction < 1.0) {
+      // Measured: no turn at all (0 rad in 0.5 s).
+      EXPECT_LT(turned, 1e-6) << "crept at " << fraction << " of the moment limit";
+      EXPECT_EQ(w.solver.patch_reports().at(0).regime, PatchRegime::stick);
+    } else {
+      // (tau - M) / I: measured 1.000000 (to 1e-6, float Bullet over 500 steps); 1e-5 bound, so
+      // that a moment limit off by a thousandth fails.
+      const double expected = (torque - limit.moment) / inertia;
+      EXPECT_NEAR((spin - spin0) / 0.5 / expected, 1.0, 1e-5);
+      EXPECT_EQ(w.solver.patch_reports().at(0).regime, PatchRegime::slip);
+    }
+  }
+}
+
+// A combined load, a tangential force at 60 % of mu N and a twist: the patch holds it inside the
+// ellipse (f / F)^2 + (m / M)^2 <= 1 and slides outside it, 4 % either side of the surface
+// (measured: nothing moves at 0.96; at 1.04 the tip slides 2.5 mm and turns 2.3 rad in 0.3 s).
+TEST(SoftFingerSolver, CombinedForceAndTwistHoldInsideTheEllipseAndSlideOutside) {
+  const FingertipDescription f = hemisphere();
+  const double dt = 1e-3, N = 2.0;
+  const HemisphereLimits limit = hemisphere_limits(f, N);
+  const double force = 0.6 * limit.force;
+  for (const double level : {0.96, 1.04}) {
+    // (0.6 F, 0.8 M) lies on the ellipse; the load is that scaled by `level`.
+    const double scale = level;
+    const double moment = 0.8 * limit.moment;
+    World w;
+    w.ground();
+    btRigidBody& tip = w.spinning_sphere();
+    w.solver.register_fingertip(tip, f);
+    for (int i = 0; i < 100; ++i) {
+      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+      w.step(dt);
+    }
+    const btVector3 start = tip.getWorldTransform().getOrigin();
+    const btQuaternion turn0 = tip.getWorldTransform().getRotation();
+    for (int i = 0; i < 300; ++i) {
+      tip.applyCentralForce(btVector3(btScalar(scale * force), 0, btScalar(-N)));
+      tip.applyTorque(btVector3(0, 0, btScalar(scale * moment)));
+      w.step(dt);
+    }
+    const double slid = double((tip.getWorldTransform().getOrigin() - start).length());
+    const double turned = double(tip.getWorldTransform().getRotation().angleShortestPath(turn0));
+    if (level < 1.0) {
+      EXPECT_LT(slid, 1e-6) << "slid inside the ellipse";
+      EXPECT_LT(turned, 1e-6) << "turned inside the ellipse";
+    } else {
+      EXPECT_GT(slid, 1e-4) << "held outside the ellipse";
+      EXPECT_GT(turned, 1e-3) << "held outside the ellipse";
+    }
+  }
+}
+
+// The warm start carries the patch's friction from one step to the next: a twist at 95 % of the
+// moment limit held for 1 s at 10 iterations, with Bullet's warm starting on and off, turns the
+// fingertip by nothing (measured: 0 rad either way), and the moment the patch reports is the
+// applied one (measured to 3e-8).
+TEST(SoftFingerSolver, WarmStartHoldsASustainedTwistWithoutCreep) {
+  const FingertipDescription f = hemisphere();
+  const double dt = 1e-3, N = 2.0;
+  const double torque = 0.95 * hemisphere_limits(f, N).moment;
+  for (const bool warm : {true, false}) {
+    World w;
+    btContactSolverInfo& info = w.world.getSolverInfo();
+    info.m_solverMode = warm ? (info.m_solverMode | SOLVER_USE_WARMSTARTING) : (info.m_solverMode & ~SOLVER_USE_WARMSTARTING);
+    w.ground();
+    btRigidBody& tip = w.spinning_sphere();
+    w.solver.register_fingertip(tip, f);
+    for (int i = 0; i < 100; ++i) {
+      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+      w.step(dt);
+    }
+    const btQuaternion turn0 = tip.getWorldTransform().getRotation();
+    for (int i = 0; i < 1000; ++i) {
+      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+      tip.applyTorque(btVector3(0, 0, btScalar(torque)));
+      w.step(dt);
+    }
+    const double turned = double(tip.getWorldTransform().getRotation().angleShortestPath(turn0));
+    EXPECT_LT(turned, 1e-6) << (warm ? "warm" : "cold") << " start crept";
+    const PatchReport& r = w.solver.patch_reports().at(0);
+    EXPECT_NEAR(std::abs(r.friction_moment) / torque, 1.0, 1e-6) << (warm ? "warm" : "cold");
+  }
 }
 
 // ContactFriction::native: Bullet's own friction acts (Coulomb at the bodies' combined friction,
