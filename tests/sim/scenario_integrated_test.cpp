@@ -105,7 +105,7 @@ TEST_P(IntegratedWristRotate, AngleAtOnsetOnTheIntegratedSurfaceNotTheEllipse) {
   const double W = r.mass * sim::kGravity;
   EXPECT_NEAR(integrated_level(r, grip, hanging - predicted, 0.5 * W * offset * std::sin(predicted)), 1.0, 1e-7);
   const double measured = value(r.measured, "onset_angle_rad");
-  // Measured: hemicylinder +0.40 % (3 N), +0.35 % (4 N); hemisphere +0.59 % (4 N), +0.32 % (8 N),
+  // Measured: hemicylinder +0.40 % (3 N), +0.37 % (4 N); hemisphere +0.59 % (4 N), +0.32 % (8 N),
   // the bar's overshoot past theta* as with the ellipse (scenario_wrist_rotate.cpp).
   EXPECT_NEAR(measured / predicted, 1.0, 0.015)
       << "measured " << measured << " rad, predicted " << predicted << " rad (ellipse " << on_ellipse << ")";
