@@ -144,11 +144,11 @@ void setup_pinch(CLI::App& parent) {
       "pinch", "Box pinched between two fingertips: slip onset, creep and sliding direction");
   auto options = std::make_shared<PinchCommandOptions>();
   command->add_option("--fingertip", options->fingertip, "hemicylinder or hemisphere")->required();
-  command->add_option("--grip-force", options->grip_force, "Grip force N per fingertip (N)")
+  command->add_option("--grip-force", options->grip_force, "Grip force N per fingertip (N, > 0, up to the force at which a reaches R/2)")
       ->capture_default_str();
   command->add_option("--mu", options->mu, "Friction coefficient, 0 <= mu <= 10")->capture_default_str();
   command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->capture_default_str();
-  command->add_option("--mass", options->mass, "Box mass (kg)")->capture_default_str();
+  command->add_option("--mass", options->mass, "Box mass (kg, > 0)")->capture_default_str();
   command->add_option("--load-angle", options->load_angle,
                       "Direction theta of the load in the normalised limit-surface plane (deg)")
       ->capture_default_str();

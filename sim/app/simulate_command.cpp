@@ -83,13 +83,13 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--object", options->object,
                       "box, cylinder or bar (default: bar for pivot and wrist-rotate, else box)");
   command->add_option("--grip-force", options->grip_force,
-                      "Grip force per fingertip (N): the set force, or where a ramp starts");
+                      "Grip force per fingertip (N, > 0, at most the gripper's <limit effort>: 20 N in urdf/): the set force, or where a ramp starts");
   command->add_option("--mu", options->mu, "Friction coefficient, 0 <= mu <= 10 (default: the URDF's)");
   command->add_option("--k", options->k,
                       "Pressure shape factor, 0.1 <= k <= inf (default: the URDF's)");
-  command->add_option("--mass", options->mass, "Object mass (kg, default: the URDF's)");
+  command->add_option("--mass", options->mass, "Object mass (kg, > 0, default: the URDF's)");
   command->add_option("--offset", options->offset,
-                      "Bar only: centre of mass from the grip point (m, default 0.02)");
+                      "Bar only: centre of mass from the grip point (m, within +-0.14, default 0.02)");
   command->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
