@@ -14,24 +14,23 @@ file(RENAME ${WORK_DIR}/installed ${WORK_DIR}/prefix)
 set(prefix ${WORK_DIR}/prefix)
 file(MAKE_DIRECTORY ${WORK_DIR}/elsewhere)
 
-execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=SOFTFINGER_URDF_DIR
-                        ${prefix}/bin/softfinger simulate --scenario hold --fingertip hemisphere --format json
-                WORKING_DIRECTORY ${WORK_DIR}/elsewhere
-                RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(result)
-  message(FATAL_ERROR "the installed softfinger simulate failed (${result}):\n${err}")
-endif()
+# Runs the installed command from elsewhere, without $SOFTFINGER_URDF_DIR; its stdout in `out`.
+function(run_installed out)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=SOFTFINGER_URDF_DIR ${prefix}/bin/softfinger ${ARGN}
+                  WORKING_DIRECTORY ${WORK_DIR}/elsewhere
+                  RESULT_VARIABLE result OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  if(result)
+    message(FATAL_ERROR "the installed softfinger ${ARGN} failed (${result}):\n${stderr}")
+  endif()
+  set(${out} "${stdout}" PARENT_SCOPE)
+endfunction()
+
+run_installed(out simulate --scenario hold --fingertip hemisphere --format json)
 string(JSON gripper GET "${out}" gripper_urdf)
 if(NOT gripper STREQUAL "${prefix}/share/softfinger/urdf/gripper_hemisphere.urdf")
   message(FATAL_ERROR "the moved install ran ${gripper}, not its own URDF")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=SOFTFINGER_URDF_DIR
-                        ${prefix}/bin/softfinger compare --format json
-                WORKING_DIRECTORY ${WORK_DIR}/elsewhere
-                RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(result)
-  message(FATAL_ERROR "the installed softfinger compare failed (${result}):\n${err}")
-endif()
+run_installed(out compare --format json)
 string(JSON simulations GET "${out}" simulations)
 message(STATUS "installed compare ran ${simulations} simulations")
 

@@ -166,12 +166,6 @@ void set_native(CompareEntry& e, const ScenarioResult* native, const std::string
                               named(native->measured, "slipped_at_start_grip_force").has_value();
 }
 
-plugin::FingertipDescription on_surface(plugin::FingertipDescription fingertip,
-                                        models::LimitSurfaceKind surface) {
-  fingertip.limit_surface = surface;
-  return fingertip;
-}
-
 // Moment the pair holds with the weight shared as tangential load, each patch carrying W / 2 in
 // `direction`: on the ellipse 2 lambda a mu N sqrt(1 - (W / (2 mu N))^2) (docs/model.md section 6);
 // on the integrated surface (section 10) by bisection on the moment with the surface's radius by
@@ -306,7 +300,7 @@ CompareResult run_compare(const CompareOptions& options) {
     // Model curves on both surfaces, the fingertips' own first (with the measured points), the
     // other's after both shapes.
     for (const models::LimitSurfaceKind surface : {s.fingertip.limit_surface, other_surface(s.fingertip.limit_surface)}) {
-      const plugin::FingertipDescription tip = on_surface(s.fingertip, surface);
+      const plugin::FingertipDescription tip = with_limit_surface(s.fingertip, surface);
       const SeriesStyle style = surface == models::LimitSurfaceKind::ellipse ? SeriesStyle::ellipse : SeriesStyle::profile;
       const std::string title = shape_name(s.shape) + " model, " + surface_title(surface);
       // From just above the release onset (no torque capacity below it).

@@ -46,12 +46,17 @@ double integrated_utilisation(const plugin::FingertipDescription& fingertip,
 
 }  // namespace
 
+plugin::FingertipDescription with_limit_surface(plugin::FingertipDescription fingertip,
+                                                models::LimitSurfaceKind surface) {
+  fingertip.limit_surface = surface;
+  return fingertip;
+}
+
 PatchCapacity patch_capacity(const plugin::FingertipDescription& fingertip, double contact_length,
                              double normal_force) {
   // The ellipse's law: the integrated surface's own table is not needed for the limits.
-  plugin::FingertipDescription ellipse = fingertip;
-  ellipse.limit_surface = models::LimitSurfaceKind::ellipse;
-  const models::SoftFingerLaw law(ellipse, models::PitchSource::integration);
+  const models::SoftFingerLaw law(with_limit_surface(fingertip, models::LimitSurfaceKind::ellipse),
+                                  models::PitchSource::integration);
   const models::PatchLimits p = law.patch(normal_force, 0.5 * contact_length);
   PatchCapacity cap;
   cap.half_width = p.half_width;

@@ -250,12 +250,6 @@ void ScenarioScene::record_patch_frame_in_palm() {
   if (between.length2() > btScalar(0)) grip_normal_in_palm_ = palm_basis.transpose() * between.normalized();
 }
 
-plugin::FingertipDescription with_limit_surface(plugin::FingertipDescription fingertip,
-                                                models::LimitSurfaceKind surface) {
-  fingertip.limit_surface = surface;
-  return fingertip;
-}
-
 double load_angle_from_axis(InPlaneDirection direction) {
   return std::atan2(std::abs(direction.across_axis), std::abs(direction.along_axis));
 }

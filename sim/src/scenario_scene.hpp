@@ -145,9 +145,6 @@ void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
                       ScenarioResult& result);
 
-// The fingertip with another limit surface, for the other surface's prediction.
-plugin::FingertipDescription with_limit_surface(plugin::FingertipDescription fingertip,
-                                                models::LimitSurfaceKind surface);
 // The angle of a direction in the patch plane from the cylinder axis, in [0, pi/2] (the surfaces
 // are symmetric about the axis and across it).
 double load_angle_from_axis(InPlaneDirection direction);

@@ -182,7 +182,7 @@ using urdf_loading::LinkRecord;
 
 // Models without self-collision keep their links apart by a collision-filter bit of their own
 // in the broadphase (constant work per pair; a per-pair ignore list made every pair check walk a
-// list as long as the model, and a model of n links cost n^3). Bullet lets a pair of proxies
+// list as long as the model). Bullet lets a pair of proxies
 // overlap only if each one's group meets the other's mask: a link's group is its model's bit
 // alone and its mask everything but that bit (and, for a kinematic link, but the static bodies,
 // as Bullet's own filter does), so the model's links never pair with each other and pair with

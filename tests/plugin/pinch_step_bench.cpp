@@ -163,8 +163,10 @@ struct BenchScene {
   }
 };
 
-void pinch_step(benchmark::State& state, bool soft, bool jointed = false, bool integrated = false) {
-  BenchScene scene(soft, int(state.range(0)), jointed, integrated);
+// Steps the scene in the timed loop after 100 steps of settling, and reports allocations per step
+// and where the box is (it must still be between the fingertips, or the steps measured would be
+// of an empty scene).
+void run_steps(benchmark::State& state, BenchScene& scene) {
   for (int i = 0; i < 100; ++i) scene.step(0.0);  // reach steady state before counting
   const long before = g_allocations.load();
   long steps = 0;
@@ -173,30 +175,25 @@ void pinch_step(benchmark::State& state, bool soft, bool jointed = false, bool i
     ++steps;
   }
   state.counters["allocs_per_step"] = double(g_allocations.load() - before) / double(steps);
-  // The box must still be held, or the steps measured would be of an empty scene.
   state.counters["box_offset_mm"] = 1e3 * double(scene.box->getCenterOfMassPosition().length());
   state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
 }
 
+void pinch_step(benchmark::State& state, bool soft, bool jointed = false, bool integrated = false) {
+  BenchScene scene(soft, int(state.range(0)), jointed, integrated);
+  run_steps(state, scene);
+}
+
 // Sliding: the box is set spinning about the grip axis at 5 rad/s before every step, faster than
-// the patches' torque capacity can stop in one step (I omega = 1.3e-5 N m s for the 0.1 kg box,
-// about 4 times the pair's 2 lambda a mu N dt): both patches slide in every iteration, so every
-// friction block is projected onto its surface, the integrated surface's Newton solve included.
+// the patches can stop in one step (I omega = 1.3e-4 N m s for the 0.1 kg box, 3.3 times the
+// pair's torque capacity times dt at 5 N, 4.1e-5 N m s): both patches slide in every iteration,
+// so every friction block is projected onto its surface, the integrated surface's Newton solve
+// included.
 void pinch_sliding(benchmark::State& state, bool integrated) {
   BenchScene scene(true, int(state.range(0)), false, integrated);
   scene.sliding_spin = 5.0;
-  for (int i = 0; i < 100; ++i) scene.step(0.0);  // reach steady sliding before counting
-  const long before = g_allocations.load();
-  long steps = 0;
-  for (auto _ : state) {
-    scene.step(0.0);
-    ++steps;
-  }
-  state.counters["allocs_per_step"] = double(g_allocations.load() - before) / double(steps);
-  // Still between the fingertips, and still sliding after the step.
-  state.counters["box_offset_mm"] = 1e3 * double(scene.box->getCenterOfMassPosition().length());
-  state.counters["box_spin_rad_s"] = double(scene.box->getAngularVelocity().x());
-  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  run_steps(state, scene);
+  state.counters["box_spin_rad_s"] = double(scene.box->getAngularVelocity().x());  // still sliding
 }
 
 void soft(benchmark::State& state) { pinch_step(state, true); }

@@ -67,6 +67,15 @@ struct World {
     return b;
   }
   void step(double dt) { world.stepSimulation(btScalar(dt), 0, btScalar(dt)); }
+  // `steps` steps of dt with the tip pressed down by N, pushed along x by `force` and twisted
+  // about z by `torque`.
+  void load(btRigidBody& tip, double N, double force, double torque, int steps, double dt) {
+    for (int i = 0; i < steps; ++i) {
+      tip.applyCentralForce(btVector3(btScalar(force), 0, btScalar(-N)));
+      tip.applyTorque(btVector3(0, 0, btScalar(torque)));
+      step(dt);
+    }
+  }
 };
 
 FingertipDescription hemisphere() {
@@ -170,18 +179,11 @@ TEST(SoftFingerSolver, TorsionHoldsBelowTheMomentLimitAndSlidesAtItAbove) {
     w.ground();
     btRigidBody& tip = w.spinning_sphere();
     w.solver.register_fingertip(tip, f);
-    for (int i = 0; i < 100; ++i) {  // settle under N
-      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
-      w.step(dt);
-    }
+    w.load(tip, N, 0.0, 0.0, 100, dt);  // settle under N
     const double torque = fraction * limit.moment;
     const double spin0 = tip.getAngularVelocity().z();
     const btQuaternion turn0 = tip.getWorldTransform().getRotation();
-    for (int i = 0; i < 500; ++i) {
-      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
-      tip.applyTorque(btVector3(0, 0, btScalar(torque)));
-      w.step(dt);
-    }
+    w.load(tip, N, 0.0, torque, 500, dt);
     const double spin = tip.getAngularVelocity().z();
     const double turned = double(tip.getWorldTransform().getRotation().angleShortestPath(turn0));
     if (fraction < 1.0) {
@@ -208,23 +210,15 @@ TEST(SoftFingerSolver, CombinedForceAndTwistHoldInsideTheEllipseAndSlideOutside)
   const double force = 0.6 * limit.force;
   for (const double level : {0.96, 1.04}) {
     // (0.6 F, 0.8 M) lies on the ellipse; the load is that scaled by `level`.
-    const double scale = level;
     const double moment = 0.8 * limit.moment;
     World w;
     w.ground();
     btRigidBody& tip = w.spinning_sphere();
     w.solver.register_fingertip(tip, f);
-    for (int i = 0; i < 100; ++i) {
-      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
-      w.step(dt);
-    }
+    w.load(tip, N, 0.0, 0.0, 100, dt);  // settle under N
     const btVector3 start = tip.getWorldTransform().getOrigin();
     const btQuaternion turn0 = tip.getWorldTransform().getRotation();
-    for (int i = 0; i < 300; ++i) {
-      tip.applyCentralForce(btVector3(btScalar(scale * force), 0, btScalar(-N)));
-      tip.applyTorque(btVector3(0, 0, btScalar(scale * moment)));
-      w.step(dt);
-    }
+    w.load(tip, N, level * force, level * moment, 300, dt);
     const double slid = double((tip.getWorldTransform().getOrigin() - start).length());
     const double turned = double(tip.getWorldTransform().getRotation().angleShortestPath(turn0));
     if (level < 1.0) {
@@ -252,16 +246,9 @@ TEST(SoftFingerSolver, WarmStartHoldsASustainedTwistWithoutCreep) {
     w.ground();
     btRigidBody& tip = w.spinning_sphere();
     w.solver.register_fingertip(tip, f);
-    for (int i = 0; i < 100; ++i) {
-      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
-      w.step(dt);
-    }
+    w.load(tip, N, 0.0, 0.0, 100, dt);  // settle under N
     const btQuaternion turn0 = tip.getWorldTransform().getRotation();
-    for (int i = 0; i < 1000; ++i) {
-      tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
-      tip.applyTorque(btVector3(0, 0, btScalar(torque)));
-      w.step(dt);
-    }
+    w.load(tip, N, 0.0, torque, 1000, dt);
     const double turned = double(tip.getWorldTransform().getRotation().angleShortestPath(turn0));
     EXPECT_LT(turned, 1e-6) << (warm ? "warm" : "cold") << " start crept";
     const PatchReport& r = w.solver.patch_reports().at(0);

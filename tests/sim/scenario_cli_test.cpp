@@ -5,7 +5,6 @@
 #include <sys/stat.h>
 
 #include <filesystem>
-#include <iterator>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -163,15 +162,12 @@ INSTANTIATE_TEST_SUITE_P(
                   std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemicylinder.urdf"},
                  "--fingertip"}));
 
-// --trace never replaces what is not a regular file (it writes a temporary file and renames it
-// over the target): a FIFO and a directory are refused before the simulation, and survive.
 // A gripper whose fingertips slide on the integrated limit surface (the URDF's limit_surface
 // attribute) is simulated on it and predicted on it, the ellipse's prediction next to it;
 // --limit-surface overrides the URDF, and a surface it does not know is refused.
 TEST(SimulateCli, PredictsOnTheFingertipsLimitSurfaceAndShowsTheOther) {
   TemporaryDirectory dir;
-  std::ifstream in(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
-  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string urdf = read_whole_file(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
   const std::string attribute = "limit_surface=\"integrated\" ";
   int inserted = 0;
   for (std::size_t at = urdf.find("poisson=\"0.5\""); at != std::string::npos;
@@ -208,8 +204,7 @@ TEST(SimulateCli, PredictsOnTheFingertipsLimitSurfaceAndShowsTheOther) {
 // grasp with one line naming the gripper's file and the object's.
 TEST(SimulateCli, AGraspThatCannotCloseNamesTheFiles) {
   TemporaryDirectory dir;
-  std::ifstream in(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
-  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string urdf = read_whole_file(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
   const std::string travel = "upper=\"0.058\"";
   int changed = 0;
   for (std::size_t at = urdf.find(travel); at != std::string::npos; at = urdf.find(travel, at), ++changed)
@@ -225,6 +220,8 @@ TEST(SimulateCli, AGraspThatCannotCloseNamesTheFiles) {
   EXPECT_NE(r.err.find("did not reach"), std::string::npos) << r.err;
 }
 
+// --trace never replaces what is not a regular file (it writes a temporary file and renames it
+// over the target): a FIFO and a directory are refused before the simulation, and survive.
 TEST(SimulateCli, TraceRefusesATargetThatIsNotARegularFile) {
   TemporaryDirectory dir;
   const auto fifo = dir.path() / "pipe";

@@ -195,6 +195,10 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
 // integration (models::LimitSurface::boundary_along), not by the solver's table. For both, call
 // with a copy of the fingertip whose limit_surface is switched.
 
+// The fingertip with another limit surface (for the other surface's prediction).
+plugin::FingertipDescription with_limit_surface(plugin::FingertipDescription fingertip,
+                                                models::LimitSurfaceKind surface);
+
 // One patch at normal force N: a = c N^gamma, beta = l / a (hemicylinder) or 1, lambda by
 // integration, limits mu N and lambda a mu N (docs/model.md section 6).
 struct PatchCapacity {
