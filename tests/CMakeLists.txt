@@ -7,14 +7,29 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
+# The simulation accuracy tests' independent oracle (tests/oracle/soft_finger_oracle.hpp): the
+# model computed again from the inputs' own values with code of its own, so that a bug shared by
+# the solver and the library's predictions cannot cancel. It links no softfinger library.
+add_library(softfinger_test_oracle STATIC oracle/soft_finger_oracle.cpp)
+target_include_directories(softfinger_test_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(softfinger_test_oracle PRIVATE PkgConfig::SOFTFINGER_TINYXML2 softfinger_warnings)
+
+# The simulation accuracy tests: simulations checked against that oracle. Their ctest label
+# (matched by `ctest -L accuracy`) is what the mutation run (tests/mutation/run_mutations.py) counts as catching a bug.
+set(SOFTFINGER_ACCURACY_TESTS
+    plugin_soft_finger_solver_test sim_pinch_slip_test sim_pinch_integrated_test
+    sim_scenario_release_test sim_scenario_pivot_test sim_scenario_hold_test
+    sim_scenario_wrist_rotate_test sim_scenario_integrated_test sim_scenario_joint_coupling_test
+    sim_compare_test)
+
 # softfinger_add_area_tests(<area> <library target>)
 function(softfinger_add_area_tests area library)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
   foreach(source IN LISTS tests)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${area}_${name} ${source})
-    target_link_libraries(${area}_${name} PRIVATE ${library} GTest::gtest GTest::gmock
-                                                  GTest::gtest_main softfinger_warnings)
+    target_link_libraries(${area}_${name} PRIVATE ${library} softfinger_test_oracle GTest::gtest
+                                                  GTest::gmock GTest::gtest_main softfinger_warnings)
     target_include_directories(${area}_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${area}_${name} PRIVATE
       SOFTFINGER_EXE="$<TARGET_FILE:softfinger>"
@@ -23,8 +38,14 @@ function(softfinger_add_area_tests area library)
     if(area STREQUAL "sim")  # the CLI contract tests run the real binary
       add_dependencies(${area}_${name} softfinger)
     endif()
+    # One label per test (gtest_discover_tests cannot pass a list): "<area>" or
+    # "<area>-accuracy", which `ctest -L <area>` and `ctest -L accuracy` both match.
+    set(label ${area})
+    if(${area}_${name} IN_LIST SOFTFINGER_ACCURACY_TESTS)
+      set(label ${area}-accuracy)
+    endif()
     gtest_discover_tests(${area}_${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS ${area})
+                         PROPERTIES LABELS ${label})
   endforeach()
   file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_bench.cpp)
   foreach(source IN LISTS benches)
@@ -85,3 +106,14 @@ target_link_libraries(settings_matrix PRIVATE softfinger::sim CLI11::CLI11 softf
 add_test(NAME SettingsMatrix.TenIterationsAtFourMillisecondSteps
          COMMAND settings_matrix --iterations 10 --rate 240 --jobs 2)
 set_tests_properties(SettingsMatrix.TenIterationsAtFourMillisecondSteps PROPERTIES LABELS sim)
+
+# The mutation run (tests/mutation/run_mutations.py): each mutation of tests/mutation/mutations.json
+# applied to a scratch copy of the sources, built and tested; fails if a simulation accuracy test
+# does not catch one. By hand only (about three minutes per mutation): not part of ctest.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_custom_target(mutation-run
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mutation/run_mutations.py
+            --source ${PROJECT_SOURCE_DIR} --scratch ${PROJECT_BINARY_DIR}/mutation
+    USES_TERMINAL VERBATIM)
+endif()

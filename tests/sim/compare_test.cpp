@@ -11,10 +11,24 @@
 #include <numbers>
 
 #include "cli_runner.hpp"
+#include "scenario_test_support.hpp"
 #include "softfinger/models/limit_surface.hpp"
 
 namespace softfinger::test {
 namespace {
+
+// The oracle's inputs: compare's fingertips are the URDFs' (its defaults: grip force 4 N, offset
+// 20 mm), the box for release, the bar for pivot and wrist-rotate.
+sim::ScenarioOptions compare_options(sim::Scenario kind, models::FingertipShape shape) {
+  return scenario(kind, shape);
+}
+double oracle_weight_of(sim::Scenario kind) {
+  return oracle_mass(compare_options(kind, models::FingertipShape::hemisphere)) * oracle::kGravity;
+}
+double oracle_pivot_onset(models::FingertipShape shape) {
+  return oracle::pivot_onset_grip_force(oracle_fingertip(compare_options(sim::Scenario::pivot, shape)),
+                                        oracle_weight_of(sim::Scenario::pivot), 0.02);
+}
 
 const sim::CompareResult& compare_result() {
   static const sim::CompareResult result = [] {
@@ -29,9 +43,17 @@ void check_OnsetsAgreeWithTheModels() {
   for (const sim::ShapeComparison& s : compare_result().shapes) {
     SCOPED_TRACE(std::string(models::to_string(s.shape)));
     ASSERT_TRUE(s.release_force.measured && s.pivot_force.measured);
-    // Release and pivot within 1 % (margins: see scenario_release/pivot_test.cpp).
-    EXPECT_NEAR(*s.release_force.measured / *s.release_force.predicted, 1.0, 0.01);
-    EXPECT_NEAR(*s.pivot_force.measured / *s.pivot_force.predicted, 1.0, 0.01);
+    // Release and pivot against the oracle, with the bounds of scenario_release/pivot_test.cpp
+    // (the same simulations).
+    const double release = oracle::release_onset_grip_force(
+        oracle_weight_of(sim::Scenario::release) / oracle::kGravity,
+        oracle_fingertip(compare_options(sim::Scenario::release, s.shape)).mu);
+    EXPECT_NEAR(*s.release_force.predicted / release, 1.0, 1e-7);  // the float mass's rounding
+    EXPECT_NEAR(*s.release_force.measured / release, 1.0, 0.0033);
+    const double pivot = oracle_pivot_onset(s.shape);
+    EXPECT_NEAR(*s.pivot_force.predicted / pivot, 1.0, 1e-7);
+    EXPECT_NEAR(*s.pivot_force.measured / pivot, 1.0,
+                s.shape == models::FingertipShape::hemicylinder ? 0.0055 : 0.0017);
     ASSERT_TRUE(s.wrist_angle.predicted && s.wrist_angle.measured);
     // The URDFs' fingertips slide on the ellipse: its predictions are the table's, the integrated
     // surface's stand next to them; without a moment (release) the two are the same.
@@ -69,10 +91,12 @@ void check_NormalisedAndPhysicalComparisonsComeFromTheModels() {
   // Physically the hemicylinder's long patch wins by far more than at beta = 1.
   EXPECT_GT(cyl.physical.moment_limit / sph.physical.moment_limit,
             cyl.normalised_pitch / sph.normalised_pitch);
-  // ... and it holds the offset bar at a lower grip force, by the model's factor (2 %).
-  const double predicted = *cyl.pivot_force.predicted / *sph.pivot_force.predicted;
+  // ... and it holds the offset bar at a lower grip force, by the oracle's factor (the bound of
+  // scenario_pivot_test.cpp).
+  const double predicted = oracle_pivot_onset(models::FingertipShape::hemicylinder) /
+                           oracle_pivot_onset(models::FingertipShape::hemisphere);
   const double measured = *cyl.pivot_force.measured / *sph.pivot_force.measured;
-  EXPECT_NEAR(measured / predicted, 1.0, 0.02);
+  EXPECT_NEAR(measured / predicted, 1.0, 0.006);
 }
 
 void check_TorqueFigureMeasuredPointsLieOnTheModelCurves() {
@@ -84,6 +108,17 @@ void check_TorqueFigureMeasuredPointsLieOnTheModelCurves() {
     const sim::PlotSeries& model = panel.series[2 * shape];
     const sim::PlotSeries& measured = panel.series[2 * shape + 1];
     ASSERT_EQ(measured.points.size(), 3u);
+    // The model curve is the oracle's ellipse: one patch carrying half the weight and half the
+    // pair's moment is on it.
+    const oracle::Fingertip fingertip = oracle_fingertip(
+        compare_options(sim::Scenario::pivot, compare_result().shapes[shape].shape));
+    const double W = oracle_weight_of(sim::Scenario::pivot);
+    for (std::size_t i = 1; i < model.points.size(); i += 7) {
+      const auto [N, moment] = model.points[i];
+      if (0.5 * W >= fingertip.mu * N) continue;  // below the release onset: no moment is held
+      EXPECT_NEAR(oracle::ellipse_level(oracle::patch_at(fingertip, N), 0.5 * W, 0.5 * moment), 1.0, 1e-6)
+          << model.title << " at N = " << N;
+    }
     for (const auto& [N, moment] : measured.points) {
       // Interpolate the model curve at the measured grip force (it is smooth and sampled
       // densely: interpolation error well below the 1 % of the pivot onsets).
@@ -110,11 +145,12 @@ void check_SlipAngleMeasuredPointsLieOnTheModelCurves() {
     const sim::PlotSeries& measured = panel.series[2 * shape + 1];
     ASSERT_EQ(measured.points.size(), 3u) << measured.title;
     for (const auto& [e_mm, degrees] : measured.points) {
-      const auto predicted = sim::wrist_rotate_onset_angle(
-          s.fingertip, s.contact_length, r.mass * sim::kGravity, 1e-3 * e_mm, r.options.grip_force);
+      const auto predicted = oracle::wrist_rotate_onset_angle(
+          oracle_fingertip(compare_options(sim::Scenario::wrist_rotate, s.shape)),
+          oracle_weight_of(sim::Scenario::wrist_rotate), 1e-3 * e_mm, r.options.grip_force);
       ASSERT_TRUE(predicted);
-      // Wrist-rotate within 2 % (scenario_wrist_rotate_test.cpp has the margins).
-      EXPECT_NEAR(degrees * std::numbers::pi / 180.0 / *predicted, 1.0, 0.02)
+      // The bound of scenario_wrist_rotate_test.cpp (measured here: within 0.6 %).
+      EXPECT_NEAR(degrees * std::numbers::pi / 180.0 / *predicted, 1.0, 0.015)
           << measured.title << " at e = " << e_mm << " mm";
     }
   }
@@ -127,21 +163,17 @@ void check_IntegratedTorqueCurveLiesOnTheIntegratedSurface() {
   const sim::CompareResult& r = compare_result();
   const sim::PlotPanel& panel = r.torque_figure.panels.at(0);
   ASSERT_EQ(panel.series.size(), 6u);
-  const double W = r.mass * sim::kGravity;
+  const double W = oracle_weight_of(sim::Scenario::pivot);
   for (int shape = 0; shape < 2; ++shape) {
     const sim::ShapeComparison& s = r.shapes[shape];
     const sim::PlotSeries& curve = panel.series[4 + shape];
     EXPECT_NE(curve.title.find("integrated"), std::string::npos) << curve.title;
     ASSERT_GE(curve.points.size(), 30u);
+    const oracle::Fingertip fingertip = oracle_fingertip(compare_options(sim::Scenario::pivot, s.shape));
     for (std::size_t i = 1; i < curve.points.size(); i += 7) {
       const auto [N, moment] = curve.points[i];
-      const sim::PatchCapacity cap = sim::patch_capacity(s.fingertip, s.contact_length, N);
-      const bool rectangle = s.shape == models::FingertipShape::hemicylinder;
-      const models::LimitSurface surface =
-          models::LimitSurface::for_shape(s.shape, s.fingertip.k, rectangle ? cap.beta : 1.0);
-      const models::Wrench q{0.5 * W / cap.force_limit, 0.0, 0.5 * moment / (cap.half_width * cap.force_limit)};
-      const models::Wrench w = surface.boundary_along(q);
-      EXPECT_NEAR(std::hypot(q.fx, q.mz) / std::hypot(w.fx, w.mz), 1.0, 1e-6) << curve.title << " at N = " << N;
+      EXPECT_NEAR(oracle::integrated_level(oracle::patch_at(fingertip, N), 0.5 * W, 0.0, 0.5 * moment), 1.0, 1e-6)
+          << curve.title << " at N = " << N;
     }
   }
 }

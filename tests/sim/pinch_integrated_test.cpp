@@ -2,16 +2,19 @@
 // prediction, creep below it and the direction of sliding, over load directions across the whole
 // surface (tangential force every 30 degrees of azimuth, torsion every 15 degrees of elevation).
 //
-// The oracle is integration alone: the predicted onset is the surface's radius along the load
-// direction and the normal is the sliding twist whose wrench points along the friction, both by
-// models::LimitSurface::boundary_along (sim/pinch_scene.cpp), not the solver's tables.
+// The onset's oracle is the surface of tests/oracle/soft_finger_oracle.hpp (its own integration,
+// from the scene options' fingertip): the load at slip must lie on it. The normal is the sliding
+// twist whose wrench points along the friction, by models::LimitSurface::boundary_along
+// (sim/pinch_scene.cpp), not the solver's tables.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "pinch_test_support.hpp"
 #include "softfinger/sim/pinch_scene.hpp"
 
 namespace softfinger::sim {
@@ -22,7 +25,7 @@ using models::FingertipShape;
 struct Case {
   FingertipShape shape;
   double grip_force;
-  double onset_bound;      // |s_slip / s_predicted - 1|
+  double onset_bound;      // |level at slip - 1| on the oracle's surface
   double normality_bound;  // degrees
 };
 
@@ -38,11 +41,11 @@ PinchSceneOptions integrated(FingertipShape shape, double N, double azimuth, dou
 
 class PinchIntegrated : public ::testing::TestWithParam<Case> {};
 
-// Measured at 10 iterations (the default), 37 directions each: onsets within 0.08 / 0.06 / 0.10 %
-// of the prediction for the hemicylinder at 1 / 5 / 20 N and within 0.13 / 0.05 / 0.02 % for the
-// hemisphere (bounded at 0.3 %); normality within 0.39 / 0.34 / 0.41 degrees for the hemicylinder
-// (bounded at the 1 degree the model asks for) and 0.031 / 0.039 / 0.035 degrees for the
-// hemisphere (bounded at 0.1).
+// Measured at 10 iterations (the default), 37 directions each, the load at slip on the oracle's
+// surface: within 0.080 / 0.059 / 0.095 % of it for the hemicylinder at 1 / 5 / 20 N and within
+// 0.128 / 0.045 / 0.020 % for the hemisphere, each bounded at three times its own; normality
+// within 0.39 / 0.34 / 0.41 degrees for the hemicylinder (bounded at the 1 degree the model asks
+// for) and 0.031 / 0.039 / 0.035 degrees for the hemisphere (bounded at 0.1).
 TEST_P(PinchIntegrated, SlipsWhereTheSurfaceSaysAndSlidesAlongItsNormal) {
   const Case c = GetParam();
   PinchProtocol onset;
@@ -54,13 +57,14 @@ TEST_P(PinchIntegrated, SlipsWhereTheSurfaceSaysAndSlidesAlongItsNormal) {
   for (const auto& [azimuth, elevation] : directions) {
     const PinchResult r = run_pinch(integrated(c.shape, c.grip_force, azimuth, elevation), onset);
     ASSERT_TRUE(r.slip_load_fraction.has_value()) << "azimuth " << azimuth << " elevation " << elevation;
-    const double error = *r.slip_load_fraction / r.capacity.predicted_load_fraction - 1.0;
+    const double error = test::integrated_level_at_slip(r) - 1.0;
     EXPECT_LE(std::abs(error), c.onset_bound) << "azimuth " << azimuth << " elevation " << elevation;
     ASSERT_TRUE(r.normality_angle_deg.has_value());
     EXPECT_LE(*r.normality_angle_deg, c.normality_bound) << "azimuth " << azimuth << " elevation " << elevation;
     worst_onset = std::max(worst_onset, std::abs(error));
     worst_normality = std::max(worst_normality, *r.normality_angle_deg);
   }
+  std::printf("worst |level - 1| %.5f, worst normality %.4f deg\n", worst_onset, worst_normality);
   RecordProperty("worst_onset_pct", std::to_string(100.0 * worst_onset));
   RecordProperty("worst_normality_deg", std::to_string(worst_normality));
 }
@@ -79,12 +83,12 @@ TEST_P(PinchIntegrated, HoldsWithoutCreepBelowTheOnset) {
 
 INSTANTIATE_TEST_SUITE_P(
     ShapesAndGripForces, PinchIntegrated,
-    ::testing::Values(Case{FingertipShape::hemicylinder, 1.0, 0.003, 1.0},
-                      Case{FingertipShape::hemicylinder, 5.0, 0.003, 1.0},
-                      Case{FingertipShape::hemicylinder, 20.0, 0.003, 1.0},
-                      Case{FingertipShape::hemisphere, 1.0, 0.003, 0.1},
-                      Case{FingertipShape::hemisphere, 5.0, 0.003, 0.1},
-                      Case{FingertipShape::hemisphere, 20.0, 0.003, 0.1}),
+    ::testing::Values(Case{FingertipShape::hemicylinder, 1.0, 0.0024, 1.0},
+                      Case{FingertipShape::hemicylinder, 5.0, 0.0018, 1.0},
+                      Case{FingertipShape::hemicylinder, 20.0, 0.0029, 1.0},
+                      Case{FingertipShape::hemisphere, 1.0, 0.0038, 0.1},
+                      Case{FingertipShape::hemisphere, 5.0, 0.0014, 0.1},
+                      Case{FingertipShape::hemisphere, 20.0, 0.0006, 0.1}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return std::string(models::to_string(info.param.shape)) + "_" +
              std::to_string(static_cast<int>(info.param.grip_force)) + "N";

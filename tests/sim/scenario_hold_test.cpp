@@ -1,6 +1,8 @@
 // hold and lift: the utilisation the solver reports while the object is held against the
-// model's W / (2 mu N) (within 2 %), no slip above the release onset, slip below it.
+// oracle's W / (2 mu N), and no slip.
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "scenario_test_support.hpp"
 
@@ -16,8 +18,9 @@ TEST_P(HoldAndLift, HoldsWithTheModelsUtilisation) {
   o.grip_force = grip;
   const sim::ScenarioResult r = sim::run_scenario(o);
   EXPECT_FALSE(r.slipped) << "slide " << value(r.measured, "slide_m") << " m";
-  const double predicted = value(r.predicted, "utilisation");
-  EXPECT_NEAR(predicted, r.mass * sim::kGravity / (2.0 * r.fingertip.mu * grip), 1e-9);
+  const double utilisation = oracle::hold_utilisation(oracle_mass(o), oracle_fingertip(o).mu, grip);
+  // The library predicts from the loaded body's mass, a float in Bullet: 6e-8 of rounding.
+  EXPECT_NEAR(value(r.predicted, "utilisation") / utilisation, 1.0, 1e-7);
   if (kind == sim::Scenario::lift) {
     // The object went up with the gripper: within 1 mm of the 50 mm (slip is checked above).
     EXPECT_NEAR(value(r.measured, "lift_m"), value(r.predicted, "lift_m"), 1e-3);
@@ -31,13 +34,19 @@ INSTANTIATE_TEST_SUITE_P(
 
 class HoldUtilisation : public HoldAndLift {};
 
-TEST_P(HoldUtilisation, MatchesTheModelWithinTwoPercent) {
+TEST_P(HoldUtilisation, MatchesTheOracle) {
   auto [kind, shape, grip] = GetParam();
   sim::ScenarioOptions o = scenario(kind, shape);
   o.grip_force = grip;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  // Within 2 %. Measured: within 0.02 % for both shapes, hold and lift, 2 and 5 N.
-  EXPECT_NEAR(value(r.measured, "utilisation") / value(r.predicted, "utilisation"), 1.0, 0.02);
+  const double utilisation = oracle::hold_utilisation(oracle_mass(o), oracle_fingertip(o).mu, grip);
+  const double measured = value(r.measured, "utilisation");
+  std::printf("%s %s %g N: measured / oracle - 1 = %+.5f %%\n", sim::to_string(kind).data(),
+              models::to_string(shape).data(), grip, 100.0 * (measured / utilisation - 1.0));
+  // Measured: hold within 6e-7 (both shapes, 2 and 5 N); lift +1e-5 to +2.3e-4, the largest
+  // at 5 N (hemisphere), the box still settling on the fingertips after the lift's deceleration.
+  // Bounded at about three times the largest of each: 2e-6 and 7e-4.
+  EXPECT_NEAR(measured / utilisation, 1.0, kind == sim::Scenario::hold ? 2e-6 : 7e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -1,14 +1,13 @@
 // The gripper scenarios with fingertips on the integrated limit surface: pivot and wrist-rotate
 // onsets against the integrated surface's own prediction, both shapes, with the ellipse's
-// prediction next to it. The oracle is integration (models::LimitSurface::boundary_along), from the
-// URDF's fingertip and the object's weight; the test checks the prediction from its definition
-// with its own call of boundary_along.
+// prediction next to it. The test checks the library's prediction against the oracle
+// (tests/oracle/soft_finger_oracle.hpp: the surface by its own integration, from the URDF files'
+// fingertip and mass), then the measurement against the prediction.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "scenario_test_support.hpp"
-#include "softfinger/models/limit_surface.hpp"
 
 namespace softfinger::test {
 namespace {
@@ -23,19 +22,19 @@ sim::ScenarioResult run_integrated(sim::Scenario kind, models::FingertipShape sh
   return sim::run_scenario(o);
 }
 
-// The load of one patch over the integrated surface's radius along it, by integration: the weight
-// W / 2 at the angle the scenario reports from the cylinder axis and the moment.
-double integrated_level(const sim::ScenarioResult& r, double grip_force, double angle_from_axis,
-                        double moment) {
-  const sim::PatchCapacity cap = sim::patch_capacity(r.fingertip, r.contact_length, grip_force);
-  const bool rectangle = r.fingertip.shape == models::FingertipShape::hemicylinder;
-  const models::LimitSurface surface =
-      models::LimitSurface::for_shape(r.fingertip.shape, r.fingertip.k, rectangle ? cap.beta : 1.0);
-  const double f = 0.5 * r.mass * sim::kGravity / cap.force_limit;
-  const models::Wrench q{f * std::cos(angle_from_axis), f * std::sin(angle_from_axis),
-                         moment / (cap.half_width * cap.force_limit)};
-  const models::Wrench w = surface.boundary_along(q);
-  return std::sqrt((q.fx * q.fx + q.fy * q.fy + q.mz * q.mz) / (w.fx * w.fx + w.fy * w.fy + w.mz * w.mz));
+// The oracle's level of one patch's load on the integrated surface at grip force N: half the
+// weight at `angle_from_axis` from the hemicylinder's axis, and the moment.
+double oracle_level(const sim::ScenarioOptions& o, double grip_force, double angle_from_axis, double moment) {
+  const double half_weight = 0.5 * oracle_mass(o) * oracle::kGravity;
+  return oracle::integrated_level(oracle::patch_at(oracle_fingertip(o), grip_force),
+                                  half_weight * std::cos(angle_from_axis),
+                                  half_weight * std::sin(angle_from_axis), moment);
+}
+
+sim::ScenarioOptions integrated_options(sim::Scenario kind, models::FingertipShape shape) {
+  sim::ScenarioOptions o = scenario(kind, shape);
+  o.limit_surface = models::LimitSurfaceKind::integrated;
+  return o;
 }
 
 class IntegratedPivot : public ::testing::TestWithParam<std::tuple<models::FingertipShape, double>> {};
@@ -52,12 +51,16 @@ TEST_P(IntegratedPivot, GripForceAtOnsetOnTheIntegratedSurface) {
   if (shape == models::FingertipShape::hemicylinder) {
     EXPECT_NEAR(angle, 0.0, 1e-9);
   }
-  const double W = r.mass * sim::kGravity;
-  EXPECT_NEAR(integrated_level(r, predicted, angle, 0.5 * W * offset), 1.0, 1e-7);
+  // The oracle: the gripper holds the bar with the hemicylinder's axis vertical (the weight along
+  // it, checked above); the disc is the same in every direction.
+  const double W = oracle_mass(integrated_options(sim::Scenario::pivot, shape)) * oracle::kGravity;
+  EXPECT_NEAR(oracle_level(integrated_options(sim::Scenario::pivot, shape), predicted, 0.0, 0.5 * W * offset),
+              1.0, 1e-6);
   const double measured = value(r.measured, "onset_grip_force");
   // Measured (10 iterations with the joint coupling): hemicylinder -0.18 % (20 mm), -0.13 % (30 mm),
-  // hemisphere +0.015 % (20 mm), +0.057 % (30 mm).
-  EXPECT_NEAR(measured / predicted, 1.0, 0.006)
+  // hemisphere +0.015 % (20 mm), +0.057 % (30 mm). Bounded at about three times each shape's
+  // largest: 0.55 % and 0.17 %.
+  EXPECT_NEAR(measured / predicted, 1.0, shape == models::FingertipShape::hemicylinder ? 0.0055 : 0.0017)
       << "measured " << measured << " N, predicted " << predicted << " N (ellipse "
       << value(r.predicted, "onset_grip_force_ellipse") << " N)";
 }
@@ -77,7 +80,7 @@ TEST(IntegratedWithoutMoment, ReleaseAtTheForceLimitAndHoldStill) {
     const double predicted = value(release.predicted, "onset_grip_force");
     EXPECT_EQ(predicted, value(release.predicted, "onset_grip_force_ellipse"));
     EXPECT_EQ(predicted, value(release.predicted, "onset_grip_force_integrated"));
-    EXPECT_NEAR(value(release.measured, "onset_grip_force") / predicted, 1.0, 0.004);
+    EXPECT_NEAR(value(release.measured, "onset_grip_force") / predicted, 1.0, 0.0033);
     const sim::ScenarioResult hold = run_integrated(sim::Scenario::hold, shape);
     EXPECT_FALSE(hold.slipped);
     ASSERT_TRUE(hold.ratio.has_value());
@@ -102,15 +105,19 @@ TEST_P(IntegratedWristRotate, AngleAtOnsetOnTheIntegratedSurfaceNotTheEllipse) {
   if (shape == models::FingertipShape::hemicylinder) {
     EXPECT_NEAR(hanging, 0.5 * M_PI, 1e-9);
   }
-  const double W = r.mass * sim::kGravity;
-  EXPECT_NEAR(integrated_level(r, grip, hanging - predicted, 0.5 * W * offset * std::sin(predicted)), 1.0, 1e-7);
+  // The oracle: hanging, the weight is across the hemicylinder's axis (checked above), and it
+  // turns towards the axis with the wrist.
+  const sim::ScenarioOptions o = integrated_options(sim::Scenario::wrist_rotate, shape);
+  const double W = oracle_mass(o) * oracle::kGravity;
+  EXPECT_NEAR(oracle_level(o, grip, 0.5 * M_PI - predicted, 0.5 * W * offset * std::sin(predicted)), 1.0, 1e-6);
   const double measured = value(r.measured, "onset_angle_rad");
   // Measured: hemicylinder +0.40 % (3 N), +0.37 % (4 N); hemisphere +0.59 % (4 N), +0.32 % (8 N),
-  // the bar's overshoot past theta* as with the ellipse (scenario_wrist_rotate.cpp).
-  EXPECT_NEAR(measured / predicted, 1.0, 0.015)
+  // the bar's overshoot past theta* as with the ellipse (scenario_wrist_rotate.cpp). Bounded at
+  // three times each shape's largest: 1.2 % and 1.8 %.
+  EXPECT_NEAR(measured / predicted, 1.0, shape == models::FingertipShape::hemicylinder ? 0.012 : 0.018)
       << "measured " << measured << " rad, predicted " << predicted << " rad (ellipse " << on_ellipse << ")";
-  // Where the two surfaces differ by more than that tolerance (the hemicylinder at 3 N: the
-  // ellipse's angle is 6 % larger), the grasp follows the integrated one.
+  // Where the two surfaces differ by more than 1.5 % (the hemicylinder at 3 N: the ellipse's
+  // angle is 6 % larger), the grasp follows the integrated one.
   if (std::abs(on_ellipse / predicted - 1.0) > 0.015) {
     EXPECT_LT(std::abs(measured / predicted - 1.0), std::abs(measured / on_ellipse - 1.0));
   }

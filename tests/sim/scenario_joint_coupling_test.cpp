@@ -11,10 +11,20 @@ namespace {
 
 sim::ScenarioOptions at_ten_iterations(sim::Scenario kind, models::FingertipShape shape) {
   sim::ScenarioOptions o = scenario(kind, shape);
+  // The scenarios' defaults, set here so that the oracle has them as inputs.
+  if (kind == sim::Scenario::hold) o.grip_force = 5.0;
+  if (kind == sim::Scenario::wrist_rotate) o.grip_force = 8.0, o.offset = 0.02;
+  if (kind == sim::Scenario::pivot) o.offset = 0.02;
   o.solver_iterations = 10;
   o.time_step = 1e-3;
   o.joint_coupling = true;
   return o;
+}
+
+double oracle_wrist_onset(const sim::ScenarioOptions& o) {
+  return oracle::wrist_rotate_onset_angle(oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, *o.offset,
+                                          *o.grip_force)
+      .value();
 }
 
 class JointCoupling : public ::testing::TestWithParam<models::FingertipShape> {};
@@ -23,11 +33,12 @@ TEST_P(JointCoupling, HoldsWithoutCreepAtTenIterations) {
   const sim::ScenarioResult r = sim::run_scenario(at_ten_iterations(sim::Scenario::hold, GetParam()));
   ASSERT_TRUE(r.joint_coupling);
   EXPECT_FALSE(r.slipped);
-  // W / (2 mu N) from the input's own values: the hold URDF object's mass is the scenario's.
-  const double predicted = value(r.predicted, "utilisation");
+  const sim::ScenarioOptions o = at_ten_iterations(sim::Scenario::hold, GetParam());
+  const double predicted =
+      oracle::hold_utilisation(oracle_mass(o), oracle_fingertip(o).mu, *o.grip_force);
   // Measured: -0.0001 % (hemicylinder), -0.0000 % (hemisphere); without the coupling the
   // reported utilisation is 2.9 and 3.3 times the prediction.
-  EXPECT_NEAR(value(r.measured, "utilisation") / predicted, 1.0, 2e-3);
+  EXPECT_NEAR(value(r.measured, "utilisation") / predicted, 1.0, 2e-6);
   // The limits for "no limit cycle" are 1e-3 rad/s and 1e-4 m/s. Measured: 1.1e-7 rad/s
   // and 4e-9 m/s (hemicylinder), 6e-9 rad/s (hemisphere); without the coupling 0.10 and
   // 6.9 rad/s.
@@ -36,22 +47,25 @@ TEST_P(JointCoupling, HoldsWithoutCreepAtTenIterations) {
 }
 
 TEST_P(JointCoupling, ReleaseOnsetAtTenIterations) {
-  const sim::ScenarioResult r = sim::run_scenario(at_ten_iterations(sim::Scenario::release, GetParam()));
-  ASSERT_TRUE(r.ratio);
+  const sim::ScenarioOptions o = at_ten_iterations(sim::Scenario::release, GetParam());
+  const sim::ScenarioResult r = sim::run_scenario(o);
+  ASSERT_TRUE(r.slipped);
+  const double onset = oracle::release_onset_grip_force(oracle_mass(o), oracle_fingertip(o).mu);
   // Measured: -0.11 % for both shapes, as at 100 iterations; without the coupling the hemisphere
   // finds no onset.
-  EXPECT_NEAR(*r.ratio, 1.0, 0.004);
+  EXPECT_NEAR(value(r.measured, "onset_grip_force") / onset, 1.0, 0.0033);
 }
 
 TEST_P(JointCoupling, WristRotateOnsetAtTenIterations) {
   sim::ScenarioOptions o = at_ten_iterations(sim::Scenario::wrist_rotate, GetParam());
+  // Measured: +0.37 % (hemicylinder, 4 N), +0.32 % (hemisphere); without the coupling the bar
+  // slips at 0.08 and 0.05 of the predicted angle. Bounded at 1 %.
   // At the default 8 N the hemicylinder holds the bar up to horizontal (no onset).
   if (GetParam() == models::FingertipShape::hemicylinder) o.grip_force = 4.0;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  ASSERT_TRUE(r.ratio);
-  // Measured: +0.37 % (hemicylinder, 4 N), +0.32 % (hemisphere); without the coupling the bar
-  // slips at 0.08 and 0.05 of the predicted angle.
-  EXPECT_NEAR(*r.ratio, 1.0, 0.01);
+  ASSERT_TRUE(r.slipped);
+  EXPECT_NEAR(value(r.measured, "onset_angle_rad") / oracle_wrist_onset(o), 1.0, 0.01)
+      << "measured " << value(r.measured, "onset_angle_rad") << " rad";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapes, JointCoupling, ::testing::ValuesIn(kShapes));
@@ -67,8 +81,9 @@ TEST(JointCouplingNormal, PivotWithoutWarmStartingAtTenIterations) {
   o.warm_starting = false;
   o.time_step = 0.002;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  ASSERT_TRUE(r.ratio);
-  EXPECT_NEAR(*r.ratio, 1.0, 0.004);  // measured +0.08 %
+  ASSERT_TRUE(r.slipped);
+  const double onset = oracle::pivot_onset_grip_force(oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, *o.offset);
+  EXPECT_NEAR(value(r.measured, "onset_grip_force") / onset, 1.0, 0.0025);  // measured +0.08 %
 }
 
 TEST(JointCouplingNormal, WristRotateInRandomOrderAtTenIterations) {
@@ -77,8 +92,8 @@ TEST(JointCouplingNormal, WristRotateInRandomOrderAtTenIterations) {
   o.randomize_order = true;
   o.time_step = 0.002;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  ASSERT_TRUE(r.ratio);
-  EXPECT_NEAR(*r.ratio, 1.0, 0.01);  // measured +0.28 %
+  ASSERT_TRUE(r.slipped);
+  EXPECT_NEAR(value(r.measured, "onset_angle_rad") / oracle_wrist_onset(o), 1.0, 0.0085);  // measured +0.28 %
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
-// pivot: grip force at which the offset bar starts to move in the grasp against the ellipse
-// prediction with both loads (within 1 %), both shapes, two offsets; and the
-// hemicylinder's advantage over the hemisphere as the model predicts it (within 2 %).
+// pivot: grip force at which the offset bar starts to move in the grasp against the oracle's
+// ellipse with both loads, both shapes, two offsets; and the hemicylinder's advantage over the
+// hemisphere as the model predicts it.
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "scenario_test_support.hpp"
 
@@ -14,23 +16,29 @@ sim::ScenarioResult run_pivot(models::FingertipShape shape, double offset) {
   return sim::run_scenario(o);
 }
 
+// The oracle's onset from the URDF's fingertip, the bar URDF's mass and the test's offset.
+double oracle_onset(models::FingertipShape shape, double offset) {
+  const sim::ScenarioOptions o = scenario(sim::Scenario::pivot, shape);
+  return oracle::pivot_onset_grip_force(oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, offset);
+}
+
 class PivotOnset : public ::testing::TestWithParam<std::tuple<models::FingertipShape, double>> {};
 
-TEST_P(PivotOnset, GripForceAtOnsetWithinOnePercentOfEllipse) {
+TEST_P(PivotOnset, GripForceAtOnsetOnTheOraclesEllipse) {
   auto [shape, offset] = GetParam();
   const sim::ScenarioResult r = run_pivot(shape, offset);
   ASSERT_TRUE(r.slipped) << "no onset found";
-  const double predicted = value(r.predicted, "onset_grip_force");
-  // The prediction lies on the ellipse (docs/model.md section 6), checked from its definition.
-  const sim::PatchCapacity cap = sim::patch_capacity(r.fingertip, r.contact_length, predicted);
-  const double W = r.mass * sim::kGravity;
-  EXPECT_NEAR(sim::ellipse_utilisation(cap, 0.5 * W, 0.5 * W * offset), 1.0, 1e-9);
+  const double onset = oracle_onset(shape, offset);
+  // The library's prediction is the oracle's to the accuracy of their integrations.
+  EXPECT_NEAR(value(r.predicted, "onset_grip_force") / onset, 1.0, 1e-7);
   const double measured = value(r.measured, "onset_grip_force");
-  // Pivot within 1 %. Measured (10 iterations with the joint coupling): hemicylinder -0.21 %
-  // (20 mm), -0.17 % (30 mm), hemisphere -0.19 % (20 mm), -0.14 % (30 mm): the bar holds on
-  // slightly longer than the model says (at 100 iterations without the coupling -0.5 to -0.65 %).
-  EXPECT_NEAR(measured / predicted, 1.0, 0.01)
-      << "measured " << measured << " N, predicted " << predicted << " N";
+  std::printf("pivot %s e %g: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(), offset,
+              100.0 * (measured / onset - 1.0));
+  // Measured (10 iterations with the joint coupling): hemicylinder -0.184 % (20 mm), -0.131 %
+  // (30 mm): the bar holds on slightly longer than the model says; hemisphere +0.015 % (20 mm),
+  // +0.055 % (30 mm). Bounded at about three times each shape's largest: 0.55 % and 0.17 %.
+  const double bound = shape == models::FingertipShape::hemicylinder ? 0.0055 : 0.0017;
+  EXPECT_NEAR(measured / onset, 1.0, bound) << "measured " << measured << " N, oracle " << onset << " N";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapesTwoOffsets, PivotOnset,
@@ -40,14 +48,14 @@ INSTANTIATE_TEST_SUITE_P(BothShapesTwoOffsets, PivotOnset,
 TEST(Pivot, HemicylinderHoldsTheBarAtLowerGripForceByTheModelsFactor) {
   const sim::ScenarioResult cyl = run_pivot(models::FingertipShape::hemicylinder, 0.02);
   const sim::ScenarioResult sph = run_pivot(models::FingertipShape::hemisphere, 0.02);
-  const double predicted =
-      value(cyl.predicted, "onset_grip_force") / value(sph.predicted, "onset_grip_force");
+  const double predicted = oracle_onset(models::FingertipShape::hemicylinder, 0.02) /
+                           oracle_onset(models::FingertipShape::hemisphere, 0.02);
   const double measured =
       value(cyl.measured, "onset_grip_force") / value(sph.measured, "onset_grip_force");
   EXPECT_LT(measured, 1.0);
-  // Within 2 %.
-  EXPECT_NEAR(measured / predicted, 1.0, 0.02)
-      << "measured ratio " << measured << ", predicted " << predicted;
+  // Measured: -0.20 % (the two onsets' errors at 20 mm); bounded at 0.6 %, three times that.
+  EXPECT_NEAR(measured / predicted, 1.0, 0.006)
+      << "measured ratio " << measured << ", oracle " << predicted;
 }
 
 }  // namespace

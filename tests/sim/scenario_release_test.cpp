@@ -1,8 +1,9 @@
-// release: grip force at slip onset against m g / (2 mu) (within 1 %), both shapes, two
-// masses; determinism; bad input.
+// release: grip force at slip onset against the oracle's m g / (2 mu), both shapes, two masses;
+// determinism; bad input.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <cstdio>
+
 
 #include "scenario_test_support.hpp"
 
@@ -11,21 +12,23 @@ namespace {
 
 class ReleaseOnset : public ::testing::TestWithParam<std::tuple<models::FingertipShape, double>> {};
 
-TEST_P(ReleaseOnset, GripForceAtSlipWithinOnePercentOfModel) {
+TEST_P(ReleaseOnset, GripForceAtSlipOnTheOraclesOnset) {
   auto [shape, mass] = GetParam();
   sim::ScenarioOptions o = scenario(sim::Scenario::release, shape);
   o.mass = mass;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped) << "no onset found";
-  const double predicted = value(r.predicted, "onset_grip_force");
-  // The prediction, recomputed here from the definition: m g / (2 mu).
-  EXPECT_NEAR(predicted, mass * sim::kGravity / (2.0 * r.fingertip.mu), 1e-6 * predicted);
+  // The oracle: m g / (2 mu) from the option's mass and the URDF's mu.
+  const double onset = oracle::release_onset_grip_force(oracle_mass(o), oracle_fingertip(o).mu);
+  // The library predicts from the loaded body's mass, a float in Bullet: 6e-8 of rounding.
+  EXPECT_NEAR(value(r.predicted, "onset_grip_force") / onset, 1.0, 1e-7);
   const double measured = value(r.measured, "onset_grip_force");
-  // Release within 1 %. Measured (10 solver iterations with the joint coupling, dt 1 ms): -0.11 %
-  // for both shapes and masses; the detection lag of the ramp is ~0.1 % (scenario_scene.hpp).
-  // At 100 iterations without the coupling it was +0.04 to +0.18 %.
-  EXPECT_NEAR(measured / predicted, 1.0, 0.01)
-      << "measured " << measured << " N, predicted " << predicted << " N";
+  std::printf("release %s %g kg: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(), mass,
+              100.0 * (measured / onset - 1.0));
+  // Measured (10 solver iterations with the joint coupling, dt 1 ms): -0.109 % for both shapes and
+  // masses, the same to 5e-6 in every case: the detection lag of the ramp (scenario_scene.hpp).
+  // Bounded at 0.33 %, three times that.
+  EXPECT_NEAR(measured / onset, 1.0, 0.0033) << "measured " << measured << " N, oracle " << onset << " N";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapesTwoMasses, ReleaseOnset,

@@ -1,8 +1,10 @@
-// wrist-rotate: the bar's angle from hanging at which it slips in the grasp against the ellipse
-// prediction (within 2 %), both shapes, two grip forces each.
+// wrist-rotate: the bar's angle from hanging at which it slips in the grasp against the oracle's
+// ellipse, both shapes, two grip forces each.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <numbers>
+#include <optional>
 
 #include "scenario_test_support.hpp"
 
@@ -12,21 +14,27 @@ namespace {
 class WristRotateOnset
     : public ::testing::TestWithParam<std::tuple<models::FingertipShape, double>> {};
 
-TEST_P(WristRotateOnset, AngleWithinTwoPercentOfEllipse) {
+TEST_P(WristRotateOnset, AngleOnTheOraclesEllipse) {
   auto [shape, grip] = GetParam();
   sim::ScenarioOptions o = scenario(sim::Scenario::wrist_rotate, shape);
   o.grip_force = grip;
+  o.offset = 0.02;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped) << "the bar was held up to horizontal";
-  const double predicted = value(r.predicted, "onset_angle_rad");
+  const std::optional<double> onset = oracle::wrist_rotate_onset_angle(
+      oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, *o.offset, grip);
+  ASSERT_TRUE(onset.has_value());
+  EXPECT_NEAR(value(r.predicted, "onset_angle_rad") / *onset, 1.0, 1e-7);
   const double measured = value(r.measured, "onset_angle_rad");
   EXPECT_LT(measured, 0.5 * std::numbers::pi);
-  // Within 2 %. Measured (slow final turn at 0.02 rad/s, the wrist's angular acceleration
-  // bounded; 10 iterations with the joint coupling): hemicylinder +0.37 % (3 N), +0.37 % (4 N);
-  // hemisphere +0.58 % (4 N), +0.32 % (8 N).
-  // The remaining error is the bar's overshoot past theta* (scenario_wrist_rotate.cpp).
-  EXPECT_NEAR(measured / predicted, 1.0, 0.02)
-      << "measured " << measured << " rad, predicted " << predicted << " rad";
+  std::printf("wrist-rotate %s %g N: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(),
+              grip, 100.0 * (measured / *onset - 1.0));
+  // Measured (slow final turn at 0.02 rad/s, the wrist's angular acceleration bounded; 10
+  // iterations with the joint coupling): hemicylinder +0.34 % (3 N), +0.31 % (4 N); hemisphere
+  // +0.58 % (4 N), +0.32 % (8 N): the bar's overshoot past theta* (scenario_wrist_rotate.cpp).
+  // Bounded at three times each shape's largest: 1.0 % and 1.7 %.
+  const double bound = shape == models::FingertipShape::hemicylinder ? 0.010 : 0.017;
+  EXPECT_NEAR(measured / *onset, 1.0, bound) << "measured " << measured << " rad, oracle " << *onset << " rad";
 }
 
 // Grip forces between each shape's release onset (1.23 N) and pivot onset (hemicylinder 4.96 N,
