@@ -7,7 +7,7 @@
   m g d = 0.098 N m about the grip axis (y) while the bar is held horizontally.
 
   Setting the offset: load with UrdfLoadOptions::centre_of_mass = {{"bar", {d, 0, 0}}}
-  (sim/include/softfinger/sim/urdf_loader.hpp). That replaces the inertial origin of the link and
+  (sim/urdf/include/softfinger/sim/urdf_loader.hpp). That replaces the inertial origin of the link and
   keeps the inertia tensor about the centre of mass (the uniform bar's, m (y^2 + z^2) / 12 and so
   on), so the file stays a valid URDF that check_urdf covers and nothing is generated from text.
   Keep |d| below 0.14 m so that the centre of mass stays inside the bar. SI units.

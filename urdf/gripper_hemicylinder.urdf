@@ -25,7 +25,7 @@
   are those of the collision solids (silicone fingertips 1100 kg/m^3, aluminium fingers
   2700 kg/m^3). The wrist links are driven kinematically, so their inertials are nominal.
 
-  softfinger:* elements are read by softfinger's loader (sim/src/urdf_loader.cpp) and ignored by
+  softfinger:* elements are read by softfinger's loader (sim/urdf/src/urdf_loader.cpp) and ignored by
   other URDF tools (check_urdf passes):
     softfinger:fingertip  soft-finger parameters of a fingertip link (shape, radius, length and
                           axis in the link frame, mu, k, and either modulus/poisson for Hertz or

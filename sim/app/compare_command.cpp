@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "solver_options.hpp"
 #include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/cli_format.hpp"
@@ -64,10 +65,8 @@ void run(const CompareCommandOptions& options) {
   const CompareResult result = run_compare(o);
   if (terminal) std::cerr << "\rcompare: " << result.simulations << " simulations done\x1b[K\n";
   // The table first: the simulations' result is printed even if gnuplot then fails.
-  if (options.format == "json")
-    std::cout << compare_json(result).dump(2) << '\n';
-  else
-    std::cout << compare_text(result);
+  softfinger::app::print_report(options.format, [&] { return compare_json(result); },
+                                [&] { return compare_text(result); });
   std::cout.flush();
   // Both figures or neither: an existing pair survives a failure.
   if (!options.figures.empty())
@@ -92,9 +91,7 @@ void setup_compare(CLI::App& parent) {
                    "not depend on it)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--figures", options->figures,
                       "Directory to write torque_capacity and slip_angle figures (gnuplot)");
   command->add_option("--figure-format", options->figure_format, "Figure image format")

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "softfinger/models/contact_size.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/model_reports.hpp"
@@ -68,11 +69,8 @@ void run_contact_size(const ContactSizeOptions& options) {
   const models::ContactSizeLaw law =
       options.c ? fitted_law(shape, options) : hertz_law(shape, options);
   const sim::ContactSizeReport report = sim::contact_size_report(law, options.force);
-  if (options.format == "json") {
-    std::cout << sim::to_json(report).dump(2) << '\n';
-  } else {
-    std::cout << sim::exact_number(report.half_width) << '\n';
-  }
+  app::print_report(options.format, [&] { return sim::to_json(report); },
+                    [&] { return sim::exact_number(report.half_width) + "\n"; });
 }
 
 void setup_contact_size(CLI::App& parent) {
@@ -92,9 +90,7 @@ void setup_contact_size(CLI::App& parent) {
   gamma->needs(c);
   for (CLI::Option* hertz : {radius, modulus, poisson, length}) c->excludes(hertz);
   for (CLI::Option* hertz : {radius, modulus, poisson, length}) gamma->excludes(hertz);
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   softfinger::app::on_run(*command, [options] { run_contact_size(*options); });
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/model_reports.hpp"
 
@@ -45,11 +46,8 @@ void run_limit_surface(const LimitSurfaceOptions& options, bool points_given) {
   const sim::LimitSurfaceReport report =
       options.cor.empty() ? sim::limit_surface_report(patch, axis, options.points)
                           : sim::limit_surface_report(patch, axis, options.cor);
-  if (options.format == "json") {
-    std::cout << sim::to_json(report).dump(2) << '\n';
-  } else {
-    std::cout << sim::to_csv(report);
-  }
+  app::print_report(options.format, [&] { return sim::to_json(report); },
+                    [&] { return sim::to_csv(report); });
 }
 
 void setup_limit_surface(CLI::App& parent) {
@@ -69,9 +67,7 @@ void setup_limit_surface(CLI::App& parent) {
                      ->add_option("--points", options->points,
                                   "Number of curve points from d = 0 to inf (>= 2)")
                      ->capture_default_str();
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"csv", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"csv", "json"});
   softfinger::app::on_run(*command,
                           [options, points] { run_limit_surface(*options, points->count() > 0); });
 }

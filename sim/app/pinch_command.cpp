@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "solver_options.hpp"
 #include "softfinger/models/fingertip.hpp"
 #include "softfinger/models/fingertip_shape.hpp"
@@ -133,10 +134,8 @@ std::string to_text(const softfinger::sim::PinchResult& r) {
 
 void run(const PinchCommandOptions& options) {
   const softfinger::sim::PinchResult result = softfinger::sim::run_pinch(scene_options(options));
-  if (options.format == "json")
-    std::cout << to_json(result).dump(2) << '\n';
-  else
-    std::cout << to_text(result);
+  softfinger::app::print_report(options.format, [&] { return to_json(result); },
+                                [&] { return to_text(result); });
 }
 
 void setup_pinch(CLI::App& parent) {
@@ -158,9 +157,7 @@ void setup_pinch(CLI::App& parent) {
       ->capture_default_str();
   softfinger::app::add_friction_option(*command, options->friction, "Bullet's");
   softfinger::app::add_limit_surface_option(*command, options->limit_surface);
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   softfinger::app::on_run(*command, [options] { run(*options); });
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/model_reports.hpp"
 
@@ -24,11 +25,8 @@ void run_pitch(const PitchOptions& options) {
   const auto patch = sim::PatchSpec::from_options(sim::parse_shape_option(options.shape, "--shape"),
                                                   options.k, options.beta);
   const sim::PitchReport report = sim::pitch_report(patch);
-  if (options.format == "json") {
-    std::cout << sim::to_json(report).dump(2) << '\n';
-  } else {
-    std::cout << sim::to_text(report);
-  }
+  app::print_report(options.format, [&] { return sim::to_json(report); },
+                    [&] { return sim::to_text(report); });
 }
 
 void setup_pitch(CLI::App& parent) {
@@ -39,9 +37,7 @@ void setup_pitch(CLI::App& parent) {
   command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->required();
   command->add_option("--beta", options->beta,
                       "Aspect ratio l / a of the rectangular patch (hemicylinder; default 1)");
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   softfinger::app::on_run(*command, [options] { run_pitch(*options); });
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "solver_options.hpp"
 #include "softfinger/sim/resources.hpp"
 #include "softfinger/sim/cli_format.hpp"
@@ -65,10 +66,8 @@ void run(const SimulateCommandOptions& options) {
       softfinger::sim::run_scenario(scenario_options(options));
   // The trace first: if it cannot be written, nothing has been printed either.
   if (!options.trace.empty()) softfinger::sim::write_trace_csv(result.trace, options.trace);
-  if (options.format == "json")
-    std::cout << softfinger::sim::scenario_json(result).dump(2) << '\n';
-  else
-    std::cout << softfinger::sim::scenario_text(result);
+  softfinger::app::print_report(options.format, [&] { return softfinger::sim::scenario_json(result); },
+                                [&] { return softfinger::sim::scenario_text(result); });
 }
 
 void setup_simulate(CLI::App& parent) {
@@ -90,9 +89,7 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--mass", options->mass, "Object mass (kg, > 0, default: the URDF's)");
   command->add_option("--offset", options->offset,
                       "Bar only: centre of mass from the grip point (m, within +-0.14, default 0.02)");
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
   softfinger::app::add_solver_options(*command, options->solver);
   command->add_option("--dt", options->dt, "Time step (s), 1e-5 to 0.02")

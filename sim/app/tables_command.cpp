@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "report_format.hpp"
 #include "softfinger/sim/paper_tables.hpp"
 
 namespace {
@@ -16,20 +17,15 @@ struct TablesOptions {
 
 void run_tables(const TablesOptions& options) {
   const softfinger::sim::PaperTables tables = softfinger::sim::compute_paper_tables();
-  if (options.format == "json") {
-    std::cout << softfinger::sim::to_json(tables).dump(2) << '\n';
-  } else {
-    std::cout << softfinger::sim::to_text(tables);
-  }
+  softfinger::app::print_report(options.format, [&] { return softfinger::sim::to_json(tables); },
+                                [&] { return softfinger::sim::to_text(tables); });
 }
 
 void setup_tables(CLI::App& parent) {
   auto* command = parent.add_subcommand(
       "tables", "The paper's Tables I, II and III recomputed next to the printed values");
   auto options = std::make_shared<TablesOptions>();
-  command->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
+  softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   softfinger::app::on_run(*command, [options] { run_tables(*options); });
 }
 

@@ -46,8 +46,8 @@ TEST(NativeFriction, ReleaseOnsetIsCoulombsAtHundredIterations) {
   o.solver_iterations = 100;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped);
-  const double predicted = r.mass * sim::kGravity / (2.0 * kMu);
-  EXPECT_NEAR(value(r.measured, "onset_grip_force") / predicted, 1.0, 0.01);
+  const double predicted = oracle::release_onset_grip_force(oracle_mass(o), kMu);
+  EXPECT_NEAR(value(r.measured, "onset_grip_force") / predicted, 1.0, 0.0085);  // 3 x measured
 }
 
 TEST(NativeFriction, RollingFrictionNeedsNativeFrictionAndAPositiveValue) {

@@ -1,4 +1,4 @@
-// URDF loader (sim/src/urdf_loader.cpp, urdf_extension.cpp) and the gripper handle: every model in
+// URDF loader (sim/urdf/src/urdf_loader.cpp, urdf_extension.cpp) and the gripper handle: every model in
 // urdf/ loads into Bullet with the structure its file describes, joints move about the right axes
 // within their limits, effort drives apply their setpoint, and bad files give messages naming the
 // file, the link or joint and the problem. Bad files live in tests/data/urdf/.

@@ -15,7 +15,7 @@
 //                rejected, and so is non-zero <dynamics> (not modelled, so not silently
 //                dropped). <calibration> and <safety_controller> do not affect physics.
 //   <mimic>      between two prismatic joints on the same kinematic parent: one more constraint
-//                row, q = multiplier * q_leader + offset (sim/src/prismatic_coupling.hpp); the
+//                row, q = multiplier * q_leader + offset (sim/urdf/src/prismatic_coupling.hpp); the
 //                gripper's fingers use it as a real gripper uses its rack and pinion. Other
 //                mimics are rejected.
 //   fixed base   with UrdfLoadOptions::fixed_base the root link is a kinematic body at base_pose;
@@ -35,7 +35,7 @@
 //                (set_joint_effort), with <limit velocity> as its speed limit. While the joint
 //                moves slower than half that limit (a finger pressing on an object) it applies
 //                exactly the setpoint, at any iteration count and time step; moving freely it
-//                runs at the limit, braking with at most the setpoint (sim/src/effort_drive.hpp).
+//                runs at the limit, braking with at most the setpoint (sim/urdf/src/effort_drive.hpp).
 //     passive:   the default; limits only.
 //
 // Errors: std::invalid_argument "<file>: <what> '<name>': <what is wrong>", for example

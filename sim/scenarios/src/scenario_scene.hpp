@@ -1,5 +1,5 @@
 #pragma once
-// The scene every grasp scenario shares (private to sim/src/scenario_*.cpp): a Bullet world with
+// The scene every grasp scenario shares (private to sim/scenarios/src/scenario_*.cpp): a Bullet world with
 // the soft-finger solver, the gripper URDF (fixed base, kinematic wrist, force-controlled
 // fingers), the object URDF placed at the grip point, optionally a table, and the per-step
 // measurements (relative motion of the object in the grasp, patch reports, trace).

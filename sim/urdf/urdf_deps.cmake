@@ -3,7 +3,7 @@
 # pkg-config (Debian: liburdfdom-dev, libtinyxml2-dev). urdfdom itself uses TinyXML 1 on Debian 12
 # and brings console_bridge, whose output handler the loader uses to capture urdfdom's messages.
 #
-# Only sim/src includes these headers (the public loader header does not), so consumers of the
+# Only sim/urdf/src includes these headers (the public loader header does not), so consumers of the
 # installed package need the libraries but not the include paths: the installed interface names
 # the system libraries directly instead of the build tree's imported pkg-config targets.
 find_package(PkgConfig REQUIRED)

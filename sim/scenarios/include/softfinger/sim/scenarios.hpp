@@ -28,7 +28,7 @@
 // quantity (grip force or wrist angle) at the start of the motion that carries the object out
 // of the grasp: the first step of an unbroken run in which the object moves relative to the
 // fingertips (relative speed of its material point at the grip centre above kSlipSpeed, or
-// relative spin above kSlipSpin) and which ends in gross slip (sim/src/scenario_scene.hpp,
+// relative spin above kSlipSpin) and which ends in gross slip (sim/scenarios/src/scenario_scene.hpp,
 // OnsetDetector: micro-slips of one patch that the other patch catches are not the onset).
 // Below onset the plugin holds the object without creep, so the thresholds only have to exceed
 // the solver's noise. The ramp is fast while the mean patch utilisation reported by the solver
