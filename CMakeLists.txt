@@ -12,6 +12,7 @@ endif()
 
 option(SOFTFINGER_DOUBLE "Build against Bullet's double-precision libraries (bullet-float64)" OFF)
 option(SOFTFINGER_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
+option(SOFTFINGER_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -32,6 +33,9 @@ add_subdirectory(sim)
 if(SOFTFINGER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SOFTFINGER_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installable package: find_package(softfinger) gives softfinger::models (and ::plugin, ::sim).

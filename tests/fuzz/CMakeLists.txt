@@ -1,0 +1,143 @@
+# libFuzzer targets, one per parser of user input (configure with -DSOFTFINGER_FUZZ=ON and clang;
+# .ci/sanitize builds and runs them):
+#   urdf_loader_fuzz  a URDF file through UrdfModel::load (urdf_loader_fuzz.cpp)
+#   cli_fuzz          the `softfinger` command line (cli_fuzz.cpp)
+# Seeds are in corpus/<target>/, dictionaries in <target>.dict. Run one by hand on a scratch copy
+# of its seeds, so that the corpus in the repository stays as it is:
+#   cp -r tests/fuzz/corpus/cli_fuzz /tmp/cli && build-fuzz/tests/fuzz/cli_fuzz /tmp/cli \
+#     -dict=tests/fuzz/cli_fuzz.dict -max_total_time=60
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SOFTFINGER_FUZZ=ON needs clang (libFuzzer is part of clang), but the C++ "
+                      "compiler is ${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}). Configure a "
+                      "separate build with -DCMAKE_CXX_COMPILER=clang++ -DSOFTFINGER_FUZZ=ON.")
+endif()
+
+# Coverage for libFuzzer and the sanitizers' checks on every line of the project's code, not only
+# on the targets: the sources of the project's libraries are compiled once more into
+# softfinger_fuzz_code with the instrumentation (as tests/CMakeLists.txt does for the sanitized
+# solver test), and the libraries themselves stay as they are. Bullet, urdfdom and TinyXML are
+# Debian's, uninstrumented.
+set(softfinger_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+set(softfinger_fuzz_instrumentation ${softfinger_fuzz_sanitizers} -fsanitize=fuzzer-no-link -g -O2)
+
+# Imported targets are visible only in the directory that found them and below: the ones the
+# project's libraries link are found again here.
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# What the `softfinger` command is built from, read from the targets so that this file follows
+# them: the project's compiled libraries behind it (their sources, include directories and
+# definitions, recompiled here) and everything else they link (linked as it is). Interface
+# libraries of the project are looked through.
+set(pending)
+get_target_property(pending softfinger LINK_LIBRARIES)
+set(visited)
+set(fuzz_sources)
+set(fuzz_includes)
+set(fuzz_definitions)
+set(fuzz_external_libraries)
+while(pending)
+  list(POP_FRONT pending item)
+  if(item MATCHES "^::@")  # CMake's marker of a call from another directory
+    continue()
+  endif()
+  if(NOT TARGET ${item})
+    list(APPEND fuzz_external_libraries ${item})
+    continue()
+  endif()
+  get_target_property(aliased ${item} ALIASED_TARGET)
+  if(aliased)
+    set(item ${aliased})
+  endif()
+  get_target_property(imported ${item} IMPORTED)
+  if(imported OR item STREQUAL "softfinger_warnings")
+    list(APPEND fuzz_external_libraries ${item})
+    continue()
+  endif()
+  if(item IN_LIST visited)
+    continue()
+  endif()
+  list(APPEND visited ${item})
+  get_target_property(type ${item} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
+      get_target_property(values ${item} INTERFACE_${property})
+      if(values)
+        list(APPEND fuzz_${property} ${values})
+      endif()
+    endforeach()
+    get_target_property(links ${item} INTERFACE_LINK_LIBRARIES)
+  else()
+    get_target_property(sources ${item} SOURCES)
+    get_target_property(source_dir ${item} SOURCE_DIR)
+    foreach(source IN LISTS sources)
+      cmake_path(ABSOLUTE_PATH source BASE_DIRECTORY ${source_dir})
+      list(APPEND fuzz_sources ${source})
+    endforeach()
+    foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
+      get_target_property(values ${item} ${property})
+      if(values)
+        list(APPEND fuzz_${property} ${values})
+      endif()
+    endforeach()
+    get_target_property(links ${item} LINK_LIBRARIES)
+  endif()
+  if(links)
+    list(APPEND pending ${links})
+  endif()
+endwhile()
+list(REMOVE_DUPLICATES fuzz_external_libraries)
+
+add_library(softfinger_fuzz_code STATIC ${fuzz_sources})
+target_include_directories(softfinger_fuzz_code PUBLIC ${fuzz_INCLUDE_DIRECTORIES})
+target_compile_definitions(softfinger_fuzz_code PUBLIC ${fuzz_COMPILE_DEFINITIONS})
+target_link_libraries(softfinger_fuzz_code PUBLIC ${fuzz_external_libraries})
+target_compile_options(softfinger_fuzz_code PRIVATE ${softfinger_fuzz_instrumentation})
+
+# softfinger_add_fuzzer(<name> <sources>...): a libFuzzer executable (libFuzzer has its main()).
+function(softfinger_add_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE softfinger_fuzz_code softfinger_warnings)
+  target_compile_options(${name} PRIVATE ${softfinger_fuzz_instrumentation})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer ${softfinger_fuzz_sanitizers})
+endfunction()
+
+softfinger_add_fuzzer(urdf_loader_fuzz urdf_loader_fuzz.cpp)
+# TinyXML 1, urdfdom's XML parser (Debian: libtinyxml-dev), to compare its reading of each accepted
+# file with the loader's checks' (TinyXML2, which the loader's libraries bring).
+pkg_check_modules(SOFTFINGER_FUZZ_TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+target_link_libraries(urdf_loader_fuzz PRIVATE PkgConfig::SOFTFINGER_FUZZ_TINYXML)
+
+# The command's own sources and settings; its main() becomes softfinger_command_main, which
+# cli_fuzz.cpp calls.
+get_target_property(command_sources softfinger SOURCES)
+get_target_property(command_dir softfinger SOURCE_DIR)
+set(command_main)
+set(command_others)
+foreach(source IN LISTS command_sources)
+  cmake_path(ABSOLUTE_PATH source BASE_DIRECTORY ${command_dir})
+  if(source MATCHES "/main\\.cpp$")
+    set(command_main ${source})
+  else()
+    list(APPEND command_others ${source})
+  endif()
+endforeach()
+cmake_path(GET command_main PARENT_PATH command_main_dir)  # the command's own headers
+add_library(softfinger_fuzz_command INTERFACE)
+target_include_directories(softfinger_fuzz_command INTERFACE ${command_main_dir})
+foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
+  get_target_property(values softfinger ${property})
+  if(values)
+    set_property(TARGET softfinger_fuzz_command APPEND PROPERTY INTERFACE_${property} ${values})
+  endif()
+endforeach()
+
+add_library(softfinger_fuzz_command_main OBJECT ${command_main})
+target_compile_definitions(softfinger_fuzz_command_main PRIVATE main=softfinger_command_main)
+target_compile_options(softfinger_fuzz_command_main PRIVATE ${softfinger_fuzz_instrumentation})
+target_link_libraries(softfinger_fuzz_command_main PRIVATE softfinger_fuzz_code softfinger_fuzz_command
+                                                           softfinger_warnings)
+softfinger_add_fuzzer(cli_fuzz cli_fuzz.cpp ${command_others} $<TARGET_OBJECTS:softfinger_fuzz_command_main>)
+target_link_libraries(cli_fuzz PRIVATE softfinger_fuzz_command)

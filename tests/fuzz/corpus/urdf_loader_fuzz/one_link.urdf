@@ -1,0 +1,1 @@
+<robot name="one_link"><link name="only"/></robot>
