@@ -46,17 +46,23 @@ def copy_sources(source: Path, scratch: Path):
             shutil.copy2(src, dst)
 
 
+def stable_name(name):
+    """The ctest name without GoogleTest's '  # GetParam() = ...' suffix, whose bytes of a struct's
+    padding differ from one build to the next."""
+    return name.split("  # GetParam", 1)[0].strip()
+
+
 def failed_tests(build: Path):
     path = build / "Testing" / "Temporary" / "LastTestsFailed.log"
     if not path.exists():
         return []
-    return [line.split(":", 1)[1].strip() for line in path.read_text().splitlines() if ":" in line]
+    return [stable_name(line.split(":", 1)[1]) for line in path.read_text().splitlines() if ":" in line]
 
 
 def accuracy_tests(build: Path):
     listed = subprocess.run(["ctest", "--test-dir", str(build), "-N", "-L", "accuracy"],
                             capture_output=True, text=True, check=True).stdout
-    return {line.split(":", 1)[1].strip() for line in listed.splitlines()
+    return {stable_name(line.split(":", 1)[1]) for line in listed.splitlines()
             if line.strip().startswith("Test") and ":" in line}
 
 
@@ -71,12 +77,23 @@ def build_and_test(build: Path, jobs: int, log: Path):
     return failed_tests(build)
 
 
+def test_group(name):
+    """Suite.Test of a ctest name, without GoogleTest's instance prefix and parameter values."""
+    parts = name.split("/")
+    return parts[1] if len(parts) >= 3 else parts[-1] if len(parts) == 2 and "." in parts[-1] else parts[0]
+
+
 def summary(names, limit=4):
-    names = sorted(names)
+    """'N: `A.b` (3), `C.d`, ...': the failed tests grouped by Suite.Test, with how many of each."""
     if not names:
         return "-"
-    shown = ", ".join(f"`{n}`" for n in names[:limit])
-    return shown + (f" and {len(names) - limit} more" if len(names) > limit else "")
+    groups = {}
+    for n in names:
+        groups[test_group(n)] = groups.get(test_group(n), 0) + 1
+    ordered = sorted(groups.items(), key=lambda g: (-g[1], g[0]))
+    shown = ", ".join(f"`{g}`" + (f" ({c})" if c > 1 else "") for g, c in ordered[:limit])
+    more = f" and {len(ordered) - limit} more" if len(ordered) > limit else ""
+    return f"{len(names)}: {shown}{more}"
 
 
 def main():
