@@ -587,6 +587,7 @@ INSTANTIATE_TEST_SUITE_P(
     TestsDataUrdf, BadUrdf,
     ::testing::Values(
         BadFile{"malformed.urdf", {"malformed XML at line"}},
+        BadFile{"not_utf8.urdf", {"not_utf8.urdf:9:", "not UTF-8 text (byte 0xDA)"}},
         BadFile{"joint_unknown_link.urdf", {"joint 'hinge'", "no_such_link", "is not a link"}},
         // What urdfdom would drop with an "Error:" line and go on without, or misread, or leak on:
         // refused before it reads the file, naming the file's line and the link or joint.

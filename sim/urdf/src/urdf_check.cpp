@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <set>
@@ -160,9 +161,48 @@ class Checker {
 
 std::string quoted(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
 
+// Length of the UTF-8 sequence that starts at text[i] (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF), or 0 if it is not one.
+std::size_t utf8_sequence_length(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u; };
+  const auto continuation = [&](std::size_t k) { return (byte(k) & 0xC0u) == 0x80u; };
+  const unsigned lead = byte(i);
+  if (lead < 0x80u) return 1;
+  if (lead >= 0xC2u && lead <= 0xDFu) return continuation(i + 1) ? 2 : 0;
+  if (lead >= 0xE0u && lead <= 0xEFu) {
+    const unsigned second = byte(i + 1);
+    const bool allowed = lead == 0xE0u ? second >= 0xA0u : lead == 0xEDu ? second < 0xA0u : true;
+    return allowed && continuation(i + 1) && continuation(i + 2) ? 3 : 0;
+  }
+  if (lead >= 0xF0u && lead <= 0xF4u) {
+    const unsigned second = byte(i + 1);
+    const bool allowed = lead == 0xF0u ? second >= 0x90u : lead == 0xF4u ? second < 0x90u : true;
+    return allowed && continuation(i + 1) && continuation(i + 2) && continuation(i + 3) ? 4 : 0;
+  }
+  return 0;
+}
+
+// urdfdom reads with TinyXML 1, which takes a byte that is not UTF-8 together with the bytes
+// after it (an element's '<' among them) as one character, while TinyXML2 here sees the element:
+// the two would read different documents, and the model would be built from the one not checked.
+void require_utf8(const std::string& text, const std::string& source) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t length = utf8_sequence_length(text, i);
+    if (length == 0) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[i]));
+      throw std::invalid_argument(source + ":" + std::to_string(line) + ": not UTF-8 text (byte " + hex + ")");
+    }
+    if (text[i] == '\n') ++line;
+    i += length;
+  }
+}
+
 }  // namespace
 
 void check_urdf_structure(const std::string& xml_text, const std::string& source) {
+  require_utf8(xml_text, source);
   tinyxml2::XMLDocument document;
   if (document.Parse(xml_text.c_str(), xml_text.size()) != tinyxml2::XML_SUCCESS)
     throw std::invalid_argument(source + ": malformed XML at line " + std::to_string(document.ErrorLineNum()) + ": " +
