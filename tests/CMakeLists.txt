@@ -109,7 +109,7 @@ set_tests_properties(SettingsMatrix.TenIterationsAtFourMillisecondSteps PROPERTI
 
 # The mutation run (tests/mutation/run_mutations.py): each mutation of tests/mutation/mutations.json
 # applied to a scratch copy of the sources, built and tested; fails if a simulation accuracy test
-# does not catch one. By hand only (about three minutes per mutation): not part of ctest.
+# does not catch one. By hand only (1.5 to 8.5 minutes per mutation, measured): not part of ctest.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_custom_target(mutation-run

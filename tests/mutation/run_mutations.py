@@ -9,7 +9,7 @@ golden file, or nothing, survived. The report is a Markdown table on stdout; the
 any mutation survived, or if the unmutated copy fails its own tests.
 
 Run by hand or with `cmake --build build --target mutation-run` (not part of ctest: each mutation
-rebuilds what it touches and runs the suite, about three minutes of two cores each).
+rebuilds what it touches and runs the suite, 1.5 to 8.5 minutes each, measured on a shared 2-core machine).
 
     tests/mutation/run_mutations.py --source . --scratch /tmp/softfinger-mutation [--only NAME ...]
 """
