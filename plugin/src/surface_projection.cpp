@@ -62,6 +62,46 @@ class Projection {
     return s.R.norm() <= 1e-12 * size_of_twists_ || s.R.norm() <= 1e-8 * s.v.norm();
   }
 
+  // The nearest point of the radial table's surface q(w) = w / level(w) in the metric, by
+  // Gauss-Newton over the direction w (Levenberg damping, backtracking on the objective), from the
+  // radial point z / level. That surface is convex to its interpolation and smooth where the point
+  // table is not (for long patches, near where the centre of rotation leaves the patch, P(u) turns
+  // faster than its grid resolves, and R(v) = 0 may have no solution close by): the fallback
+  // when Newton on R does not converge. Returns the point; steps counts the iterations.
+  Eigen::Vector3d nearest_radial_point(int& steps) const {
+    constexpr int kMaxSteps = 60;
+    Eigen::Vector3d w = z_.normalized();
+    Eigen::Matrix3d J;
+    Eigen::Vector3d q = radial_point(w, &J);
+    double f = objective(q);
+    double damping = 1e-6;
+    for (steps = 0; steps < kMaxSteps; ++steps) {
+      const Eigen::Vector3d gradient = J.transpose() * (Ks_ * (q - z_));
+      const Eigen::Matrix3d gauss_newton = J.transpose() * Ks_ * J;
+      const double scale = gauss_newton.trace() / 3.0;
+      if (!(scale > 0.0)) break;
+      bool improved = false;
+      for (int tries = 0; tries < 20 && !improved; ++tries, damping *= 10.0) {
+        const Eigen::Matrix3d damped = gauss_newton + damping * scale * Eigen::Matrix3d::Identity();
+        const Eigen::Vector3d w_next = (w + damped.ldlt().solve(-gradient)).normalized();
+        Eigen::Matrix3d J_next;
+        const Eigen::Vector3d q_next = radial_point(w_next, &J_next);
+        const double f_next = objective(q_next);
+        if (f_next < f) {
+          const bool stalled = f - f_next <= 1e-12 * f;
+          w = w_next, q = q_next, J = J_next, f = f_next;
+          improved = !stalled;
+          if (stalled) return q;
+          damping = std::max(damping * 0.01, 1e-9);
+        }
+      }
+      if (!improved) break;
+    }
+    return q;
+  }
+
+  double objective(const Eigen::Vector3d& q) const { return (q - z_).dot(Ks_ * (q - z_)); }
+
   // Newton's method with backtracking; returns the steps taken.
   int solve(NewtonState& s) const {
     constexpr int kMaxSteps = 30;
@@ -90,6 +130,15 @@ class Projection {
   }
 
  private:
+  // The radial table's surface point along w, w / level(w), and its derivative in w (degree 0
+  // in |w|: w is in its null space).
+  Eigen::Vector3d radial_point(const Eigen::Vector3d& w, Eigen::Matrix3d* jacobian) const {
+    Eigen::Vector3d gradient;
+    const double g = surface_.level(w, log_beta_, &gradient);
+    *jacobian = Eigen::Matrix3d::Identity() / g - w * gradient.transpose() / (g * g);
+    return w / g;
+  }
+
   const models::IntegratedLimitSurface& surface_;
   double log_beta_;
   const Eigen::Matrix3d& Ks_;
@@ -131,14 +180,20 @@ SurfaceProjection project_onto_integrated_surface(const models::IntegratedLimitS
     result.newton_steps += projection.solve(s);
     solved = projection.converged(s);
   }
-  // No KKT point: where the point table's surface lies a little outside the radial table's (they
-  // differ by up to a few 1e-3 in level), a trial just outside the radial surface but inside the
-  // point table's has none, and Newton drifts. Then the better of its point and the radial point
-  // z / level in the projection's own objective, (q - z)^T K' (q - z).
-  const Eigen::Vector3d radial = z / level;
-  if (!solved && (radial - z).dot(Ks * (radial - z)) < (s.P - z).dot(Ks * (s.P - z))) {
-    result.impulse = radial.cwiseProduct(scale);
-    return result;  // no sliding twist to start the next projection from
+  // No KKT point close by: where the point table's surface lies a little outside the radial
+  // table's (they differ by up to a few 1e-3 in level), a trial just outside the radial surface but
+  // inside the point table's has none; nor has a trial far out where the point table does not
+  // resolve a sharp bend of the surface. Newton then drifts. Then the better, in the projection's
+  // own objective (q - z)^T K' (q - z), of its point and the nearest point of the radial surface,
+  // whose twist K' (z - q) is normal to that surface there.
+  if (!solved) {
+    const Eigen::Vector3d radial = projection.nearest_radial_point(result.radial_steps);
+    if (projection.objective(radial) < projection.objective(s.P)) {
+      result.radial_fallback = true;
+      result.impulse = radial.cwiseProduct(scale);
+      result.twist = Ks * (z - radial);
+      return result;
+    }
   }
   result.impulse = s.P.cwiseProduct(scale);
   result.twist = s.v;

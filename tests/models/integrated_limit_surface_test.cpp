@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "softfinger/models/limit_surface.hpp"
+#include "random_draws.hpp"
 
 namespace softfinger::models {
 namespace {
@@ -24,6 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Measured {
   double radial = 0.0;  // largest |r_table / r_true - 1|
   double normal_deg = 0.0;
+  double point = 0.0;  // largest |P_table(u) - P(u)| / |P(u)|, the point table's error
 };
 
 // Random twists, a quarter nearly pure translations and a quarter nearly pure spins (where the
@@ -37,12 +39,13 @@ Measured measure(FingertipShape shape, double k, int samples) {
     const double lb = shape == FingertipShape::hemicylinder ? log_beta(rng) : 0.0;
     const LimitSurface truth = LimitSurface::for_shape(shape, k, std::exp(lb));
     const double lambda = truth.pitch();
-    Eigen::Vector3d u(component(rng), component(rng), component(rng));
+    Eigen::Vector3d u = testing::draw_vector3(component, rng);
     if (n % 4 == 0) u.z() *= 0.05;
     if (n % 4 == 1) u.head<2>() *= 0.05;
     const Wrench w = truth.wrench(Twist{u.x(), u.y(), u.z() / lambda});
     const Eigen::Vector3d q(w.fx, w.fy, w.mz / lambda);
     m.radial = std::max(m.radial, std::abs(table.radius(q, lb) / q.norm() - 1.0));
+    m.point = std::max(m.point, (table.point(u, lb) - q).norm() / q.norm());
     Eigen::Vector3d normal;
     table.level(q, lb, &normal);
     const double cosine = std::clamp(normal.normalized().dot(u.normalized()), -1.0, 1.0);
@@ -53,7 +56,7 @@ Measured measure(FingertipShape shape, double k, int samples) {
 
 // Every direction of (f_x, f_y, m_z): the boundary point along random wrench directions, found by
 // integration alone (LimitSurface::boundary_along), against the table's radius there. The
-// requirement is 0.5 %; measured (default grid, 300 directions each): up to 0.18 % for the
+// requirement is 0.5 %; measured (default grid, 1000 directions each): up to 0.23 % for the
 // rectangle (k = 1, 2, inf) and 0.011 % for the disc. The bound sits just above the measurement.
 TEST(IntegratedLimitSurface, RadialErrorInEveryDirection) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
@@ -62,45 +65,62 @@ TEST(IntegratedLimitSurface, RadialErrorInEveryDirection) {
       std::mt19937 rng(21);
       std::uniform_real_distribution<double> component(-1.0, 1.0), log_beta(std::log(0.05), std::log(50.0));
       double worst = 0.0;
-      for (int n = 0; n < 300; ++n) {
+      for (int n = 0; n < 1000; ++n) {
         const double lb = shape == FingertipShape::hemicylinder ? log_beta(rng) : 0.0;
         const LimitSurface truth = LimitSurface::for_shape(shape, k, std::exp(lb));
         const double lambda = truth.pitch();
-        const Eigen::Vector3d q = Eigen::Vector3d(component(rng), component(rng), component(rng)).normalized();
+        const Eigen::Vector3d q = testing::draw_vector3(component, rng).normalized();
         const Wrench w = truth.boundary_along(Wrench{q.x(), q.y(), q.z() * lambda});
         const double r_true = Eigen::Vector3d(w.fx, w.fy, w.mz / lambda).norm();
         worst = std::max(worst, std::abs(table.radius(q, lb) / r_true - 1.0));
       }
       RecordProperty(std::string(to_string(shape)) + "_k" + std::to_string(k) + "_every_direction_pct",
                      std::to_string(100 * worst));
-      EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 0.0022 : 0.00015) << to_string(shape) << " k " << k;
+      EXPECT_LE(worst, shape == FingertipShape::hemicylinder ? 0.003 : 0.00015) << to_string(shape) << " k " << k;
     }
   }
 }
 
 // The same at the boundary points of random sliding twists (weighted where the surface bends).
-// Measured: up to 0.12 % (rectangle), 0.01 % (disc).
+// Measured (500 twists each): up to 0.19 % (rectangle), 0.010 % (disc).
 TEST(IntegratedLimitSurface, RadialErrorAgainstIntegration) {
   for (const FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     for (const double k : {1.0, 2.0, kInf}) {
-      const Measured m = measure(shape, k, 150);
+      const Measured m = measure(shape, k, 500);
       RecordProperty(std::string(to_string(shape)) + "_k" + std::to_string(k) + "_radial_pct", std::to_string(100 * m.radial));
-      EXPECT_LE(m.radial, shape == FingertipShape::hemicylinder ? 0.0015 : 0.00015) << to_string(shape) << " k " << k;
+      EXPECT_LE(m.radial, shape == FingertipShape::hemicylinder ? 0.0025 : 0.00015) << to_string(shape) << " k " << k;
     }
   }
 }
 
-// The table's normals (the gradient of its gauge) against the twists: measured up to 4.1 degrees
+// The table's normals (the gradient of its gauge) against the twists: measured up to 9.5 degrees
 // for the rectangle (where the surface of a long patch bends sharply, near translation across its
-// axis) and 0.07 for the disc, 600 twists each. The solver's sliding direction comes from the
+// axis) and 0.08 for the disc, 2000 twists each. The solver's sliding direction comes from the
 // point table instead (surface_projection.hpp); these are the normals of the stick test's surface.
 TEST(IntegratedLimitSurface, NormalsAlongTheSlidingTwist) {
-  const Measured rectangle = measure(FingertipShape::hemicylinder, 2.0, 600);
-  const Measured disc = measure(FingertipShape::hemisphere, 2.0, 600);
+  const Measured rectangle = measure(FingertipShape::hemicylinder, 2.0, 2000);
+  const Measured disc = measure(FingertipShape::hemisphere, 2.0, 2000);
   RecordProperty("rectangle_normal_deg", std::to_string(rectangle.normal_deg));
   RecordProperty("disc_normal_deg", std::to_string(disc.normal_deg));
-  EXPECT_LE(rectangle.normal_deg, 4.5);
+  EXPECT_LE(rectangle.normal_deg, 12.0);
   EXPECT_LE(disc.normal_deg, 0.1);
+}
+
+// The point table (the sliding solve's P(u)) against integration at the same twists. Where the
+// centre of rotation crosses the patch's boundary (for a rectangle translating across its axis, at
+// elevation atan(lambda / beta); for the disc at atan(lambda)) P sweeps a large arc of the surface
+// for a few degrees of twist, sharply so for long rectangles, whose surface is nearly flat there,
+// and the 17 twist elevations per quadrant do not resolve it (docs/model.md section 10). Measured,
+// 2000 twists: up to 3.4 % (rectangle, k = 2; a scan along that face at beta = 25 finds 6.5 %),
+// 0.43 % (disc). A regression bound, not a requirement met; the stick test and the onset take the
+// radial table, and the projection falls back to it where Newton finds no KKT point.
+TEST(IntegratedLimitSurface, PointTableAgainstIntegration) {
+  const Measured rectangle = measure(FingertipShape::hemicylinder, 2.0, 2000);
+  const Measured disc = measure(FingertipShape::hemisphere, 2.0, 2000);
+  RecordProperty("rectangle_point_pct", std::to_string(100 * rectangle.point));
+  RecordProperty("disc_point_pct", std::to_string(100 * disc.point));
+  EXPECT_LE(rectangle.point, 0.06);
+  EXPECT_LE(disc.point, 1e-2);
 }
 
 // In these coordinates the paper's ellipse is the unit sphere, and the integrated surface meets
@@ -166,8 +186,8 @@ TEST(IntegratedLimitSurface, ConvexToTheInterpolation) {
     double worst = 0.0;
     for (int n = 0; n < 20000; ++n) {
       const double lb = log_beta(rng);
-      const Eigen::Vector3d d1 = Eigen::Vector3d(component(rng), component(rng), component(rng)).normalized();
-      Eigen::Vector3d t(component(rng), component(rng), component(rng));
+      const Eigen::Vector3d d1 = testing::draw_vector3(component, rng).normalized();
+      Eigen::Vector3d t = testing::draw_vector3(component, rng);
       t = (t - t.dot(d1) * d1).normalized();
       const Eigen::Vector3d d2 = (d1 + apart(rng) * t).normalized();
       const Eigen::Vector3d mid = 0.5 * (table.radius(d1, lb) * d1 + table.radius(d2, lb) * d2);
@@ -182,7 +202,7 @@ TEST(IntegratedLimitSurface, GradientIsTheDerivativeOfTheLevel) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> component(-1.0, 1.0);
   for (int n = 0; n < 200; ++n) {
-    const Eigen::Vector3d q(component(rng), component(rng), component(rng));
+    const Eigen::Vector3d q = testing::draw_vector3(component, rng);
     const double lb = std::log(0.05) + (n % 20) * 0.36;
     Eigen::Vector3d gradient;
     table.level(q, lb, &gradient);

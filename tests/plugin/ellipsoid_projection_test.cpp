@@ -9,6 +9,8 @@
 #include <numbers>
 #include <random>
 
+#include "random_draws.hpp"
+
 namespace softfinger::plugin {
 namespace {
 
@@ -98,7 +100,8 @@ TEST(EllipsoidProjection, SlideCombinedMatchesBruteForce) {
     const double condition = std::pow(10.0, 4.0 * (trial % 5) / 4.0);
     const Eigen::Matrix3d K = random_spd(rng, condition);
     const double F = 1.0, M = std::pow(10.0, -3.0 + 4.0 * (trial % 7) / 6.0);
-    Eigen::Vector3d t(u(rng), u(rng), u(rng) * M);
+    Eigen::Vector3d t = testing::draw_vector3(u, rng);
+    t.z() *= M;
     t *= 1.5 / std::sqrt(limit_ellipsoid_level(t, F, M));  // 1.5 times outside
     const auto ours = project_onto_limit_ellipsoid(K, t, F, M);
     const Eigen::Vector3d brute = brute_force(K, t, F, M);
@@ -126,7 +129,8 @@ TEST(EllipsoidProjection, RemainingTwistIsNormalToTheEllipsoid) {
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Matrix3d K = random_spd(rng, 100.0);
     const double F = 2.0, M = 0.03;
-    Eigen::Vector3d t(u(rng), u(rng), u(rng) * M);
+    Eigen::Vector3d t = testing::draw_vector3(u, rng);
+    t.z() *= M;
     t *= 3.0 / std::sqrt(limit_ellipsoid_level(t, F, M));
     const Eigen::Vector3d p = project_onto_limit_ellipsoid(K, t, F, M).impulse;
     const Eigen::Vector3d twist = K * (p - t);  // the object keeps this relative twist

@@ -14,7 +14,10 @@
 // three equations in three unknowns, by Newton's method with backtracking on |R|, started from
 // the radial projection. The twist left after the impulse, K (p* - t) = -S^-1 v, is then along
 // the normal of the table's surface at P(v): sliding is normal to it (maximum dissipation).
-// Whether the trial sticks (level(z) <= 1) comes from the surface's radial table.
+// Whether the trial sticks (level(z) <= 1) comes from the surface's radial table. Where Newton
+// finds no KKT point (the two tables disagree, or the point table does not resolve a nearly flat
+// face of a long patch's surface: docs/model.md section 10) q* is the metric's nearest point of
+// the radial table's surface instead, by Gauss-Newton over its direction, if that is nearer.
 #include <Eigen/Core>
 
 #include "softfinger/models/integrated_limit_surface.hpp"
@@ -25,6 +28,11 @@ struct SurfaceProjection {
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  // p* (N s, N s, N m s)
   bool clamped = false;  // true if t was outside and p* lies on the surface (sliding)
   int newton_steps = 0;  // for tests and diagnostics
+  // True if Newton found no KKT point on the point table's surface and p* is instead the nearest
+  // point of the radial table's surface (its sliding twist normal to that surface), found in
+  // radial_steps Gauss-Newton steps. For tests and diagnostics.
+  bool radial_fallback = false;
+  int radial_steps = 0;
   // The sliding twist v found (in the surface's dual coordinates), zero if the trial sticks: the
   // next projection of the same patch may start from its direction.
   Eigen::Vector3d twist = Eigen::Vector3d::Zero();
