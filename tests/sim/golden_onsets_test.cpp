@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "scenario_test_support.hpp"
@@ -52,7 +53,10 @@ double measure(const GoldenCase& c) {
   sim::ScenarioOptions o = scenario(c.scenario, c.shape);
   if (c.grip_force > 0) o.grip_force = c.grip_force;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  return value(r.measured, c.quantity);
+  const sim::MainQuantity q = sim::main_quantity(r.outcome);
+  if (q.key != c.quantity) throw std::logic_error("the scenario's main quantity is " + std::string(q.key));
+  if (!q.measured) throw std::out_of_range(std::string(q.key) + " not measured");
+  return *q.measured;
 }
 
 TEST(GoldenOnsets, MeasuredOnsetsUnchanged) {

@@ -19,14 +19,16 @@
 //                         iterations; us_per_step = wall / steps of the run, so soft and native
 //                         are compared per step although native slips at once and runs fewer
 //                         steps. One untimed run first builds the pitch table (a one-time 25 ms).
-//   BM_HoldWithExtraLinks/extra:N/dynamic:D  the hold scenario (load, grasp, then 1 s held) with
-//                         the gripper of urdf/gripper_hemicylinder.urdf and N extra links: boxes
-//                         touching their neighbours, fixed to the palm (D = 0) or each on a
-//                         locked joint to the base (D = 1: dynamic links, N more joints for the
-//                         solver). The loader keeps a model's links apart by a collision-filter
-//                         bit and the scene solves the world as one island, so the cost grows
-//                         linearly with N. Counters wall_s and simulated_s per run; extra:0 is the
-//                         baseline in the same run.
+//   BM_HoldWithExtraLinks/extra:N/dynamic:D/native:F  the hold scenario (load, grasp, then 1 s
+//                         held) with the gripper of urdf/gripper_hemicylinder.urdf and N extra
+//                         links: boxes touching their neighbours, fixed to the palm (D = 0) or
+//                         each on a locked joint to the base (D = 1: dynamic links, N more joints
+//                         for the solver); F = 1 with Bullet's own friction on the fingertips
+//                         instead of the soft-finger patch, the same scene's baseline. The loader
+//                         keeps a model's links apart by a collision-filter bit and the scene
+//                         solves the world as one island, so the cost grows linearly with N.
+//                         Counters wall_s and simulated_s per run; extra:0 is the baseline in the
+//                         same run.
 // Run: ./tests/scenario_bench  (Release build; the machine's other load shows in the numbers;
 // --benchmark_repetitions=5 --benchmark_report_aggregates_only=true for medians).
 #include <benchmark/benchmark.h>
@@ -64,7 +66,7 @@ void BM_Hold(benchmark::State& state) {
     simulated += r.sim_time_s;
     wall += r.wall_s;
     steps += r.steps;
-    benchmark::DoNotOptimize(r.measured.data());
+    benchmark::DoNotOptimize(r.ratio);
   }
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["us_per_step"] = 1e6 * wall / double(steps);
@@ -111,6 +113,10 @@ void BM_HoldWithExtraLinks(benchmark::State& state) {
   o.shape = softfinger::models::FingertipShape::hemicylinder;
   o.urdf_dir = softfinger::sim::urdf_directory();
   o.gripper_urdf = gripper_with_extra_links(int(state.range(0)), state.range(1) != 0);
+  if (state.range(2) != 0) {
+    o.friction = softfinger::plugin::ContactFriction::native;
+    o.native_rolling_friction = 1e-9;
+  }
   double wall = 0.0, simulated = 0.0;
   long runs = 0;
   for (auto _ : state) {
@@ -126,10 +132,13 @@ void BM_HoldWithExtraLinks(benchmark::State& state) {
   std::filesystem::remove(o.gripper_urdf);
 }
 BENCHMARK(BM_HoldWithExtraLinks)
-    ->ArgNames({"extra", "dynamic"})
-    ->Args({0, 0})
-    ->Args({1000, 0})
-    ->Args({1000, 1})
+    ->ArgNames({"extra", "dynamic", "native"})
+    ->Args({0, 0, 0})
+    ->Args({1000, 0, 0})
+    ->Args({250, 1, 0})
+    ->Args({500, 1, 0})
+    ->Args({1000, 1, 0})
+    ->Args({1000, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Compare(benchmark::State& state) {

@@ -17,13 +17,16 @@ TEST_P(HoldAndLift, HoldsWithTheModelsUtilisation) {
   sim::ScenarioOptions o = scenario(kind, shape);
   o.grip_force = grip;
   const sim::ScenarioResult r = sim::run_scenario(o);
-  EXPECT_FALSE(r.slipped) << "slide " << value(r.measured, "slide_m") << " m";
+  EXPECT_FALSE(r.slipped) << "slide " << hold_measurement(r).slide_m << " m";
   const double utilisation = oracle::hold_utilisation(oracle_mass(o), oracle_fingertip(o).mu, grip);
   // The library predicts from the loaded body's mass, a float in Bullet: 6e-8 of rounding.
-  EXPECT_NEAR(value(r.predicted, "utilisation") / utilisation, 1.0, 1e-7);
+  const double predicted = kind == sim::Scenario::lift ? outcome_of<sim::LiftOutcome>(r).predicted.utilisation
+                                                       : outcome_of<sim::HoldOutcome>(r).predicted.utilisation;
+  EXPECT_NEAR(predicted / utilisation, 1.0, 1e-7);
   if (kind == sim::Scenario::lift) {
     // The object went up with the gripper: within 1 mm of the 50 mm (slip is checked above).
-    EXPECT_NEAR(value(r.measured, "lift_m"), value(r.predicted, "lift_m"), 1e-3);
+    const sim::LiftOutcome& lift = outcome_of<sim::LiftOutcome>(r);
+    EXPECT_NEAR(lift.measured.lift_m, lift.predicted.lift_m, 1e-3);
   }
 }
 
@@ -40,7 +43,7 @@ TEST_P(HoldUtilisation, MatchesTheOracle) {
   o.grip_force = grip;
   const sim::ScenarioResult r = sim::run_scenario(o);
   const double utilisation = oracle::hold_utilisation(oracle_mass(o), oracle_fingertip(o).mu, grip);
-  const double measured = value(r.measured, "utilisation");
+  const double measured = hold_measurement(r).utilisation;
   std::printf("%s %s %g N: measured / oracle - 1 = %+.5f %%\n", sim::to_string(kind).data(),
               models::to_string(shape).data(), grip, 100.0 * (measured / utilisation - 1.0));
   // Measured: hold within 6e-7 (both shapes, 2 and 5 N); lift +1e-5 to +2.3e-4, the largest

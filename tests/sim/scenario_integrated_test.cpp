@@ -44,10 +44,11 @@ TEST_P(IntegratedPivot, GripForceAtOnsetOnTheIntegratedSurface) {
   const sim::ScenarioResult r = run_integrated(sim::Scenario::pivot, shape, offset);
   ASSERT_TRUE(r.slipped) << "no onset found";
   EXPECT_EQ(r.fingertip.limit_surface, models::LimitSurfaceKind::integrated);
-  const double predicted = value(r.predicted, "onset_grip_force");
-  EXPECT_EQ(predicted, value(r.predicted, "onset_grip_force_integrated"));
+  const sim::PivotPrediction& prediction = outcome_of<sim::PivotOutcome>(r).predicted;
+  const double predicted = prediction.onset_grip_force_N;
+  EXPECT_EQ(predicted, prediction.onset_grip_force_integrated_N);
   // The gripper holds the bar with its axis vertical: the weight along the hemicylinder's axis.
-  const double angle = value(r.predicted, "load_angle_from_axis_rad");
+  const double angle = prediction.load_angle_from_axis_rad;
   if (shape == models::FingertipShape::hemicylinder) {
     EXPECT_NEAR(angle, 0.0, 1e-9);
   }
@@ -56,13 +57,13 @@ TEST_P(IntegratedPivot, GripForceAtOnsetOnTheIntegratedSurface) {
   const double W = oracle_mass(integrated_options(sim::Scenario::pivot, shape)) * oracle::kGravity;
   EXPECT_NEAR(oracle_level(integrated_options(sim::Scenario::pivot, shape), predicted, 0.0, 0.5 * W * offset),
               1.0, 1e-6);
-  const double measured = value(r.measured, "onset_grip_force");
+  const double measured = onset_force(r);
   // Measured (10 iterations with the joint coupling): hemicylinder -0.18 % (20 mm), -0.13 % (30 mm),
   // hemisphere +0.015 % (20 mm), +0.057 % (30 mm). Bounded at about three times each shape's
   // largest: 0.55 % and 0.17 %.
   EXPECT_NEAR(measured / predicted, 1.0, shape == models::FingertipShape::hemicylinder ? 0.0055 : 0.0017)
       << "measured " << measured << " N, predicted " << predicted << " N (ellipse "
-      << value(r.predicted, "onset_grip_force_ellipse") << " N)";
+      << prediction.onset_grip_force_ellipse_N << " N)";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapesTwoOffsets, IntegratedPivot,
@@ -77,15 +78,16 @@ TEST(IntegratedWithoutMoment, ReleaseAtTheForceLimitAndHoldStill) {
     SCOPED_TRACE(std::string(models::to_string(shape)));
     const sim::ScenarioResult release = run_integrated(sim::Scenario::release, shape);
     ASSERT_TRUE(release.slipped);
-    const double predicted = value(release.predicted, "onset_grip_force");
-    EXPECT_EQ(predicted, value(release.predicted, "onset_grip_force_ellipse"));
-    EXPECT_EQ(predicted, value(release.predicted, "onset_grip_force_integrated"));
-    EXPECT_NEAR(value(release.measured, "onset_grip_force") / predicted, 1.0, 0.0033);
+    const sim::ReleasePrediction& prediction = outcome_of<sim::ReleaseOutcome>(release).predicted;
+    const double predicted = prediction.onset_grip_force_N;
+    EXPECT_EQ(predicted, prediction.onset_grip_force_ellipse_N);
+    EXPECT_EQ(predicted, prediction.onset_grip_force_integrated_N);
+    EXPECT_NEAR(onset_force(release) / predicted, 1.0, 0.0033);
     const sim::ScenarioResult hold = run_integrated(sim::Scenario::hold, shape);
     EXPECT_FALSE(hold.slipped);
     ASSERT_TRUE(hold.ratio.has_value());
     EXPECT_NEAR(*hold.ratio, 1.0, 1e-4);
-    EXPECT_LT(value(hold.measured, "slide_m"), 1e-9);
+    EXPECT_LT(hold_measurement(hold).slide_m, 1e-9);
   }
 }
 
@@ -97,11 +99,13 @@ TEST_P(IntegratedWristRotate, AngleAtOnsetOnTheIntegratedSurfaceNotTheEllipse) {
   const double offset = 0.02;
   const sim::ScenarioResult r = run_integrated(sim::Scenario::wrist_rotate, shape, offset, grip);
   ASSERT_TRUE(r.slipped) << "the bar was held up to horizontal";
-  const double predicted = value(r.predicted, "onset_angle_rad");
-  const double on_ellipse = value(r.predicted, "onset_angle_rad_ellipse");
-  EXPECT_EQ(predicted, value(r.predicted, "onset_angle_rad_integrated"));
+  const sim::WristRotatePrediction& prediction = outcome_of<sim::WristRotateOutcome>(r).predicted;
+  ASSERT_TRUE(prediction.onset_angle_rad && prediction.onset_angle_ellipse_rad);
+  const double predicted = *prediction.onset_angle_rad;
+  const double on_ellipse = *prediction.onset_angle_ellipse_rad;
+  EXPECT_EQ(prediction.onset_angle_rad, prediction.onset_angle_integrated_rad);
   // Hanging, the weight is across the hemicylinder's axis; it turns with the wrist towards the axis.
-  const double hanging = value(r.predicted, "load_angle_from_axis_hanging_rad");
+  const double hanging = prediction.load_angle_from_axis_hanging_rad;
   if (shape == models::FingertipShape::hemicylinder) {
     EXPECT_NEAR(hanging, 0.5 * M_PI, 1e-9);
   }
@@ -110,7 +114,7 @@ TEST_P(IntegratedWristRotate, AngleAtOnsetOnTheIntegratedSurfaceNotTheEllipse) {
   const sim::ScenarioOptions o = integrated_options(sim::Scenario::wrist_rotate, shape);
   const double W = oracle_mass(o) * oracle::kGravity;
   EXPECT_NEAR(oracle_level(o, grip, 0.5 * M_PI - predicted, 0.5 * W * offset * std::sin(predicted)), 1.0, 1e-6);
-  const double measured = value(r.measured, "onset_angle_rad");
+  const double measured = onset_angle(r);
   // Measured: hemicylinder +0.40 % (3 N), +0.37 % (4 N); hemisphere +0.59 % (4 N), +0.32 % (8 N),
   // the bar's overshoot past theta* as with the ellipse (scenario_wrist_rotate.cpp). Bounded at
   // three times each shape's largest: 1.2 % and 1.8 %.

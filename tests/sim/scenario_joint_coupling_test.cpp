@@ -38,12 +38,12 @@ TEST_P(JointCoupling, HoldsWithoutCreepAtTenIterations) {
       oracle::hold_utilisation(oracle_mass(o), oracle_fingertip(o).mu, *o.grip_force);
   // Measured: -0.0001 % (hemicylinder), -0.0000 % (hemisphere); without the coupling the
   // reported utilisation is 2.9 and 3.3 times the prediction.
-  EXPECT_NEAR(value(r.measured, "utilisation") / predicted, 1.0, 2e-6);
+  EXPECT_NEAR(hold_measurement(r).utilisation / predicted, 1.0, 2e-6);
   // The limits for "no limit cycle" are 1e-3 rad/s and 1e-4 m/s. Measured: 1.1e-7 rad/s
   // and 4e-9 m/s (hemicylinder), 6e-9 rad/s (hemisphere); without the coupling 0.10 and
   // 6.9 rad/s.
-  EXPECT_LT(value(r.measured, "largest_relative_spin_rad_per_s"), 1e-5);
-  EXPECT_LT(value(r.measured, "largest_relative_speed_m_per_s"), 1e-6);
+  EXPECT_LT(hold_measurement(r).largest_relative_spin_rad_per_s, 1e-5);
+  EXPECT_LT(hold_measurement(r).largest_relative_speed_m_per_s, 1e-6);
 }
 
 TEST_P(JointCoupling, ReleaseOnsetAtTenIterations) {
@@ -53,7 +53,7 @@ TEST_P(JointCoupling, ReleaseOnsetAtTenIterations) {
   const double onset = oracle::release_onset_grip_force(oracle_mass(o), oracle_fingertip(o).mu);
   // Measured: -0.11 % for both shapes, as at 100 iterations; without the coupling the hemisphere
   // finds no onset.
-  EXPECT_NEAR(value(r.measured, "onset_grip_force") / onset, 1.0, 0.0033);
+  EXPECT_NEAR(onset_force(r) / onset, 1.0, 0.0033);
 }
 
 TEST_P(JointCoupling, WristRotateOnsetAtTenIterations) {
@@ -64,8 +64,8 @@ TEST_P(JointCoupling, WristRotateOnsetAtTenIterations) {
   if (GetParam() == models::FingertipShape::hemicylinder) o.grip_force = 4.0;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped);
-  EXPECT_NEAR(value(r.measured, "onset_angle_rad") / oracle_wrist_onset(o), 1.0, 0.01)
-      << "measured " << value(r.measured, "onset_angle_rad") << " rad";
+  EXPECT_NEAR(onset_angle(r) / oracle_wrist_onset(o), 1.0, 0.01)
+      << "measured " << onset_angle(r) << " rad";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothShapes, JointCoupling, ::testing::ValuesIn(kShapes));
@@ -83,7 +83,7 @@ TEST(JointCouplingNormal, PivotWithoutWarmStartingAtTenIterations) {
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped);
   const double onset = oracle::pivot_onset_grip_force(oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, *o.offset);
-  EXPECT_NEAR(value(r.measured, "onset_grip_force") / onset, 1.0, 0.0025);  // measured +0.08 %
+  EXPECT_NEAR(onset_force(r) / onset, 1.0, 0.0025);  // measured +0.08 %
 }
 
 TEST(JointCouplingNormal, WristRotateInRandomOrderAtTenIterations) {
@@ -93,7 +93,7 @@ TEST(JointCouplingNormal, WristRotateInRandomOrderAtTenIterations) {
   o.time_step = 0.002;
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped);
-  EXPECT_NEAR(value(r.measured, "onset_angle_rad") / oracle_wrist_onset(o), 1.0, 0.0085);  // measured +0.28 %
+  EXPECT_NEAR(onset_angle(r) / oracle_wrist_onset(o), 1.0, 0.0085);  // measured +0.28 %
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ TEST(NativeFriction, ReleaseOnsetIsCoulombsAtHundredIterations) {
   const sim::ScenarioResult r = sim::run_scenario(o);
   ASSERT_TRUE(r.slipped);
   const double predicted = oracle::release_onset_grip_force(oracle_mass(o), kMu);
-  EXPECT_NEAR(value(r.measured, "onset_grip_force") / predicted, 1.0, 0.0085);  // 3 x measured
+  EXPECT_NEAR(onset_force(r) / predicted, 1.0, 0.0085);  // 3 x measured
 }
 
 TEST(NativeFriction, RollingFrictionNeedsNativeFrictionAndAPositiveValue) {

@@ -30,8 +30,8 @@ TEST_P(PivotOnset, GripForceAtOnsetOnTheOraclesEllipse) {
   ASSERT_TRUE(r.slipped) << "no onset found";
   const double onset = oracle_onset(shape, offset);
   // The library's prediction is the oracle's to the accuracy of their integrations.
-  EXPECT_NEAR(value(r.predicted, "onset_grip_force") / onset, 1.0, 1e-7);
-  const double measured = value(r.measured, "onset_grip_force");
+  EXPECT_NEAR(outcome_of<sim::PivotOutcome>(r).predicted.onset_grip_force_N / onset, 1.0, 1e-7);
+  const double measured = onset_force(r);
   std::printf("pivot %s e %g: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(), offset,
               100.0 * (measured / onset - 1.0));
   // Measured (10 iterations with the joint coupling): hemicylinder -0.184 % (20 mm), -0.131 %
@@ -51,7 +51,7 @@ TEST(Pivot, HemicylinderHoldsTheBarAtLowerGripForceByTheModelsFactor) {
   const double predicted = oracle_onset(models::FingertipShape::hemicylinder, 0.02) /
                            oracle_onset(models::FingertipShape::hemisphere, 0.02);
   const double measured =
-      value(cyl.measured, "onset_grip_force") / value(sph.measured, "onset_grip_force");
+      onset_force(cyl) / onset_force(sph);
   EXPECT_LT(measured, 1.0);
   // Measured: -0.20 % (the two onsets' errors at 20 mm); bounded at 0.6 %, three times that.
   EXPECT_NEAR(measured / predicted, 1.0, 0.006)

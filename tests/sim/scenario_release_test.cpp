@@ -21,8 +21,8 @@ TEST_P(ReleaseOnset, GripForceAtSlipOnTheOraclesOnset) {
   // The oracle: m g / (2 mu) from the option's mass and the URDF's mu.
   const double onset = oracle::release_onset_grip_force(oracle_mass(o), oracle_fingertip(o).mu);
   // The library predicts from the loaded body's mass, a float in Bullet: 6e-8 of rounding.
-  EXPECT_NEAR(value(r.predicted, "onset_grip_force") / onset, 1.0, 1e-7);
-  const double measured = value(r.measured, "onset_grip_force");
+  EXPECT_NEAR(outcome_of<sim::ReleaseOutcome>(r).predicted.onset_grip_force_N / onset, 1.0, 1e-7);
+  const double measured = onset_force(r);
   std::printf("release %s %g kg: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(), mass,
               100.0 * (measured / onset - 1.0));
   // Measured (10 solver iterations with the joint coupling, dt 1 ms): -0.109 % for both shapes and
@@ -40,8 +40,8 @@ TEST(Release, IsDeterministic) {
       scenario(sim::Scenario::release, models::FingertipShape::hemisphere);
   const sim::ScenarioResult a = sim::run_scenario(o), b = sim::run_scenario(o);
   ASSERT_EQ(a.steps, b.steps);
-  EXPECT_EQ(value(a.measured, "onset_grip_force"), value(b.measured, "onset_grip_force"));
-  EXPECT_EQ(value(a.measured, "slide_m"), value(b.measured, "slide_m"));
+  EXPECT_EQ(onset_force(a), onset_force(b));
+  EXPECT_EQ(outcome_of<sim::ReleaseOutcome>(a).measured.slide_m, outcome_of<sim::ReleaseOutcome>(b).measured.slide_m);
 }
 
 TEST(Release, RefusesBadInputNamingTheOption) {

@@ -24,8 +24,8 @@ TEST_P(WristRotateOnset, AngleOnTheOraclesEllipse) {
   const std::optional<double> onset = oracle::wrist_rotate_onset_angle(
       oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, *o.offset, grip);
   ASSERT_TRUE(onset.has_value());
-  EXPECT_NEAR(value(r.predicted, "onset_angle_rad") / *onset, 1.0, 1e-7);
-  const double measured = value(r.measured, "onset_angle_rad");
+  EXPECT_NEAR(outcome_of<sim::WristRotateOutcome>(r).predicted.onset_angle_rad.value() / *onset, 1.0, 1e-7);
+  const double measured = onset_angle(r);
   EXPECT_LT(measured, 0.5 * std::numbers::pi);
   std::printf("wrist-rotate %s %g N: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(),
               grip, 100.0 * (measured / *onset - 1.0));

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
+#include <variant>
 #include <thread>
 #include <vector>
 
@@ -44,12 +45,6 @@ double tolerance(Scenario s) {
   return s == Scenario::release || s == Scenario::pivot ? 0.01 : 0.02;
 }
 
-double measured(const softfinger::sim::ScenarioResult& r, const std::string& name) {
-  for (const auto& [key, value] : r.measured)
-    if (key == name) return value;
-  return NAN;
-}
-
 void execute(Run& run) {
   char line[256];
   try {
@@ -58,8 +53,9 @@ void execute(Run& run) {
     const double error = ratio - 1.0;
     run.pass = std::abs(error) <= tolerance(run.options.scenario);
     if (run.options.scenario == Scenario::hold) {
-      const double spin = measured(r, "largest_relative_spin_rad_per_s");
-      const double speed = measured(r, "largest_relative_speed_m_per_s");
+      const auto& held = std::get<softfinger::sim::HoldOutcome>(r.outcome).measured;
+      const double spin = held.largest_relative_spin_rad_per_s;
+      const double speed = held.largest_relative_speed_m_per_s;
       run.pass = run.pass && spin < 1e-3 && speed < 1e-4;
       std::snprintf(line, sizeof line, "%+9.5f %%  spin %.2e rad/s  speed %.2e m/s  %.1f s",
                     100.0 * error, spin, speed, r.wall_s);

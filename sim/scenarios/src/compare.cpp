@@ -139,31 +139,24 @@ class Runner {
   int started_ = 0;
 };
 
-std::optional<double> named(const NamedValues& values, const std::string& name) {
-  for (const auto& [key, v] : values)
-    if (key == name) return v;
-  return std::nullopt;
-}
-
-std::optional<double> measured(const ScenarioResult& r, const std::string& name) {
-  return r.slipped ? named(r.measured, name) : std::nullopt;
-}
-
-CompareEntry entry(const ScenarioResult& r, const std::string& name) {
+// The comparison's entry of a scenario's main quantity (onset force or angle); measured only if
+// the run slipped.
+CompareEntry entry(const ScenarioResult& r) {
+  const MainQuantity q = main_quantity(r.outcome);
   CompareEntry e;
-  e.predicted = named(r.predicted, name);
-  e.measured = measured(r, name);
-  e.predicted_ellipse = named(r.predicted, name + "_ellipse");
-  e.predicted_integrated = named(r.predicted, name + "_integrated");
+  e.predicted = q.predicted;
+  if (r.slipped) e.measured = q.measured;
+  e.predicted_ellipse = q.predicted_ellipse;
+  e.predicted_integrated = q.predicted_integrated;
   return e;
 }
 
-// The grip-force ramps report a grasp that slips before they start as slipped_at_start_*.
-void set_native(CompareEntry& e, const ScenarioResult* native, const std::string& name) {
+// The grip-force ramps report a grasp that slips before they start as slipped at the start.
+void set_native(CompareEntry& e, const ScenarioResult* native) {
   if (native == nullptr) return;
-  e.native = measured(*native, name);
-  e.native_slipped_at_start = native->slipped && !e.native &&
-                              named(native->measured, "slipped_at_start_grip_force").has_value();
+  const MainQuantity q = main_quantity(native->outcome);
+  if (native->slipped) e.native = q.measured;
+  e.native_slipped_at_start = native->slipped && !e.native && q.slipped_at_start;
 }
 
 // Moment the pair holds with the weight shared as tangential load, each patch carrying W / 2 in
@@ -250,10 +243,8 @@ CompareResult run_compare(const CompareOptions& options) {
     s.shape = shapes[i];
     const ScenarioResult& release =
         runner.run(Scenario::release, s.shape, std::nullopt, std::nullopt);
-    s.release_force = entry(release, "onset_grip_force");
-    set_native(s.release_force,
-               runner.native(Scenario::release, s.shape, std::nullopt, std::nullopt),
-               "onset_grip_force");
+    s.release_force = entry(release);
+    set_native(s.release_force, runner.native(Scenario::release, s.shape, std::nullopt, std::nullopt));
 
     InPlaneDirection pivot_direction, wrist_hanging, wrist_level;  // the weight in the patch
     PlotSeries torque_measured{shape_name(s.shape) + " measured (pivot onsets)",
@@ -268,12 +259,10 @@ CompareResult run_compare(const CompareOptions& options) {
       result.mass = pivot.mass;
       weight = pivot.mass * kGravity;
       if (e == options.offset) {
-        s.pivot_force = entry(pivot, "onset_grip_force");
-        set_native(s.pivot_force, runner.native(Scenario::pivot, s.shape, std::nullopt, e),
-                   "onset_grip_force");
+        s.pivot_force = entry(pivot);
+        set_native(s.pivot_force, runner.native(Scenario::pivot, s.shape, std::nullopt, e));
       }
-      if (const auto N = named(pivot.measured, "onset_grip_force"); N && pivot.slipped)
-        torque_measured.points.push_back({*N, weight * e});
+      if (const auto N = entry(pivot).measured) torque_measured.points.push_back({*N, weight * e});
     }
 
     PlotSeries angle_measured{
@@ -284,13 +273,10 @@ CompareResult run_compare(const CompareOptions& options) {
       wrist_hanging = wrist.weight_direction;
       wrist_level = wrist.weight_direction_level;
       if (e == options.offset) {
-        s.wrist_angle = entry(wrist, "onset_angle_rad");
-        set_native(s.wrist_angle,
-                   runner.native(Scenario::wrist_rotate, s.shape, options.grip_force, e),
-                   "onset_angle_rad");
+        s.wrist_angle = entry(wrist);
+        set_native(s.wrist_angle, runner.native(Scenario::wrist_rotate, s.shape, options.grip_force, e));
       }
-      if (const auto angle = named(wrist.measured, "onset_angle_rad"); angle && wrist.slipped)
-        angle_measured.points.push_back({1e3 * e, *angle / kDegree});
+      if (const auto angle = entry(wrist).measured) angle_measured.points.push_back({1e3 * e, *angle / kDegree});
     }
 
     s.normalised_pitch =

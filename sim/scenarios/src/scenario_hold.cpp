@@ -12,8 +12,8 @@ namespace {
 constexpr double kHoldS = 1.0;
 }  // namespace
 
-void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
-                      ScenarioResult& result) {
+HoldMeasurement hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
+                                 ScenarioResult& result) {
   const long steps = std::lround(seconds / scene.time_step());
   double sum = 0.0, largest_speed = 0.0, largest_spin = 0.0;
   long counted = 0;
@@ -32,16 +32,16 @@ void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_uti
     }
   }
   const RelativeMotion m = scene.relative_motion();
-  const double utilisation = counted > 0 ? sum / double(counted) : 0.0;
-  result.measured.emplace_back("utilisation", utilisation);
-  result.measured.emplace_back("slide_m", m.slide);
-  result.measured.emplace_back("turn_rad", m.turn);
-  result.measured.emplace_back("largest_relative_speed_m_per_s", largest_speed);
-  result.measured.emplace_back("largest_relative_spin_rad_per_s", largest_spin);
+  const HoldMeasurement measured{.utilisation = counted > 0 ? sum / double(counted) : 0.0,
+                                 .slide_m = m.slide,
+                                 .turn_rad = m.turn,
+                                 .largest_relative_speed_m_per_s = largest_speed,
+                                 .largest_relative_spin_rad_per_s = largest_spin};
   result.slipped = m.slide > kGrossSlide || m.turn > kGrossTurn;
   // Above 1 the model says the grasp slips and the solver caps the utilisation at 1: no ratio.
   if (predicted_utilisation > 0.0 && predicted_utilisation <= 1.0)
-    result.ratio = utilisation / predicted_utilisation;
+    result.ratio = measured.utilisation / predicted_utilisation;
+  return measured;
 }
 
 void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
@@ -50,12 +50,13 @@ void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double half_weight = 0.5 * scene.weight();
   const double utilisation =
       ellipse_utilisation(capacity, half_weight, half_weight * std::abs(result.offset));
-  result.predicted = {
-      {"utilisation", utilisation},
-      {"slips", utilisation > 1.0 ? 1.0 : 0.0},
-      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())}};
+  HoldOutcome outcome;
+  outcome.predicted = {.utilisation = utilisation,
+                       .slips = utilisation > 1.0,
+                       .release_onset_grip_force_N = release_onset_force(scene.fingertip().mu, scene.weight())};
   scene.grasp(grip_force);
-  hold_and_measure(scene, kHoldS, utilisation, result);
+  outcome.measured = hold_and_measure(scene, kHoldS, utilisation, result);
+  result.outcome = outcome;
 }
 
 }  // namespace softfinger::sim::detail

@@ -21,10 +21,10 @@ void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
   const double utilisation = 0.5 * scene.weight() / capacity.force_limit;
-  result.predicted = {
-      {"utilisation", utilisation},
-      {"required_grip_force", scene.mass() * (kGravity + peak_acceleration) / (2.0 * mu)},
-      {"lift_m", kLiftHeight}};
+  LiftOutcome outcome;
+  outcome.predicted = {.utilisation = utilisation,
+                       .required_grip_force_N = scene.mass() * (kGravity + peak_acceleration) / (2.0 * mu),
+                       .lift_m = kLiftHeight};
   scene.grasp(grip_force);
   const double z0 = double(scene.object().getCenterOfMassPosition().z());
   const long steps = std::lround(kLiftS / scene.time_step());
@@ -33,8 +33,9 @@ void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
     scene.set_lift(kLiftHeight * (0.5 - 0.5 * std::cos(std::numbers::pi * s)));
     scene.step();
   }
-  hold_and_measure(scene, kHoldS, utilisation, result);
-  result.measured.emplace_back("lift_m", double(scene.object().getCenterOfMassPosition().z()) - z0);
+  outcome.measured.hold = hold_and_measure(scene, kHoldS, utilisation, result);
+  outcome.measured.lift_m = double(scene.object().getCenterOfMassPosition().z()) - z0;
+  result.outcome = outcome;
 }
 
 }  // namespace softfinger::sim::detail

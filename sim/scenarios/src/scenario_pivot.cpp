@@ -23,20 +23,22 @@ void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) 
       scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? on_ellipse : on_integrated;
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
-  result.predicted = {
-      {"onset_grip_force", predicted},
-      {"half_width", capacity.half_width},
-      {"beta", capacity.beta},
-      {"pitch", capacity.pitch},
-      {"moment_capacity_pair", 2.0 * capacity.moment_limit},
-      {"release_onset_grip_force", release_onset_force(scene.fingertip().mu, scene.weight())},
-      {"onset_grip_force_ellipse", on_ellipse},
-      {"onset_grip_force_integrated", on_integrated},
-      {"load_angle_from_axis_rad", load_angle_from_axis(load_direction)}};
+  PivotOutcome outcome;
+  outcome.predicted = {.onset_grip_force_N = predicted,
+                       .half_width_m = capacity.half_width,
+                       .beta = capacity.beta,
+                       .pitch = capacity.pitch,
+                       .moment_capacity_pair_N_m = 2.0 * capacity.moment_limit,
+                       .release_onset_grip_force_N = release_onset_force(scene.fingertip().mu, scene.weight()),
+                       .onset_grip_force_ellipse_N = on_ellipse,
+                       .onset_grip_force_integrated_N = on_integrated,
+                       .load_angle_from_axis_rad = load_angle_from_axis(load_direction)};
   scene.grasp(grip_force);
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
-  record_grip_force_onset(onset, grip_force, predicted, onset.before.mean_utilisation, result);
-  result.measured.emplace_back("turn_rad", scene.relative_motion().turn);
+  outcome.measured.ramp =
+      record_grip_force_onset(onset, grip_force, predicted, onset.before.mean_utilisation, result);
+  outcome.measured.turn_rad = scene.relative_motion().turn;
+  result.outcome = outcome;
 }
 
 }  // namespace softfinger::sim::detail

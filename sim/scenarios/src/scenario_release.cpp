@@ -10,19 +10,21 @@ void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), predicted);
   // Without a moment both surfaces end at the same force limit mu N: one prediction for both.
-  result.predicted = {{"onset_grip_force", predicted},
-                      {"half_width", capacity.half_width},
-                      {"beta", capacity.beta},
-                      {"onset_grip_force_ellipse", predicted},
-                      {"onset_grip_force_integrated", predicted}};
+  ReleaseOutcome outcome;
+  outcome.predicted = {.onset_grip_force_N = predicted,
+                       .half_width_m = capacity.half_width,
+                       .beta = capacity.beta,
+                       .onset_grip_force_ellipse_N = predicted,
+                       .onset_grip_force_integrated_N = predicted};
   scene.grasp(grip_force);
   // Floor: a tenth of the prediction, far below any plausible onset (a grasp that holds there
   // is reported as no onset, which the tests flag).
   const Onset onset = ramp_grip_force_down(scene, grip_force, 0.1 * predicted);
-  record_grip_force_onset(onset, grip_force, predicted, onset.before.utilisation, result);
+  outcome.measured.ramp = record_grip_force_onset(onset, grip_force, predicted, onset.before.utilisation, result);
   // Let it slide a little so that the trace and the slide show the release.
   for (int i = 0; i < 100; ++i) scene.step();
-  result.measured.emplace_back("slide_m", scene.relative_motion().slide);
+  outcome.measured.slide_m = scene.relative_motion().slide;
+  result.outcome = outcome;
 }
 
 }  // namespace softfinger::sim::detail

@@ -2,6 +2,8 @@
 #include <chrono>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <variant>
 
 #include "scenario_scene.hpp"
 #include "softfinger/sim/cli_format.hpp"
@@ -113,13 +115,64 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
 
 namespace {
 
-nlohmann::json values_json(const NamedValues& values) {
+// The fields of a prediction or measurement as a JSON object, under their report keys.
+template <class Values>
+nlohmann::json values_json(const Values& values) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& [name, value] : values) out[name] = json_number(value);
+  values.for_each_field([&](std::string_view key, double value) { out[std::string(key)] = json_number(value); });
   return out;
 }
 
 }  // namespace
+
+namespace {
+
+MainQuantity quantity(std::string_view key, std::string_view unit, std::optional<double> predicted) {
+  MainQuantity q;
+  q.key = key;
+  q.unit = unit;
+  q.predicted = predicted;
+  return q;
+}
+
+MainQuantity utilisation_quantity(double predicted, double measured) {
+  MainQuantity q = quantity("utilisation", "1", predicted);
+  q.measured = measured;
+  return q;
+}
+
+// release and pivot: the grip force ramp's onset.
+template <class Prediction>
+MainQuantity onset_force_quantity(const Prediction& predicted, const GripForceRampMeasurement& measured) {
+  MainQuantity q = quantity("onset_grip_force", "N", predicted.onset_grip_force_N);
+  if (measured.onset) q.measured = measured.onset->grip_force_N;
+  q.predicted_ellipse = predicted.onset_grip_force_ellipse_N;
+  q.predicted_integrated = predicted.onset_grip_force_integrated_N;
+  q.slipped_at_start = measured.slipped_at_start_grip_force_N.has_value();
+  return q;
+}
+
+MainQuantity main_quantity_of(const HoldOutcome& o) {
+  return utilisation_quantity(o.predicted.utilisation, o.measured.utilisation);
+}
+MainQuantity main_quantity_of(const LiftOutcome& o) {
+  return utilisation_quantity(o.predicted.utilisation, o.measured.hold.utilisation);
+}
+MainQuantity main_quantity_of(const ReleaseOutcome& o) { return onset_force_quantity(o.predicted, o.measured.ramp); }
+MainQuantity main_quantity_of(const PivotOutcome& o) { return onset_force_quantity(o.predicted, o.measured.ramp); }
+MainQuantity main_quantity_of(const WristRotateOutcome& o) {
+  MainQuantity q = quantity("onset_angle_rad", "rad", o.predicted.onset_angle_rad);
+  if (o.measured.onset) q.measured = o.measured.onset->onset_angle_rad;
+  q.predicted_ellipse = o.predicted.onset_angle_ellipse_rad;
+  q.predicted_integrated = o.predicted.onset_angle_integrated_rad;
+  return q;
+}
+
+}  // namespace
+
+MainQuantity main_quantity(const ScenarioOutcome& outcome) {
+  return std::visit([](const auto& o) { return main_quantity_of(o); }, outcome);
+}
 
 nlohmann::json scenario_json(const ScenarioResult& r) {
   nlohmann::json out;
@@ -147,8 +200,12 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"joint_coupling", r.joint_coupling}};
   out["weight_direction_in_patch"] = {{"along_axis", json_number(r.weight_direction.along_axis)},
                                       {"across_axis", json_number(r.weight_direction.across_axis)}};
-  out["predicted"] = values_json(r.predicted);
-  out["measured"] = values_json(r.measured);
+  std::visit(
+      [&](const auto& outcome) {
+        out["predicted"] = values_json(outcome.predicted);
+        out["measured"] = values_json(outcome.measured);
+      },
+      r.outcome);
   out["ratio"] = r.ratio ? json_number(*r.ratio) : nlohmann::json(nullptr);
   out["slipped"] = r.slipped;
   out["sim_time_s"] = json_number(r.sim_time_s);
@@ -180,8 +237,14 @@ std::string scenario_text(const ScenarioResult& r) {
                      (r.split_impulse ? "on" : "off") +
                      (r.randomize_order ? ", randomized order" : "") +
                      (r.joint_coupling ? ", joint coupling on" : ""));
-  for (const auto& [name, value] : r.predicted) line("predicted " + name, exact_number(value));
-  for (const auto& [name, value] : r.measured) line("measured " + name, exact_number(value));
+  std::visit(
+      [&](const auto& outcome) {
+        outcome.predicted.for_each_field(
+            [&](std::string_view key, double value) { line("predicted " + std::string(key), exact_number(value)); });
+        outcome.measured.for_each_field(
+            [&](std::string_view key, double value) { line("measured " + std::string(key), exact_number(value)); });
+      },
+      r.outcome);
   line("ratio", r.ratio ? exact_number(*r.ratio) : "none");
   line("slipped", r.slipped ? "yes" : "no");
   line("sim time (s)", exact_number(r.sim_time_s));

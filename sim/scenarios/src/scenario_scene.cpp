@@ -444,19 +444,21 @@ bool OnsetDetector::update(const ScenarioScene& scene, double value) {
   return false;
 }
 
-void record_grip_force_onset(const Onset& onset, double start, double predicted,
-                             double utilisation_before, ScenarioResult& result) {
+GripForceRampMeasurement record_grip_force_onset(const Onset& onset, double start, double predicted,
+                                                 double utilisation_before, ScenarioResult& result) {
+  GripForceRampMeasurement measured;
   result.slipped = onset.value.has_value();
   if (onset.value && *onset.value >= start) {
     // Slipping at the starting force already: the onset is above it, not measured.
-    result.measured = {{"slipped_at_start_grip_force", start}};
+    measured.slipped_at_start_grip_force_N = start;
   } else if (onset.value) {
-    result.measured = {{"onset_grip_force", *onset.value},
-                       {"patch_normal_force", onset.before.normal_force},
-                       {"utilisation_before_onset", utilisation_before},
-                       {"onset_time_s", onset.time}};
+    measured.onset = GripForceOnset{.grip_force_N = *onset.value,
+                                    .patch_normal_force_N = onset.before.normal_force,
+                                    .utilisation_before_onset = utilisation_before,
+                                    .onset_time_s = onset.time};
     result.ratio = *onset.value / predicted;
   }
+  return measured;
 }
 
 Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor) {

@@ -132,18 +132,19 @@ class ScenarioScene {
 
 namespace softfinger::sim::detail {
 
-// The protocol of each scenario (scenario_<name>.cpp): fills predicted, measured, ratio and
-// slipped of `result` (the caller fills the rest).
+// The protocol of each scenario (scenario_<name>.cpp): fills the outcome (its prediction and
+// measurement), ratio and slipped of `result` (the caller fills the rest).
 void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void run_release(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result);
 
-// hold and lift: holds for `seconds`, then fills measured utilisation (mean over the second
-// half), slide and turn, slipped (gross slip) and the ratio against `predicted_utilisation`.
-void hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
-                      ScenarioResult& result);
+// hold and lift: holds for `seconds` and returns the measured utilisation (mean over the second
+// half), slide and turn; sets result's slipped (gross slip) and its ratio against
+// `predicted_utilisation`.
+HoldMeasurement hold_and_measure(ScenarioScene& scene, double seconds, double predicted_utilisation,
+                                 ScenarioResult& result);
 
 // The angle of a direction in the patch plane from the cylinder axis, in [0, pi/2] (the surfaces
 // are symmetric about the axis and across it).
@@ -213,10 +214,10 @@ class OnsetDetector {
 // reaches `floor` (N). Onset at the start itself (moving already) gives value = start.
 Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor);
 
-// Records a grip-force ramp's onset in result (release and pivot): slipped, the measured onset
-// force with the grasp's state just before it, and measured / predicted. utilisation_before is
-// the patch utilisation that scenario reports (one patch's, or the mean of the two).
-void record_grip_force_onset(const Onset& onset, double start, double predicted,
-                             double utilisation_before, ScenarioResult& result);
+// A grip-force ramp's onset (release and pivot): the measured onset force with the grasp's state
+// just before it; sets result's slipped and measured / predicted. utilisation_before is the
+// patch utilisation that scenario reports (one patch's, or the mean of the two).
+GripForceRampMeasurement record_grip_force_onset(const Onset& onset, double start, double predicted,
+                                                 double utilisation_before, ScenarioResult& result);
 
 }  // namespace softfinger::sim::detail

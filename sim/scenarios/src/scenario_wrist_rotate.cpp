@@ -61,14 +61,15 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
       scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? on_ellipse : on_integrated;
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
-  result.predicted = {{"half_width", capacity.half_width},
-                      {"beta", capacity.beta},
-                      {"pitch", capacity.pitch},
-                      {"moment_capacity_pair", 2.0 * capacity.moment_limit}};
-  if (predicted) result.predicted.insert(result.predicted.begin(), {"onset_angle_rad", *predicted});
-  if (on_ellipse) result.predicted.emplace_back("onset_angle_rad_ellipse", *on_ellipse);
-  if (on_integrated) result.predicted.emplace_back("onset_angle_rad_integrated", *on_integrated);
-  result.predicted.emplace_back("load_angle_from_axis_hanging_rad", load_angle_from_axis(hanging));
+  WristRotateOutcome outcome;
+  outcome.predicted = {.onset_angle_rad = predicted,
+                       .half_width_m = capacity.half_width,
+                       .beta = capacity.beta,
+                       .pitch = capacity.pitch,
+                       .moment_capacity_pair_N_m = 2.0 * capacity.moment_limit,
+                       .onset_angle_ellipse_rad = on_ellipse,
+                       .onset_angle_integrated_rad = on_integrated,
+                       .load_angle_from_axis_hanging_rad = load_angle_from_axis(hanging)};
   scene.grasp(grip_force);
 
   const double start_pitch = scene.wrist_pitch();  // pi/2: hanging
@@ -90,10 +91,10 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   result.slipped = found;
   if (found) {
     const double bar_angle_now = bar_angle(scene);
-    result.measured = {{"onset_angle_rad", bar_angle_now},
-                       {"bar_angle_at_start_rad", start_bar_angle},
-                       {"wrist_angle_at_motion_start_rad", *detector.onset()},
-                       {"onset_time_s", detector.onset_time()}};
+    outcome.measured.onset = WristRotateOnset{.onset_angle_rad = bar_angle_now,
+                                              .bar_angle_at_start_rad = start_bar_angle,
+                                              .wrist_angle_at_motion_start_rad = *detector.onset(),
+                                              .onset_time_s = detector.onset_time()};
     if (predicted && *predicted > 0.0) result.ratio = bar_angle_now / *predicted;
   }
   // The wrist turns on for a while so that the trace shows the slip.
@@ -102,8 +103,9 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
     scene.set_wrist_pitch(start_pitch - theta);
     scene.step();
   }
-  result.measured.emplace_back("final_angle_rad", theta);
-  result.measured.emplace_back("turn_rad", scene.relative_motion().turn);
+  outcome.measured.final_angle_rad = theta;
+  outcome.measured.turn_rad = scene.relative_motion().turn;
+  result.outcome = outcome;
 }
 
 }  // namespace softfinger::sim::detail

@@ -45,6 +45,7 @@
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/plugin/fingertip.hpp"
 #include "softfinger/plugin/soft_finger_solver.hpp"
+#include "softfinger/sim/scenario_results.hpp"
 
 namespace softfinger::sim {
 
@@ -133,9 +134,6 @@ struct TraceSample {
   TracePatch patches[2];     // left, right fingertip
 };
 
-// A named number of the report, in the order it is written.
-using NamedValues = std::vector<std::pair<std::string, double>>;
-
 struct ScenarioResult {
   Scenario scenario = Scenario::release;
   GraspObject object = GraspObject::box;
@@ -161,8 +159,9 @@ struct ScenarioResult {
   // scenario and, for wrist-rotate, with the bar level: what the integrated surface of a
   // hemicylinder depends on.
   InPlaneDirection weight_direction, weight_direction_level;
-  NamedValues predicted;
-  NamedValues measured;
+  // The scenario's prediction and measurement (scenario_results.hpp): the alternative of the
+  // scenario that ran.
+  ScenarioOutcome outcome;
   // measured / predicted of the scenario's main quantity (onset force or angle; utilisation for
   // hold and lift); empty when the prediction is 0 or not defined (no onset found).
   std::optional<double> ratio;
