@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   libbullet-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev
+  libassimp-dev libbullet-extras-dev libyaml-cpp-dev
   gnuplot-nox
 )
 missing=()

@@ -588,6 +588,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadFile{"malformed.urdf", {"malformed XML at line"}},
         BadFile{"not_utf8.urdf", {"not_utf8.urdf:9:", "not UTF-8 text (byte 0xDA)"}},
+        BadFile{"unknown_entity.urdf", {"unknown_entity.urdf:7:", "'&' that starts no XML entity reference"}},
         BadFile{"joint_unknown_link.urdf", {"joint 'hinge'", "no_such_link", "is not a link"}},
         // What urdfdom would drop with an "Error:" line and go on without, or misread, or leak on:
         // refused before it reads the file, naming the file's line and the link or joint.
@@ -619,7 +620,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"drive_unknown_joint.urdf", {"drive 'no_such_joint'", "unknown joint"}},
         BadFile{"unknown_extension_element.urdf",
                 {"softfinger:fingertips", "unknown softfinger element"}},
-        BadFile{"mesh_collision.urdf", {"link 'tip'", "mesh is not supported"}},
+        BadFile{"mesh_collision.urdf", {"link 'tip'", "mesh 'tip.stl'", "file not found"}},
         BadFile{"floating_joint.urdf", {"joint 'float'", "floating is not supported"}},
         BadFile{"missing_inertial.urdf", {"link 'body'", "needs <inertial>"}},
         BadFile{"mimic_revolute.urdf",
@@ -631,6 +632,26 @@ INSTANTIATE_TEST_SUITE_P(
         if (c == '_') c = 'X';
       return name;
     });
+
+// XML's own entity references, numeric character references and an '&' inside a comment read
+// the same in urdfdom's TinyXML 1 and in the check: accepted, the name decoded.
+TEST(UrdfLoader, EntityReferencesAndAnAmpersandInACommentLoad) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("softfinger-entities-" + std::to_string(::getpid()) + ".urdf");
+  std::ofstream(path) << R"(<?xml version="1.0"?>
+<!-- R&D's link, <not an element> -->
+<robot name="entities">
+  <link name="arm&amp;base&#65;&#x42;&lt;&gt;&quot;&apos;">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
+  </link>
+</robot>
+)";
+  World w;
+  const UrdfModel model = UrdfModel::load(path.string(), w.world);
+  std::filesystem::remove(path);
+  EXPECT_EQ(model.link_names(), std::vector<std::string>{"arm&baseAB<>\"'"});
+}
 
 TEST(UrdfLoader, MissingFileIsNamed) {
   const std::string path = kBadDir + "/no_such_file.urdf";

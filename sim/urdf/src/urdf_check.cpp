@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "xml_entities.hpp"
+
 namespace softfinger::sim::detail {
 namespace {
 
@@ -89,8 +91,13 @@ class Checker {
         positive(*s, "radius", owner);
       } else if (kind == "mesh") {
         const char* file = s->Attribute("filename");
-        if (file == nullptr || *file == '\0') fail(*s, owner, "<mesh> needs a filename");
-        numbers(*s, "scale", 3, owner, false);
+        if (file == nullptr || std::string_view(file).find_first_not_of(" \t\r\n") == std::string_view::npos)
+          fail(*s, owner, "<mesh> needs a filename");
+        // Named like the loader's mesh errors; a negative scale would mirror the mesh (and turn
+        // its triangles inside out), a zero one flatten it.
+        const std::string mesh_owner = owner + ": mesh '" + file + "'";
+        numbers(*s, "scale", 3, mesh_owner, false);
+        if (s->Attribute("scale") != nullptr) positive(*s, "scale", mesh_owner);
       } else {
         fail(*s, owner, "unknown geometry <" + std::string(kind) + "> (expected box, cylinder, sphere or mesh)");
       }
@@ -203,6 +210,7 @@ void require_utf8(const std::string& text, const std::string& source) {
 
 void check_urdf_structure(const std::string& xml_text, const std::string& source) {
   require_utf8(xml_text, source);
+  require_known_entities(xml_text, source);
   tinyxml2::XMLDocument document;
   if (document.Parse(xml_text.c_str(), xml_text.size()) != tinyxml2::XML_SUCCESS)
     throw std::invalid_argument(source + ": malformed XML at line " + std::to_string(document.ErrorLineNum()) + ": " +

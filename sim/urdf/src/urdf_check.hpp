@@ -5,13 +5,14 @@
 // leaks on a joint cycle; so everything it would drop or misread is refused here first.
 //
 // Refused, each with one message "<source>:<line>: <link or joint '<name>'>: <problem>":
-//   - text that is not UTF-8 (urdfdom's TinyXML 1 would read another document than this check);
+//   - text that is not UTF-8, or with an '&' that starts no entity reference (urdfdom's TinyXML 1
+//     would read another document than this check: xml_entities.hpp);
 //   - no <robot> root; a link or joint without a name, or a name used twice;
 //   - any number (origin xyz / rpy, inertial mass and inertia, box size, cylinder radius and
 //     length, sphere radius, mesh scale, joint axis, limit, mimic, dynamics, safety_controller,
 //     calibration) that is missing where required, not a number, NaN or infinite, or the wrong
 //     count; a geometry that is not exactly one of box, cylinder, sphere, mesh, or has a size
-//     <= 0; a mesh without a filename; a zero joint axis;
+//     <= 0 (a mesh scale too); a mesh without a filename (or an empty one); a zero joint axis;
 //   - an unknown joint type; a revolute or prismatic joint without <limit effort velocity>;
 //   - a joint whose parent or child is not a link, a link that is the child of two joints, and
 //     a tree without exactly one root or with links not reachable from it (a cycle).

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -21,6 +22,7 @@
 
 #include "softfinger/plugin/soft_finger_solver.hpp"
 #include "effort_drive.hpp"
+#include "mesh_geometry.hpp"
 #include "prismatic_coupling.hpp"
 #include "urdf_check.hpp"
 #include "urdf_extension.hpp"
@@ -120,8 +122,17 @@ btMatrix3x3 x_to_axis(const btVector3& axis) {
 // Internal records (a named namespace, not an anonymous one, because UrdfModel::Impl holds them).
 namespace urdf_loading {
 
+// A <collision> mesh, read and checked: its triangles (for the inertia) and its convex parts.
+struct MeshCollision {
+  detail::TriangleMesh mesh;  // collision frame, scaled; outward-facing when closed
+  std::size_t unmatched_edges = 0;  // 0: closed
+  // The vertices of each convex part, collision frame: one part (the mesh's own vertices) for a
+  // convex mesh, HACD's parts for a concave one.
+  std::vector<std::vector<detail::Point>> parts;
+};
+
 struct CollisionSpec {
-  enum class Kind { box, cylinder, sphere } kind;
+  enum class Kind { box, cylinder, sphere, mesh } kind;
   btVector3 half_extents;  // box: half sizes; cylinder: (r, r, length / 2)
   double radius = 0.0;     // cylinder, sphere
   double length = 0.0;     // cylinder
@@ -131,6 +142,8 @@ struct CollisionSpec {
   // of a line contact and loses 2-9 % of the torque capacity (measured in the pinch scene); the
   // capsule's line contact is exact and its rounded ends lie beyond the fingertip's length.
   bool rounded_ends = false;
+  std::string mesh_filename;                   // mesh: as written in the file, for messages
+  std::shared_ptr<const MeshCollision> mesh;   // mesh
 };
 
 // One URDF link and its body.
@@ -142,6 +155,7 @@ struct LinkRecord {
   double mass = 0.0;
   btTransform body_in_link = btTransform::getIdentity();  // centre of mass, principal axes
   btVector3 principal_inertia{0, 0, 0};
+  LinkInertia inertia;  // the same in double precision, link frame (UrdfModel::link_inertia)
   std::vector<CollisionSpec> collisions;
   btTransform link_world = btTransform::getIdentity();  // kinematic links: kept up to date
   std::unique_ptr<btRigidBody> body;
@@ -253,6 +267,10 @@ struct UrdfModel::Impl {
   [[noreturn]] void fail_joint(const std::string& joint, const std::string& problem) const {
     fail("joint '" + joint + "': " + problem);
   }
+  [[noreturn]] void fail_mesh(const std::string& link, const std::string& filename,
+                              const std::string& problem) const {
+    fail_link(link, "mesh '" + filename + "': " + problem);
+  }
 
   const LinkRecord& link(std::string_view link_name) const {
     const auto it = link_index.find(link_name);
@@ -272,6 +290,9 @@ struct UrdfModel::Impl {
              const UrdfLoadOptions& options);
   void add_tree(const urdf::ModelInterface& model, const UrdfLoadOptions& options);
   void read_link(const urdf::Link& link, LinkRecord& record, const UrdfLoadOptions& options) const;
+  std::shared_ptr<const urdf_loading::MeshCollision> read_mesh(const std::string& link,
+                                                               const urdf::Mesh& mesh) const;
+  void inertia_from_mesh(LinkRecord& link, double density) const;
   void read_joint(const urdf::Joint& joint, JointRecord& record) const;
   void apply_drives(const detail::UrdfExtension& extension, const UrdfLoadOptions& options);
   void update_link_poses(bool kinematic_only);
@@ -343,8 +364,13 @@ void UrdfModel::Impl::read_link(const urdf::Link& link, LinkRecord& record,
         fail_link(link.name, "sphere radius must be positive");
       spec.kind = CollisionSpec::Kind::sphere;
       spec.radius = sphere.radius;
+    } else if (g.type == urdf::Geometry::MESH) {
+      const auto& mesh = static_cast<const urdf::Mesh&>(g);
+      spec.kind = CollisionSpec::Kind::mesh;
+      spec.mesh_filename = mesh.filename;
+      spec.mesh = read_mesh(link.name, mesh);
     } else {
-      fail_link(link.name, "collision geometry mesh is not supported (box, cylinder, sphere only)");
+      fail_link(link.name, "unknown collision geometry (box, cylinder, sphere, mesh)");
     }
     record.collisions.push_back(spec);
   }
@@ -367,6 +393,164 @@ void UrdfModel::Impl::read_link(const urdf::Link& link, LinkRecord& record,
   tensor.diagonalize(rot, btScalar(1e-9), 32);
   record.principal_inertia = btVector3(tensor[0][0], tensor[1][1], tensor[2][2]);
   record.body_in_link = to_bt(com) * btTransform(rot);
+
+  // The same in double precision, for link_inertia: the tensor R I R^T in the link's axes, R the
+  // <inertial> origin's rotation (its columns the inertial frame's axes in the link frame).
+  const double in_inertial_frame[3][3] = {{inertial.ixx, inertial.ixy, inertial.ixz},
+                                          {inertial.ixy, inertial.iyy, inertial.iyz},
+                                          {inertial.ixz, inertial.iyz, inertial.izz}};
+  double axes[3][3];  // axes[k] = R e_k
+  for (int k = 0; k < 3; ++k) {
+    const urdf::Vector3 e(k == 0, k == 1, k == 2);
+    const urdf::Vector3 column = com.rotation * e;
+    axes[k][0] = column.x;
+    axes[k][1] = column.y;
+    axes[k][2] = column.z;
+  }
+  record.inertia.mass = inertial.mass;
+  record.inertia.centre_of_mass = {com.position.x, com.position.y, com.position.z};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 3; ++l) sum += axes[k][i] * in_inertial_frame[k][l] * axes[l][j];
+      record.inertia.inertia[std::size_t(i)][std::size_t(j)] = sum;
+    }
+}
+
+namespace {
+
+// Where the file of a <mesh filename> is (the rules are in urdf_loader.hpp). Throws
+// std::invalid_argument with the problem alone.
+std::string resolve_mesh_path(const std::string& filename, const std::string& urdf_path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::path folder = fs::absolute(fs::path(urdf_path), error).parent_path();
+  if (error) folder = fs::path(urdf_path).parent_path();
+  const std::string package = "package://", file = "file://";
+  if (filename.rfind(package, 0) == 0) {
+    const std::string rest = filename.substr(package.size());
+    const std::size_t slash = rest.find('/');
+    if (slash == 0 || slash == std::string::npos || slash + 1 == rest.size())
+      throw std::invalid_argument("package:// needs a package name and a path after it");
+    // No ROS package path to find NAME in: REST is looked for beside the URDF and in the folders
+    // above it, nearest first, as a package's meshes/ usually sit beside or above its urdf/.
+    const fs::path relative = fs::path(rest.substr(slash + 1));
+    std::string tried;
+    fs::path base = folder.lexically_normal();
+    for (int up = 0; up <= 3; ++up) {
+      const fs::path candidate = base / relative;
+      if (fs::exists(candidate, error)) return candidate.string();
+      tried += (tried.empty() ? "'" : ", '") + candidate.string() + "'";
+      if (!base.has_relative_path()) break;  // at the root
+      base = base.parent_path();
+    }
+    throw std::invalid_argument("file not found (package://: looked for " + tried + ")");
+  }
+  if (filename.rfind(file, 0) == 0) return filename.substr(file.size());
+  if (const std::size_t scheme = filename.find("://"); scheme != std::string::npos)
+    throw std::invalid_argument("unsupported URI scheme '" + filename.substr(0, scheme + 3) +
+                                "' (package://, file:// or a path)");
+  const fs::path path(filename);
+  return path.is_absolute() ? filename : (folder / path).string();
+}
+
+}  // namespace
+
+std::shared_ptr<const urdf_loading::MeshCollision> UrdfModel::Impl::read_mesh(
+    const std::string& link, const urdf::Mesh& mesh) const {
+  const std::string& filename = mesh.filename;
+  if (filename.empty()) fail_link(link, "<mesh> needs a filename");
+  const urdf::Vector3& s = mesh.scale;
+  if (!(s.x > 0 && s.y > 0 && s.z > 0) || !finite(s))
+    fail_mesh(link, filename, "scale must be positive and finite");
+  auto result = std::make_shared<urdf_loading::MeshCollision>();
+  try {
+    const std::string path = resolve_mesh_path(filename, source);
+    result->mesh = detail::read_mesh(path, {s.x, s.y, s.z});
+  } catch (const std::invalid_argument& e) {
+    fail_mesh(link, filename, e.what());
+  }
+  detail::TriangleMesh& m = result->mesh;
+  result->unmatched_edges = detail::unmatched_edges(m);
+  const double size = detail::bounding_diagonal(m);
+  const double hull = detail::hull_volume(m.vertices);
+  // A hull thinner than this (relative to the mesh's size cubed) is a flat or degenerate one.
+  const double flat = 1e-9 * size * size * size;
+  if (!(hull > flat))
+    fail_mesh(link, filename, "is flat (its convex hull has no volume), not a solid");
+  bool concave = false;
+  if (result->unmatched_edges == 0) {
+    const double volume = detail::face_outwards(m);
+    if (!(volume > flat)) fail_mesh(link, filename, "encloses no volume");
+    concave = hull > (1.0 + kMeshConcavityThreshold) * volume;
+  } else {
+    // Without a volume, convex means every triangle on the hull's boundary; the tolerance is
+    // float rounding of the file's coordinates (assimp reads float) at the mesh's size.
+    concave = !detail::on_its_hull(m, 1e-5 * size);
+    if (concave)
+      fail_mesh(link, filename,
+                "is concave and not a closed surface (" + std::to_string(result->unmatched_edges) +
+                    " edges are not shared by two triangles of opposite orientation): only a "
+                    "closed mesh can be decomposed into convex parts");
+  }
+  if (!concave) {
+    result->parts.push_back(m.vertices);
+    return result;
+  }
+  if (m.triangles.size() > kMeshDecompositionMaxTriangles)
+    fail_mesh(link, filename,
+              "is concave and has " + std::to_string(m.triangles.size()) +
+                  " triangles; convex decomposition takes at most " +
+                  std::to_string(kMeshDecompositionMaxTriangles) +
+                  " (simplify the collision mesh)");
+  try {
+    result->parts = detail::decompose(
+        m, {kMeshDecompositionConcavity, std::size_t(kMeshHullMaxVertices)});
+  } catch (const std::invalid_argument& e) {
+    fail_mesh(link, filename, e.what());
+  }
+  if (result->parts.empty())
+    fail_mesh(link, filename, "convex decomposition (HACD) gave no parts");
+  return result;
+}
+
+// The mass properties of the solid inside a link's one collision mesh, at `density`, in the
+// link frame; the body frame is its centre of mass and principal axes.
+void UrdfModel::Impl::inertia_from_mesh(LinkRecord& link, double density) const {
+  const CollisionSpec& c = link.collisions.front();
+  const urdf_loading::MeshCollision& collision = *c.mesh;
+  if (collision.unmatched_edges != 0)
+    fail_mesh(link.name, c.mesh_filename,
+              "is not a closed surface (" + std::to_string(collision.unmatched_edges) +
+                  " edges are not shared by two triangles of opposite orientation), so it "
+                  "encloses no solid to compute the inertia of; give the link an <inertial>");
+  // Into the link frame, where the inertia is wanted.
+  detail::TriangleMesh mesh = collision.mesh;
+  for (detail::Point& p : mesh.vertices) {
+    const urdf::Vector3 q =
+        c.origin.rotation * urdf::Vector3(p[0], p[1], p[2]) + c.origin.position;
+    p = {q.x, q.y, q.z};
+  }
+  const detail::SolidProperties solid = detail::solid_properties(mesh);
+  if (!(solid.volume > 0)) fail_mesh(link.name, c.mesh_filename, "encloses no volume");
+  link.has_inertial = true;
+  link.mass = density * solid.volume;
+  link.inertia.mass = link.mass;
+  link.inertia.centre_of_mass = solid.centre;
+  link.inertia.from_mesh = true;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) link.inertia.inertia[i][j] = density * solid.inertia[i][j];
+  btMatrix3x3 tensor;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      tensor[i][j] = btScalar(link.inertia.inertia[std::size_t(i)][std::size_t(j)]);
+  btMatrix3x3 rot;
+  tensor.diagonalize(rot, btScalar(1e-9), 32);
+  link.principal_inertia = btVector3(tensor[0][0], tensor[1][1], tensor[2][2]);
+  const auto& centre = solid.centre;
+  link.body_in_link = btTransform(
+      rot, btVector3(btScalar(centre[0]), btScalar(centre[1]), btScalar(centre[2])));
 }
 
 void UrdfModel::Impl::read_joint(const urdf::Joint& joint, JointRecord& record) const {
@@ -498,7 +682,20 @@ void UrdfModel::Impl::apply_drives(const detail::UrdfExtension& extension,
       link.body_in_link.setIdentity();  // mass plays no part; the body frame is the link frame
       continue;
     }
-    if (!link.has_inertial) fail_link(link.name, "a moving link needs <inertial>");
+    if (!link.has_inertial) {
+      const bool one_mesh =
+          link.collisions.size() == 1 && link.collisions.front().kind == CollisionSpec::Kind::mesh;
+      if (!one_mesh) {
+        const bool any_mesh = std::any_of(link.collisions.begin(), link.collisions.end(),
+                                          [](const CollisionSpec& c) {
+                                            return c.kind == CollisionSpec::Kind::mesh;
+                                          });
+        fail_link(link.name, any_mesh ? "a moving link needs <inertial> (computed from a mesh "
+                                        "only when the mesh is its one <collision>)"
+                                      : "a moving link needs <inertial>");
+      }
+      inertia_from_mesh(link, options.mesh_density);
+    }
     if (!(link.mass > 0) || !std::isfinite(link.mass))
       fail_link(link.name, "mass must be positive (got " + number_text(link.mass) + ")");
     const btVector3& I = link.principal_inertia;
@@ -548,6 +745,23 @@ btCollisionShape* UrdfModel::Impl::create_shape(const LinkRecord& link) {
       case CollisionSpec::Kind::sphere:
         shape = keep(std::make_unique<btSphereShape>(btScalar(c.radius)));
         break;
+      case CollisionSpec::Kind::mesh:
+        // Every convex part of the mesh a child of its own (one flat compound, not one nested
+        // per mesh), each at its centre in the collision frame.
+        for (const auto& points : c.mesh->parts) {
+          detail::HullShape hull;
+          try {
+            hull = detail::make_hull_shape(points, kMeshHullMaxVertices);
+          } catch (const std::invalid_argument& e) {
+            fail_mesh(link.name, c.mesh_filename, e.what());
+          }
+          const btVector3 centre(btScalar(hull.centre[0]), btScalar(hull.centre[1]),
+                                 btScalar(hull.centre[2]));
+          parts.emplace_back(keep(std::move(hull.shape)),
+                             link.body_in_link.inverse() * to_bt(c.origin) *
+                                 btTransform(btQuaternion::getIdentity(), centre));
+        }
+        continue;
     }
     parts.emplace_back(shape, link.body_in_link.inverse() * to_bt(c.origin));
   }
@@ -759,6 +973,8 @@ void UrdfModel::Impl::build(const urdf::ModelInterface& model,
                             const UrdfLoadOptions& options) {
   if (!(options.friction >= 0) || !std::isfinite(options.friction))
     fail("friction option must be >= 0 (got " + number_text(options.friction) + ")");
+  if (!(options.mesh_density > 0) || !std::isfinite(options.mesh_density))
+    fail("mesh_density option must be > 0 (got " + number_text(options.mesh_density) + ")");
   name = model.getName();
   base_pose = options.base_pose;
   add_tree(model, options);
@@ -834,6 +1050,10 @@ btRigidBody& UrdfModel::body(std::string_view link) const { return *impl_->link(
 btTransform UrdfModel::link_world_transform(std::string_view link) const {
   const LinkRecord& record = impl_->link(link);
   return record.body->getWorldTransform() * record.body_in_link.inverse();
+}
+
+LinkInertia UrdfModel::link_inertia(std::string_view link) const {
+  return impl_->link(link).inertia;
 }
 
 JointType UrdfModel::joint_type(std::string_view joint) const { return impl_->joint(joint).type; }

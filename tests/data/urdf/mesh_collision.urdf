@@ -1,5 +1,6 @@
 <?xml version="1.0"?>
-<!-- Bad input for tests/sim/urdf_loader_test.cpp: link 'tip' has a mesh collision, which the loader does not support. -->
+<!-- Bad input for tests/sim/urdf_loader_test.cpp: link 'tip' has a mesh collision whose file,
+     tip.stl, does not exist (the loader reads STL, OBJ and DAE meshes). -->
 <robot name="mesh_collision" xmlns:softfinger="urn:softfinger:urdf:1">
   <link name="finger">
     <inertial>

@@ -5,10 +5,12 @@
 // What becomes what (SI units throughout: m, kg, kg m^2, rad, N, N m):
 //   <link>       one btRigidBody. Its Bullet frame is the link's centre of mass with the principal
 //                axes of <inertial>; <collision> boxes, cylinders (axis = z of the collision
-//                frame) and spheres become its shape (a compound when there are several or they
-//                are off the centre of mass). Meshes are rejected. The cylinder of a
-//                hemicylinder fingertip becomes a capsule with a straight part of the same
-//                radius and length (exact line contacts; see round_hemicylinder_fingertips).
+//                frame), spheres and meshes (Collision meshes, below) become its shape (a
+//                compound when there are several or they are off the centre of mass). The
+//                cylinder of a hemicylinder fingertip becomes a capsule with a straight part of
+//                the same radius and length (exact line contacts; see
+//                round_hemicylinder_fingertips). A moving link needs an <inertial>, unless its
+//                one <collision> is a closed mesh.
 //   <joint>      fixed -> btFixedConstraint; revolute, continuous, prismatic ->
 //                btGeneric6DofSpring2Constraint whose frame x axis is the joint axis, with the
 //                <limit> lower/upper as limits (continuous: none). floating and planar are
@@ -20,6 +22,48 @@
 //                mimics are rejected.
 //   fixed base   with UrdfLoadOptions::fixed_base the root link is a kinematic body at base_pose;
 //                links hanging from it through fixed or kinematic joints are kinematic too.
+//
+// Collision meshes, <mesh filename="..." scale="sx sy sz"/> (<visual> is not loaded):
+//   files        STL, OBJ or DAE (by the extension; read with assimp): every triangle of the
+//                file, with its node transforms (a DAE's <unit> too, but not its <up_axis>: the
+//                mesh is in the collision frame as written), times `scale` (default 1 1 1).
+//   filename     a relative path is relative to the URDF file's folder; "package://NAME/REST"
+//                drops NAME (there is no ROS package path to look it up in) and takes REST in the
+//                URDF file's folder, or else in its parent, grandparent or great-grandparent
+//                folder, the first of these four where it exists (so both
+//                package://softfinger/meshes/box.stl and package://softfinger/urdf/meshes/box.stl
+//                work for a URDF in urdf/, in the source tree and installed); an absolute path and
+//                "file://PATH" are taken as they are.
+//   convex       one btConvexHullShape of the vertices, at most kMeshHullMaxVertices (Bullet's
+//                HullLibrary keeps the farthest-out ones), with Bullet's collision margin inside
+//                the hull (the shape's surface and AABB are the hull's, edges rounded by the
+//                margin). A closed mesh is convex when its hull's volume is at most
+//                kMeshConcavityThreshold above its own; a mesh that is not closed (no volume) when
+//                every triangle lies in a supporting plane of its vertices.
+//   concave      decomposed with Bullet's HACD (libbullet-extras-dev, a build dependency) into
+//                a compound of hulls: HACD splits the surface into nearly convex patches
+//                (concavity kMeshDecompositionConcavity of the mesh's size) and each patch with
+//                the solid under it (the patch moved inwards by the thinnest wall under it)
+//                becomes one hull. Approximate: urdf/meshes/mug.obj (6 mm wall) gives 13 parts
+//                that fill its walls and floor and reach at most 4.1 mm into the cavity (the
+//                chord of a curved wall segment; tests/sim/urdf_mesh_test.cpp). Only closed
+//                meshes of at most kMeshDecompositionMaxTriangles triangles are decomposed.
+//   precision    Bullet's float build (the default) takes GJK simplex points closer than 1 cm
+//                for one (btVoronoiSimplexSolver's equal-vertex threshold, 1e-4 m^2, compiled
+//                into Bullet): contacts with a hull whose features are finer than that, a
+//                tessellated curve or a thin wall, can be misjudged by millimetres (measured: a
+//                sphere against a 32-sided prism of 40 mm radius, errors up to 12 mm in more than
+//                half of the placements near contact; none in the double build,
+//                -DSOFTFINGER_DOUBLE=ON).
+//   inertia      from <inertial> when there is one. A moving link without <inertial> whose one
+//                <collision> is a mesh gets the mass, centre of mass and inertia of the solid the
+//                mesh encloses (divergence theorem over signed tetrahedra) at
+//                UrdfLoadOptions::mesh_density; the mesh must be closed (every edge shared by two
+//                triangles of opposite orientation). UrdfModel::link_inertia reports them.
+//   errors       "<file>: link '<name>': mesh '<filename>': <problem>": not found (with the paths
+//                tried), unreadable, no triangles, a vertex that is not finite, a format other
+//                than STL/OBJ/DAE, flat, concave and not closed, not closed where the inertia is
+//                computed, too many triangles to decompose.
 //
 // Extension elements, children of <robot>; other URDF tools ignore them (check_urdf passes):
 //   <softfinger:fingertip link="tip" shape="hemicylinder|hemisphere" radius="0.01"
@@ -41,6 +85,7 @@
 // Errors: std::invalid_argument "<file>: <what> '<name>': <what is wrong>", for example
 //   "urdf/bad.urdf: fingertip 'left_fingertip': missing attribute 'mu'".
 #include <array>
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <string>
@@ -78,7 +123,35 @@ struct UrdfLoadOptions {
   // bit), so a world holds up to 25 such models at once (load throws std::runtime_error beyond);
   // bodies of your own whose group or mask uses bits 6 to 30 take part in that filtering.
   bool self_collision = false;
+  // Density (kg/m^3) of the solid inside a collision mesh, for a moving link that has no
+  // <inertial> and one mesh <collision> (the header comment): 1000, water's (and roughly that of
+  // plastics). Must be > 0.
+  double mesh_density = 1000.0;
 };
+
+// A link's mass properties as the loader used them, in double precision (the body stores float
+// in Bullet's default build): from <inertial> (with a centre_of_mass override), or computed from
+// its collision mesh. All zero for a link with neither (a kinematic link without <inertial>).
+struct LinkInertia {
+  double mass = 0.0;                                 // kg
+  std::array<double, 3> centre_of_mass = {0, 0, 0};  // m, link frame
+  // kg m^2, about the centre of mass, along the link frame's axes (symmetric).
+  std::array<std::array<double, 3>, 3> inertia = {};
+  bool from_mesh = false;  // computed from the collision mesh at UrdfLoadOptions::mesh_density
+};
+
+// Collision meshes (see above). A convex hull has at most this many vertices: Bullet's GJK and
+// contact generation visit every vertex of a hull per support query.
+inline constexpr int kMeshHullMaxVertices = 64;
+// A closed mesh is concave when the volume of its convex hull is more than this fraction above
+// the volume it encloses (2 %: a tessellated convex surface, a slightly dented scan still counts
+// as convex and becomes one hull).
+inline constexpr double kMeshConcavityThreshold = 0.02;
+// HACD's largest concavity of a convex part, as a fraction of the mesh's bounding-box diagonal.
+inline constexpr double kMeshDecompositionConcavity = 0.02;
+// Concave meshes with more triangles are refused: decomposition time grows with their square
+// (0.2 s for 256 triangles, 2 s for 1500, 20 s for 5600, measured); simplify the collision mesh.
+inline constexpr std::size_t kMeshDecompositionMaxTriangles = 2000;
 
 enum class JointType { fixed, revolute, continuous, prismatic };
 enum class JointDrive { passive, kinematic, effort };
@@ -113,6 +186,7 @@ class UrdfModel {
   // Throw std::invalid_argument "<file>: unknown link '<name>'" (or joint) for a name not in it.
   btRigidBody& body(std::string_view link) const;
   btTransform link_world_transform(std::string_view link) const;  // the URDF link frame
+  LinkInertia link_inertia(std::string_view link) const;
   JointType joint_type(std::string_view joint) const;
   JointDrive joint_drive(std::string_view joint) const;
   // {lower, upper} from <limit> (m or rad); continuous joints: {-inf, inf}.

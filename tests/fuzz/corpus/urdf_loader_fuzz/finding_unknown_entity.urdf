@@ -1,0 +1,1 @@
+<robot name="o&e_l"><link name="only"/></robot>
