@@ -53,6 +53,8 @@ find_dependency(Threads)
 # softfinger::sim's public interface: nlohmann_json (its JSON reports); urdfdom, console_bridge
 # and tinyxml2 are linked by name (softfinger_urdf_deps).
 find_dependency(nlohmann_json 3.10)
+# softfinger::scenarios reads YAML sweep specs (a static library's private dependency).
+find_dependency(yaml-cpp)
 set(SOFTFINGER_DOUBLE @SOFTFINGER_DOUBLE@)
 if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")
   include("${CMAKE_CURRENT_LIST_DIR}/softfingerPluginDeps.cmake")

@@ -40,6 +40,9 @@ target_link_libraries(softfinger_reports PUBLIC softfinger::plugin nlohmann_json
 
 softfinger_sim_layer(scenarios)
 target_link_libraries(softfinger_scenarios PUBLIC softfinger::urdf softfinger::reports)
+# The sweep spec may be YAML (sweep.hpp).
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(softfinger_scenarios PRIVATE yaml-cpp)
 
 add_library(softfinger_sim INTERFACE)
 add_library(softfinger::sim ALIAS softfinger_sim)

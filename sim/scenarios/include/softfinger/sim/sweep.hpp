@@ -1,0 +1,103 @@
+#pragma once
+// Parameter sweeps over the gripper scenarios (`softfinger sweep`): a spec file lists values of
+// the scenario options, every combination is one trial (one run_scenario), and each trial gives
+// one row of every input and every output, in CSV and in JSON lines.
+//
+// Spec (JSON, or YAML for a file ending in .yaml or .yml; README "Sweeps" has an example):
+//   {"scenario": "pivot", "fingertip": ["hemicylinder", "hemisphere"],
+//    "offset": {"from": 0.01, "to": 0.03, "count": 3}, "friction": ["soft", "native"]}
+// Axes, each a value, a non-empty list of values, or for the numbers a range {from, to, count}
+// (count >= 1 evenly spaced values from `from` to `to`):
+//   scenario       hold, release, pivot, wrist-rotate, lift                    (required)
+//   fingertip      hemicylinder, hemisphere                                     (required)
+//   object         box, cylinder, bar
+//   friction       soft, native
+//   limit_surface  ellipse, integrated
+//   iterations     Bullet solver iterations, 1 to 10000
+//   dt             time step (s), 1e-5 to 0.02
+//   mu, k, mass (kg), offset (m), grip_force (N): as `softfinger simulate`'s options
+// An axis left out takes the scenario's default. "trials": a list of such objects, each a grid of
+// its own merged over the top-level axes (a list of grids instead of one). "name" and
+// "description" are free text. Anything else is refused.
+//
+// Trials are numbered 0, 1, ... in expansion order: the grids in order, and in each the product of
+// its axes in the order above with grip_force varying fastest.
+#include <filesystem>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "softfinger/sim/scenarios.hpp"
+
+namespace softfinger::sim {
+
+struct SweepTrial {
+  long index = 0;
+  ScenarioOptions options;
+  nlohmann::json inputs;  // the axes' values of this trial as the spec gives them
+};
+
+struct SweepSpec {
+  std::filesystem::path source;
+  std::vector<SweepTrial> trials;
+};
+
+// Reads and expands a spec; urdf_dir is where the scenarios find their URDFs. Throws
+// std::invalid_argument "<file>: <what>" naming the key or value that is wrong: an unknown key,
+// an empty list or range, a value of the wrong type or outside its range, a file that cannot
+// be read or parsed.
+SweepSpec read_sweep_spec(const std::filesystem::path& file, const std::filesystem::path& urdf_dir);
+
+// Checks every trial as run_scenario would, without simulating (each gripper URDF is loaded once
+// for its force limit). Throws std::invalid_argument "<file>: trial <n> (<inputs>): <what>".
+void check_sweep(const SweepSpec& spec);
+
+// One trial's row: every input (as resolved for the run) and every output.
+struct SweepRow {
+  long trial = 0;
+  nlohmann::json inputs;  // SweepTrial::inputs
+  std::string scenario, fingertip, object, friction, limit_surface;
+  int iterations = 0;
+  double dt_s = 0.0, mu = 0.0, k = 0.0, mass_kg = 0.0, offset_m = 0.0, grip_force_N = 0.0;
+  std::string quantity, unit;  // the scenario's main quantity (MainQuantity)
+  std::optional<double> predicted, measured, ratio;
+  bool slipped = false;
+  double sim_time_s = 0.0;
+  long steps = 0;
+  double wall_s = 0.0;
+  nlohmann::json result;  // scenario_json of the run: every prediction and measurement
+};
+
+SweepRow sweep_row(const SweepTrial& trial, const ScenarioResult& result);
+// The JSON line of a row, and back (throws std::invalid_argument on a line that is not one).
+nlohmann::json sweep_row_json(const SweepRow& row);
+SweepRow sweep_row_from_json(const nlohmann::json& line);
+// CSV: a header and one line per row, numbers in shortest round-trip form, absent values empty.
+std::string sweep_csv_header();
+std::string sweep_csv_line(const SweepRow& row);
+
+struct SweepRunOptions {
+  std::filesystem::path csv, jsonl;  // the outputs
+  int jobs = 1;                      // threads
+  std::ostream* progress = nullptr;  // the progress bar (stderr); null: none
+  bool progress_is_terminal = false; // redraw one line, else print a line every tenth of the trials
+};
+
+struct SweepSummary {
+  long trials = 0;
+  long resumed = 0;  // rows already in the output, not run again
+  long run = 0;
+  long slipped = 0;
+  double wall_s = 0.0;
+};
+
+// Runs the trials not yet in `jsonl` (resumable: a row already there is kept, a partly written
+// last line from a killed run is dropped; rows of another spec are refused with
+// std::invalid_argument naming the file). Each finished row is appended to both files at once, so
+// a kill leaves whole rows; at the end both files are rewritten in trial order, so that the
+// outputs are the same whatever the number of jobs, apart from each row's wall time.
+SweepSummary run_sweep(const SweepSpec& spec, const SweepRunOptions& options);
+
+}  // namespace softfinger::sim
