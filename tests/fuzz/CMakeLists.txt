@@ -2,6 +2,7 @@
 # .ci/sanitize builds and runs them):
 #   urdf_loader_fuzz  a URDF file through UrdfModel::load (urdf_loader_fuzz.cpp)
 #   cli_fuzz          the `softfinger` command line (cli_fuzz.cpp)
+#   sweep_spec_fuzz   a sweep spec through read_sweep_spec (sweep_spec_fuzz.cpp)
 # Seeds are in corpus/<target>/, dictionaries in <target>.dict. Run one by hand on a scratch copy
 # of its seeds, so that the corpus in the repository stays as it is:
 #   cp -r tests/fuzz/corpus/cli_fuzz /tmp/cli && build-fuzz/tests/fuzz/cli_fuzz /tmp/cli \
@@ -13,12 +14,25 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 # Coverage for libFuzzer and the sanitizers' checks on every line of the project's code, not only
-# on the targets: the sources of the project's libraries are compiled once more into
-# softfinger_fuzz_code with the instrumentation (as tests/CMakeLists.txt does for the sanitized
-# solver test), and the libraries themselves stay as they are. Bullet, urdfdom and TinyXML are
-# Debian's, uninstrumented.
+# on the targets. Two ways:
+# - SOFTFINGER_FUZZ_INSTRUMENTED_BUILD=ON: the whole build is already compiled with
+#   -fsanitize=address,undefined,fuzzer-no-link (in CMAKE_CXX_FLAGS; .ci/sanitize's one build for the
+#   sanitized suite and the fuzzers): the targets link the project's libraries as they are.
+# - otherwise the sources of the project's libraries are compiled once more into
+#   softfinger_fuzz_code with the instrumentation, and the libraries themselves stay as they are.
+# Bullet, urdfdom and TinyXML are Debian's, uninstrumented.
+option(SOFTFINGER_FUZZ_INSTRUMENTED_BUILD
+       "The whole build has the fuzzer and sanitizer instrumentation: link the project's libraries" OFF)
 set(softfinger_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-set(softfinger_fuzz_instrumentation ${softfinger_fuzz_sanitizers} -fsanitize=fuzzer-no-link -g -O2)
+if(SOFTFINGER_FUZZ_INSTRUMENTED_BUILD)
+  if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link" OR NOT CMAKE_CXX_FLAGS MATCHES "address")
+    message(FATAL_ERROR "SOFTFINGER_FUZZ_INSTRUMENTED_BUILD=ON needs CMAKE_CXX_FLAGS with "
+                        "-fsanitize=address,undefined,fuzzer-no-link (they are: '${CMAKE_CXX_FLAGS}')")
+  endif()
+  set(softfinger_fuzz_instrumentation)  # already in CMAKE_CXX_FLAGS
+else()
+  set(softfinger_fuzz_instrumentation ${softfinger_fuzz_sanitizers} -fsanitize=fuzzer-no-link -g -O2)
+endif()
 
 # Imported targets are visible only in the directory that found them and below: the ones the
 # project's libraries link are found again here.
@@ -26,75 +40,83 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
-# What the `softfinger` command is built from, read from the targets so that this file follows
-# them: the project's compiled libraries behind it (their sources, include directories and
-# definitions, recompiled here) and everything else they link (linked as it is). Interface
-# libraries of the project are looked through.
-set(pending)
-get_target_property(pending softfinger LINK_LIBRARIES)
-set(visited)
-set(fuzz_sources)
-set(fuzz_includes)
-set(fuzz_definitions)
-set(fuzz_external_libraries)
-while(pending)
-  list(POP_FRONT pending item)
-  if(item MATCHES "^::@")  # CMake's marker of a call from another directory
-    continue()
-  endif()
-  if(NOT TARGET ${item})
-    list(APPEND fuzz_external_libraries ${item})
-    continue()
-  endif()
-  get_target_property(aliased ${item} ALIASED_TARGET)
-  if(aliased)
-    set(item ${aliased})
-  endif()
-  get_target_property(imported ${item} IMPORTED)
-  if(imported OR item STREQUAL "softfinger_warnings")
-    list(APPEND fuzz_external_libraries ${item})
-    continue()
-  endif()
-  if(item IN_LIST visited)
-    continue()
-  endif()
-  list(APPEND visited ${item})
-  get_target_property(type ${item} TYPE)
-  if(type STREQUAL "INTERFACE_LIBRARY")
-    foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
-      get_target_property(values ${item} INTERFACE_${property})
-      if(values)
-        list(APPEND fuzz_${property} ${values})
-      endif()
-    endforeach()
-    get_target_property(links ${item} INTERFACE_LINK_LIBRARIES)
-  else()
-    get_target_property(sources ${item} SOURCES)
-    get_target_property(source_dir ${item} SOURCE_DIR)
-    foreach(source IN LISTS sources)
-      cmake_path(ABSOLUTE_PATH source BASE_DIRECTORY ${source_dir})
-      list(APPEND fuzz_sources ${source})
-    endforeach()
-    foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
-      get_target_property(values ${item} ${property})
-      if(values)
-        list(APPEND fuzz_${property} ${values})
-      endif()
-    endforeach()
-    get_target_property(links ${item} LINK_LIBRARIES)
-  endif()
-  if(links)
-    list(APPEND pending ${links})
-  endif()
-endwhile()
-list(REMOVE_DUPLICATES fuzz_external_libraries)
+if(SOFTFINGER_FUZZ_INSTRUMENTED_BUILD)
+  get_target_property(command_libraries softfinger LINK_LIBRARIES)
+  list(FILTER command_libraries EXCLUDE REGEX "^::@")  # CMake's markers of calls from other directories
+  add_library(softfinger_fuzz_code INTERFACE)
+  target_link_libraries(softfinger_fuzz_code INTERFACE ${command_libraries})
+else()
+  # What the `softfinger` command is built from, read from the targets so that this file follows
+  # them: the project's compiled libraries behind it (their sources, include directories and
+  # definitions, recompiled here) and everything else they link (linked as it is). Interface
+  # libraries of the project are looked through.
+  set(pending)
+  get_target_property(pending softfinger LINK_LIBRARIES)
+  set(visited)
+  set(fuzz_sources)
+  set(fuzz_includes)
+  set(fuzz_definitions)
+  set(fuzz_external_libraries)
+  while(pending)
+    list(POP_FRONT pending item)
+    if(item MATCHES "^::@")  # CMake's marker of a call from another directory
+      continue()
+    endif()
+    if(NOT TARGET ${item})
+      list(APPEND fuzz_external_libraries ${item})
+      continue()
+    endif()
+    get_target_property(aliased ${item} ALIASED_TARGET)
+    if(aliased)
+      set(item ${aliased})
+    endif()
+    get_target_property(imported ${item} IMPORTED)
+    if(imported OR item STREQUAL "softfinger_warnings")
+      list(APPEND fuzz_external_libraries ${item})
+      continue()
+    endif()
+    if(item IN_LIST visited)
+      continue()
+    endif()
+    list(APPEND visited ${item})
+    get_target_property(type ${item} TYPE)
+    if(type STREQUAL "INTERFACE_LIBRARY")
+      foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
+        get_target_property(values ${item} INTERFACE_${property})
+        if(values)
+          list(APPEND fuzz_${property} ${values})
+        endif()
+      endforeach()
+      get_target_property(links ${item} INTERFACE_LINK_LIBRARIES)
+    else()
+      get_target_property(sources ${item} SOURCES)
+      get_target_property(source_dir ${item} SOURCE_DIR)
+      foreach(source IN LISTS sources)
+        cmake_path(ABSOLUTE_PATH source BASE_DIRECTORY ${source_dir})
+        list(APPEND fuzz_sources ${source})
+      endforeach()
+      foreach(property IN ITEMS INCLUDE_DIRECTORIES COMPILE_DEFINITIONS)
+        get_target_property(values ${item} ${property})
+        if(values)
+          list(APPEND fuzz_${property} ${values})
+        endif()
+      endforeach()
+      get_target_property(links ${item} LINK_LIBRARIES)
+    endif()
+    if(links)
+      list(APPEND pending ${links})
+    endif()
+  endwhile()
+  list(REMOVE_DUPLICATES fuzz_external_libraries)
 
-add_library(softfinger_fuzz_code STATIC ${fuzz_sources})
-target_include_directories(softfinger_fuzz_code PUBLIC ${fuzz_INCLUDE_DIRECTORIES})
-target_compile_definitions(softfinger_fuzz_code PUBLIC ${fuzz_COMPILE_DEFINITIONS})
-target_link_libraries(softfinger_fuzz_code PUBLIC ${fuzz_external_libraries})
-target_compile_options(softfinger_fuzz_code PRIVATE ${softfinger_fuzz_instrumentation})
+  add_library(softfinger_fuzz_code STATIC ${fuzz_sources})
+  target_include_directories(softfinger_fuzz_code PUBLIC ${fuzz_INCLUDE_DIRECTORIES})
+  target_compile_definitions(softfinger_fuzz_code PUBLIC ${fuzz_COMPILE_DEFINITIONS})
+  target_link_libraries(softfinger_fuzz_code PUBLIC ${fuzz_external_libraries})
+  target_compile_options(softfinger_fuzz_code PRIVATE ${softfinger_fuzz_instrumentation})
+endif()
 
 # softfinger_add_fuzzer(<name> <sources>...): a libFuzzer executable (libFuzzer has its main()).
 function(softfinger_add_fuzzer name)
@@ -141,3 +163,5 @@ target_link_libraries(softfinger_fuzz_command_main PRIVATE softfinger_fuzz_code 
                                                            softfinger_warnings)
 softfinger_add_fuzzer(cli_fuzz cli_fuzz.cpp ${command_others} $<TARGET_OBJECTS:softfinger_fuzz_command_main>)
 target_link_libraries(cli_fuzz PRIVATE softfinger_fuzz_command)
+
+softfinger_add_fuzzer(sweep_spec_fuzz sweep_spec_fuzz.cpp)

@@ -7,8 +7,9 @@
 // name, see CMakeLists.txt): the check of values a double cannot hold, CLI11's parsing and range
 // checks, the command's own checks and its output, the mapping of errors to exit codes. Commands
 // that simulate for a second or more, write files or start gnuplot (simulate, compare, pinch,
-// figure) are parsed with the same options and checks, but their actions do not run: fuzzing
-// them would spend the run in Bullet, and their files would land outside a temporary directory.
+// figure, sweep) are parsed with the same options and checks, but their actions do not run:
+// fuzzing them would spend the run in Bullet, and their files would land outside a temporary
+// directory. (sweep's spec file has a target of its own, sweep_spec_fuzz.)
 // Output goes to a null stream. An exit code is the command's answer; a crash, a leak, undefined
 // behaviour or an exception that escapes is a finding.
 #include <CLI/CLI.hpp>
@@ -29,7 +30,7 @@ int softfinger_command_main(int argc, char** argv);
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kCommandsNotRun = {"simulate", "compare", "pinch", "figure"};
+constexpr std::array<std::string_view, 5> kCommandsNotRun = {"simulate", "compare", "pinch", "figure", "sweep"};
 
 // One argument per line; a last line without a line break counts too, so "a\nb" and "a\nb\n"
 // are the same two arguments and "\n" is one empty argument.

@@ -136,7 +136,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{"missing_fingertip", "scenario: hold\n", {"fingertip", "required"}},
         BadSpec{"text_for_a_number", "scenario: hold\nfingertip: hemisphere\nmass: heavy\n", {"mass", "a number"}},
         BadSpec{"dt_too_large", "scenario: hold\nfingertip: hemisphere\ndt: 0.1\n", {"dt", "0.02"}},
-        BadSpec{"not_yaml", "scenario: [hold\n", {"not YAML"}}),
+        BadSpec{"not_yaml", "scenario: [hold\n", {"not YAML"}},
+        BadSpec{"too_many_trials",
+                "scenario: hold\nfingertip: hemisphere\nmu: {from: 0.1, to: 1, count: 100}\n"
+                "trials: [{mass: {from: 0.1, to: 1, count: 1000}}, {grip_force: [2, 3]}]\n",
+                {"100200 trials", "more than 100000"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Sweep, MissingSpecIsNamed) {

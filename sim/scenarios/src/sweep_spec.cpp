@@ -40,6 +40,9 @@ constexpr std::array<Axis, 12> kAxes{{{"scenario", false},
                                       {"offset", true},
                                       {"grip_force", true}}};
 constexpr std::array<std::string_view, 3> kFreeText{"name", "description", "trials"};
+// A spec that expands to more trials than this is refused (a typo in a count would otherwise
+// fill the memory before the first trial runs).
+constexpr long kMaxTrials = 100'000;
 
 std::string expected_keys() {
   std::string keys;
@@ -193,7 +196,14 @@ class SpecReader {
     for (const std::string_view required : {"scenario", "fingertip"})
       if (!grid.contains(std::string(required))) fail(std::string(required), "required");
     std::vector<std::vector<nlohmann::json>> axis_values;
-    for (const Axis& axis : kAxes) axis_values.push_back(values(grid, axis, ""));
+    double grid_trials = 1.0;
+    for (const Axis& axis : kAxes) {
+      axis_values.push_back(values(grid, axis, ""));
+      grid_trials *= double(axis_values.back().size());
+    }
+    const double count = double(spec.trials.size()) + grid_trials;
+    if (count > double(kMaxTrials))
+      fail("", "expands to " + exact_number(count) + " trials, more than " + std::to_string(kMaxTrials));
     std::vector<std::size_t> at(kAxes.size(), 0);
     while (true) {
       nlohmann::json inputs = nlohmann::json::object();

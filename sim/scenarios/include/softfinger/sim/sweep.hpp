@@ -16,7 +16,7 @@
 //   iterations     Bullet solver iterations, 1 to 10000
 //   dt             time step (s), 1e-5 to 0.02
 //   mu, k, mass (kg), offset (m), grip_force (N): as `softfinger simulate`'s options
-// An axis left out takes the scenario's default. "trials": a list of such objects, each a grid of
+// An axis left out takes the scenario's default. At most 100,000 trials in all. "trials": a list of such objects, each a grid of
 // its own merged over the top-level axes (a list of grids instead of one). "name" and
 // "description" are free text. Anything else is refused.
 //
