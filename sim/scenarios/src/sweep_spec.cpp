@@ -136,7 +136,8 @@ class SpecReader {
   }
 
   void check_keys(const nlohmann::json& object, const std::string& prefix) const {
-    for (const auto& [key, value] : object.items()) {
+    for (const auto& item : object.items()) {
+      const std::string& key = item.key();
       const bool axis = std::any_of(kAxes.begin(), kAxes.end(), [&](const Axis& a) { return a.key == key; });
       const bool free = std::find(kFreeText.begin(), kFreeText.end(), key) != kFreeText.end();
       if (!axis && !free) fail(prefix + key, "unknown key (expected " + expected_keys() + ")");
