@@ -137,6 +137,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{"text_for_a_number", "scenario: hold\nfingertip: hemisphere\nmass: heavy\n", {"mass", "a number"}},
         BadSpec{"dt_too_large", "scenario: hold\nfingertip: hemisphere\ndt: 0.1\n", {"dt", "0.02"}},
         BadSpec{"not_yaml", "scenario: [hold\n", {"not YAML"}},
+        BadSpec{"not_utf8_name", "scenario: hold\nfingertip: hemi\xd2sphere\n", {"fingertip", "unknown shape"}},
         BadSpec{"too_many_trials",
                 "scenario: hold\nfingertip: hemisphere\nmu: {from: 0.1, to: 1, count: 100}\n"
                 "trials: [{mass: {from: 0.1, to: 1, count: 1000}}, {grip_force: [2, 3]}]\n",

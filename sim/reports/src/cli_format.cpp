@@ -22,7 +22,11 @@ double number_from_json(const nlohmann::json& value) {
   if (value.is_number()) return value.get<double>();
   if (value == "inf") return INFINITY;
   if (value == "-inf") return -INFINITY;
-  throw std::invalid_argument("number_from_json: not a number or \"inf\": " + value.dump());
+  throw std::invalid_argument("number_from_json: not a number or \"inf\": " + json_text(value));
+}
+
+std::string json_text(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string exact_number(double value) {

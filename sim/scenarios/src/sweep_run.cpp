@@ -77,7 +77,7 @@ std::map<long, SweepRow> rows_already_written(const SweepSpec& spec, const std::
     if (row.trial < 0 || row.trial >= static_cast<long>(spec.trials.size()) ||
         row.inputs != spec.trials[static_cast<std::size_t>(row.trial)].inputs)
       throw std::invalid_argument(jsonl.string() + ": holds rows of another spec (trial " + std::to_string(row.trial) +
-                                  " " + row.inputs.dump() + "); write the sweep to another output");
+                                  " " + json_text(row.inputs) + "); write the sweep to another output");
     rows.emplace(row.trial, std::move(row));
   }
   return rows;
@@ -91,7 +91,7 @@ void write_in_order(const std::map<long, SweepRow>& rows, const SweepRunOptions&
     csv_out << sweep_csv_header();
     for (const auto& [trial, row] : rows) {
       csv_out << sweep_csv_line(row);
-      jsonl_out << sweep_row_json(row).dump() << '\n';
+      jsonl_out << json_text(sweep_row_json(row)) << '\n';
     }
     if (!csv_out.flush() || !jsonl_out.flush())
       throw std::runtime_error(options.csv.string() + ": cannot write the sweep's output");
@@ -300,7 +300,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepRunOptions& options) {
         try {
           SweepRow row = sweep_row(*pending[i], run_scenario(pending[i]->options));
           const std::lock_guard<std::mutex> lock(mutex);
-          jsonl.append(sweep_row_json(row).dump() + "\n");
+          jsonl.append(json_text(sweep_row_json(row)) + "\n");
           csv.append(sweep_csv_line(row));
           rows.emplace(row.trial, std::move(row));
           progress.trial_done();

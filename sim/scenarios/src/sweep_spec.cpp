@@ -165,9 +165,9 @@ class SpecReader {
     if (axis.numeric) {
       if (v.is_number()) return v;
       if (v.is_string() && axis.key == "k" && v.get<std::string>() == "inf") return v;
-      fail(key, "expected a number (got " + v.dump() + ")");
+      fail(key, "expected a number (got " + json_text(v) + ")");
     }
-    if (!v.is_string()) fail(key, "expected a name (got " + v.dump() + ")");
+    if (!v.is_string()) fail(key, "expected a name (got " + json_text(v) + ")");
     return v;
   }
 
@@ -179,10 +179,10 @@ class SpecReader {
     const nlohmann::json from = r["from"], to = r["to"], count = r["count"];
     if (!from.is_number() || !to.is_number()) fail(key, "range from and to must be numbers");
     if (!count.is_number_integer() && !(count.is_number() && std::floor(count.get<double>()) == count.get<double>()))
-      fail(key, "range count must be a whole number (got " + count.dump() + ")");
+      fail(key, "range count must be a whole number (got " + json_text(count) + ")");
     const double n = count.get<double>();
-    if (n < 1) fail(key, "an empty range (count " + count.dump() + ")");
-    if (n > 1e6) fail(key, "range count above 1000000 (got " + count.dump() + ")");
+    if (n < 1) fail(key, "an empty range (count " + json_text(count) + ")");
+    if (n > 1e6) fail(key, "range count above 1000000 (got " + json_text(count) + ")");
     const double a = from.get<double>(), b = to.get<double>();
     if (!std::isfinite(a) || !std::isfinite(b)) fail(key, "range from and to must be finite");
     std::vector<nlohmann::json> out;
@@ -230,7 +230,7 @@ class SpecReader {
       const nlohmann::json& v = inputs.at(key);
       return v.is_string() ? INFINITY : v.get<double>();
     };
-    const std::string trial = "trial " + std::to_string(index) + " " + inputs.dump();
+    const std::string trial = "trial " + std::to_string(index) + " " + json_text(inputs);
     try {
       o.scenario = parse_scenario(text("scenario"), "scenario");
       o.shape = parse_shape_option(text("fingertip"), "fingertip");
@@ -299,12 +299,12 @@ void check_sweep(const SweepSpec& spec) {
                     .first;
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(spec.source.string() + ": trial " + std::to_string(trial.index) + " " +
-                                    trial.inputs.dump() + ": " + e.what());
+                                    json_text(trial.inputs) + ": " + e.what());
       }
     }
     if (!(resolved.grip_force <= limit->second))
       throw std::invalid_argument(spec.source.string() + ": trial " + std::to_string(trial.index) + " " +
-                                  trial.inputs.dump() + ": grip_force: must be <= " + exact_number(limit->second) +
+                                  json_text(trial.inputs) + ": grip_force: must be <= " + exact_number(limit->second) +
                                   " N, the gripper's <limit effort> (got " + exact_number(resolved.grip_force) + ")");
   }
 }

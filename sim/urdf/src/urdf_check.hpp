@@ -5,8 +5,8 @@
 // leaks on a joint cycle; so everything it would drop or misread is refused here first.
 //
 // Refused, each with one message "<source>:<line>: <link or joint '<name>'>: <problem>":
-//   - text that is not UTF-8, or with an '&' that starts no entity reference (urdfdom's TinyXML 1
-//     would read another document than this check: xml_entities.hpp);
+//   - text that is not UTF-8, an '&' that starts no entity reference, a '<' followed by white
+//     space (urdfdom's TinyXML 1 would read another document than this check: xml_entities.hpp);
 //   - no <robot> root; a link or joint without a name, or a name used twice;
 //   - any number (origin xyz / rpy, inertial mass and inertia, box size, cylinder radius and
 //     length, sphere radius, mesh scale, joint axis, limit, mimic, dynamics, safety_controller,

@@ -43,6 +43,10 @@ std::size_t end_of_unprocessed_markup(std::string_view text, std::size_t i) {
   return i;
 }
 
+long line_of(std::string_view text, std::size_t i) {
+  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+}
+
 }  // namespace
 
 void require_known_entities(const std::string& xml_text, const std::string& source) {
@@ -55,9 +59,13 @@ void require_known_entities(const std::string& xml_text, const std::string& sour
         i = end;
         continue;
       }
+      // An element's name follows '<' at once. TinyXML2 skips white space there and reads
+      // "< axis .../>" as <axis>, TinyXML 1 takes it as text and drops the element.
+      if (i + 1 < text.size() && std::isspace(static_cast<unsigned char>(text[i + 1])))
+        throw std::invalid_argument(source + ":" + std::to_string(line_of(text, i)) +
+                                    ": '<' followed by white space (an element's name follows '<' at once)");
     } else if (text[i] == '&' && entity_reference_length(text, i) == 0) {
-      const long line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n');
-      throw std::invalid_argument(source + ":" + std::to_string(line) +
+      throw std::invalid_argument(source + ":" + std::to_string(line_of(text, i)) +
                                   ": '&' that starts no XML entity reference (write &amp; for '&')");
     }
     ++i;

@@ -26,6 +26,10 @@ nlohmann::json json_number(double value);
 // The inverse, for tests and consumers: a JSON number, or "inf" / "-inf".
 double number_from_json(const nlohmann::json& value);
 
+// JSON text on one line, as nlohmann::json::dump() but with bytes that are not UTF-8 replaced by
+// U+FFFD instead of throwing (text from a user's file, in a message or an output line).
+std::string json_text(const nlohmann::json& value);
+
 // Shortest round-trip text ("%.17g"), "inf" / "-inf" for infinities (CSV and plain text).
 std::string exact_number(double value);
 // Fixed-point with `decimals` digits, for aligned text tables; "inf" for infinity.
