@@ -5,7 +5,7 @@
 #   sweep_spec_fuzz   a sweep spec through read_sweep_spec (sweep_spec_fuzz.cpp)
 # Seeds are in corpus/<target>/, dictionaries in <target>.dict. Run one by hand on a scratch copy
 # of its seeds, so that the corpus in the repository stays as it is:
-#   cp -r tests/fuzz/corpus/cli_fuzz /tmp/cli && build-fuzz/tests/fuzz/cli_fuzz /tmp/cli \
+#   cp -r tests/fuzz/corpus/cli_fuzz /tmp/cli && build-sanitize/tests/fuzz/cli_fuzz /tmp/cli \
 #     -dict=tests/fuzz/cli_fuzz.dict -max_total_time=60
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SOFTFINGER_FUZZ=ON needs clang (libFuzzer is part of clang), but the C++ "

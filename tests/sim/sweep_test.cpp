@@ -160,8 +160,11 @@ grip_force: [2, 3.5, 5]
 TEST(Sweep, RowsDoNotDependOnTheNumberOfThreadsAndMatchSimulate) {
   TemporaryDirectory dir;
   const auto spec = write(dir, "hold.yaml", kHoldSweep);
-  const CliResult one = run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "one").string(), "--jobs", "1"});
-  const CliResult two = run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "two").string(), "--jobs", "2"});
+  const auto sweep = [&](const char* output, const char* jobs) {
+    return run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / output).string(), "--jobs", jobs});
+  };
+  const CliResult one = sweep("one", "1");
+  const CliResult two = sweep("two", "2");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_THAT(one.out, HasSubstr("6 trials (6 run, 0 already done)"));

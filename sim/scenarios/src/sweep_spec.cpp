@@ -174,7 +174,8 @@ class SpecReader {
   std::vector<nlohmann::json> range(const nlohmann::json& r, const Axis& axis, const std::string& key) const {
     if (!axis.numeric) fail(key, "a range needs a numeric axis");
     for (const auto& [name, value] : r.items())
-      if (name != "from" && name != "to" && name != "count") fail(key, "unknown range key '" + name + "' (expected from, to, count)");
+      if (name != "from" && name != "to" && name != "count")
+        fail(key, "unknown range key '" + name + "' (expected from, to, count)");
     if (!r.contains("from") || !r.contains("to") || !r.contains("count")) fail(key, "a range needs from, to and count");
     const nlohmann::json from = r["from"], to = r["to"], count = r["count"];
     if (!from.is_number() || !to.is_number()) fail(key, "range from and to must be numbers");
@@ -182,7 +183,8 @@ class SpecReader {
       fail(key, "range count must be a whole number (got " + json_text(count) + ")");
     const double n = count.get<double>();
     if (n < 1) fail(key, "an empty range (count " + json_text(count) + ")");
-    if (n > 1e6) fail(key, "range count above 1000000 (got " + json_text(count) + ")");
+    if (n > double(kMaxTrials))
+      fail(key, "range count above " + std::to_string(kMaxTrials) + " (got " + json_text(count) + ")");
     const double a = from.get<double>(), b = to.get<double>();
     if (!std::isfinite(a) || !std::isfinite(b)) fail(key, "range from and to must be finite");
     std::vector<nlohmann::json> out;

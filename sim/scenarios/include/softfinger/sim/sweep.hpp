@@ -16,9 +16,9 @@
 //   iterations     Bullet solver iterations, 1 to 10000
 //   dt             time step (s), 1e-5 to 0.02
 //   mu, k, mass (kg), offset (m), grip_force (N): as `softfinger simulate`'s options
-// An axis left out takes the scenario's default. At most 100,000 trials in all. "trials": a list of such objects, each a grid of
-// its own merged over the top-level axes (a list of grids instead of one). "name" and
-// "description" are free text. Anything else is refused.
+// An axis left out takes the scenario's default. "trials": a list of such objects, each a grid
+// of its own merged over the top-level axes (a list of grids instead of one). "name" and
+// "description" are free text. Anything else is refused. At most 100,000 trials in all.
 //
 // Trials are numbered 0, 1, ... in expansion order: the grids in order, and in each the product of
 // its axes in the order above with grip_force varying fastest.
