@@ -1,21 +1,66 @@
 #include "softfinger/plugin/grasp_block.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "pivoted_ldlt.hpp"
 
 namespace softfinger::plugin {
 
+// H_s^+ from H_s's rank-revealing factor (pivoted_ldlt.hpp): P H_s P^T = B D B^T, with B the
+// first r columns of L (full column rank) and D their pivots, once the pivots below 1e-6 of the
+// first are dropped. Then H_s^+ = P^T X D^-1 X^T P with X = B (B^T B)^-1, the pseudo-inverse of a
+// full-rank factorisation. It costs a few hundred multiplications for two patches, a tenth of an
+// eigendecomposition, and gives the same matrix wherever the dropped pivots are the ones an
+// eigenvalue cut-off would drop: the grasp's internal twist is null to rounding (1e-12 of the
+// largest eigenvalue in grasp_block_test.cpp), the softest real mode is far above the cut-off.
 void GraspBlock::prepare(const Matrix& H, const Vector& scale) {
   rows = int(H.rows());
   effective_mass = H;
-  const Vector s = scale.cwiseSqrt();
-  const Matrix scaled = s.asDiagonal() * H * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(0.5 * (scaled + scaled.transpose()));
-  const Vector& values = eigen.eigenvalues();
-  const double largest = values.cwiseAbs().maxCoeff();
-  Vector inverse_values(rows);
-  for (int i = 0; i < rows; ++i) inverse_values(i) = values(i) > 1e-6 * largest ? 1.0 / values(i) : 0.0;
-  const Matrix& V = eigen.eigenvectors();
-  sharing = s.asDiagonal() * (V * inverse_values.asDiagonal() * V.transpose()) * s.asDiagonal();
+  const int n = rows;
+  double s[kMaxRows];
+  for (int i = 0; i < n; ++i) s[i] = std::sqrt(scale(i));
+  // H_s's lower triangle, then its factor in place (the sizes are small: plain loops, no
+  // run-time-sized products).
+  double a[kMaxRows][kMaxRows];  // a[j][i]: column j
+  for (int j = 0; j < n; ++j)
+    for (int i = j; i < n; ++i) a[j][i] = s[i] * 0.5 * (H(i, j) + H(j, i)) * s[j];
+  int permutation[kMaxRows];
+  double pivot_inverse[kMaxRows];
+  const int r = detail::pivoted_ldlt(
+      n, [&a](int i, int j) -> double& { return a[j][i]; }, permutation, pivot_inverse, 1e-6);
+  const auto B = [&a](int i, int j) { return i == j ? 1.0 : (i > j ? a[j][i] : 0.0); };  // j < r
+  // Cholesky factor C of the Gram matrix B^T B (r x r, positive definite: B has full column rank).
+  double c[kMaxRows][kMaxRows];  // c[i][j], j <= i
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double sum = 0.0;
+      for (int k = std::max(i, j); k < n; ++k) sum += B(k, i) * B(k, j);
+      for (int k = 0; k < j; ++k) sum -= c[i][k] * c[j][k];
+      c[i][j] = i == j ? std::sqrt(sum) : sum / c[j][j];
+    }
+  // X = B (B^T B)^-1, row by row: X_k^T solves C C^T x = B_k^T (B's row k).
+  double x[kMaxRows][kMaxRows];  // x[k][j]
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < r; ++i) {
+      double sum = B(k, i);
+      for (int j = 0; j < i; ++j) sum -= c[i][j] * x[k][j];
+      x[k][i] = sum / c[i][i];
+    }
+    for (int i = r - 1; i >= 0; --i) {
+      double sum = x[k][i];
+      for (int j = i + 1; j < r; ++j) sum -= c[j][i] * x[k][j];
+      x[k][i] = sum / c[i][i];
+    }
+  }
+  // S P^T X D^-1 X^T P S.
+  sharing.resize(n, n);
+  for (int p = 0; p < n; ++p)
+    for (int q = 0; q < n; ++q) {
+      double sum = 0.0;
+      for (int j = 0; j < r; ++j) sum += x[p][j] * pivot_inverse[j] * x[q][j];
+      sharing(permutation[p], permutation[q]) = s[permutation[p]] * sum * s[permutation[q]];
+    }
 }
 
 GraspBlock::Vector GraspBlock::stick(const Vector& impulse, const Vector& twist) const {

@@ -244,9 +244,85 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
       ++patch.row_count;
     }
   }
+  drop_patch_friction_rows(info);
   gather_grasps();
   for (Patch& patch : patches_) prepare_patch(patch, info);
   prepare_grasps(info);
+  take_over_chains();
+}
+
+// The support chains' rows are solved exactly by their carries, once an iteration (each block
+// that shares a chain adds its load to the pending carry, and an iteration ends with it). From the
+// second iteration on, Bullet's own sweep of those rows would only redo, row by row, what the
+// last carry left exact, so it skips them: a row is solved in the iterations below its
+// m_overrideNumSolverIterations, here 1. The first sweep keeps them because of the rows that push
+// on the chain from outside it: a finger's force drive applies its whole setpoint impulse in that
+// sweep, and Bullet's chain rows pass it on to the fingertips before the contact rows are solved.
+// Skipped there too, the contacts of the first iteration see fingertips that are not pushed yet;
+// measured at 10 iterations of 4 ms, the pivot onset then moved from +0.01 % to +0.32 % of the
+// prediction (hemisphere), and to +1.3 % with the rows in random order (hemicylinder).
+// Rows that two chains share are carried by both, each exactly: a Gauss-Seidel sweep over blocks.
+void SoftFingerSolver::take_over_chains() {
+  taken_chains_.clear();
+  const auto take = [&](const SupportChain& chain) {
+    if (chain.count == 0) return;
+    taken_chains_.push_back({&chain, -1});
+    for (int i = 0; i < chain.count; ++i) {
+      btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[chain.rows[i]];
+      row.m_overrideNumSolverIterations = std::min(row.m_overrideNumSolverIterations, 1);
+    }
+  };
+  for (const Grasp& grasp : grasps_) take(grasp.chain);
+  for (const Patch& patch : patches_)
+    if (patch.support.shared == nullptr) take(patch.support.own);
+}
+
+// Bullet gives every contact point its friction rows, and a patch's points get them with a zero
+// friction coefficient: bounds of zero, so they never apply an impulse, yet each would be solved
+// in every iteration (two rows a point). They are taken out of the friction pool. The points'
+// m_frictionIndex, which Bullet reads to write the lateral impulses back to the manifold, then
+// names the pool's last rows: one of the patches' own zero rows per direction, kept. Not with
+// SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS, where Bullet finds a contact's friction
+// rows by the contact's position rather than by m_frictionIndex.
+void SoftFingerSolver::drop_patch_friction_rows(const btContactSolverInfo& info) {
+  if (friction_ == ContactFriction::native || patches_.empty() ||
+      (info.m_solverMode & SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS))
+    return;
+  btAlignedObjectArray<btSolverConstraint>& friction = m_tmpSolverContactFrictionConstraintPool;
+  btAlignedObjectArray<btSolverConstraint>& contacts = m_tmpSolverContactConstraintPool;
+  const int directions = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) ? 2 : 1;
+  constexpr int kDropped = -1;
+  const int old_size = friction.size();
+  std::vector<int>& new_index = friction_row_index_;  // of each row in the compacted pool
+  new_index.assign(std::size_t(old_size), 0);
+  for (const Patch& patch : patches_)
+    for (int i = 0; i < patch.row_count; ++i)
+      for (int d = 0; d < directions; ++d)
+        new_index[std::size_t(contacts[patch.rows[i]].m_frictionIndex + d)] = kDropped;
+  // A warm start that Bullet applied on a dropped row (the point's lateral impulse of a step
+  // solved with Bullet's friction) is taken back: the row would have been clamped to zero.
+  for (int j = 0; j < old_size; ++j)
+    if (new_index[std::size_t(j)] == kDropped && friction[j].m_appliedImpulse != 0)
+      apply_row_impulse(friction[j], m_tmpSolverBodyPool, -friction[j].m_appliedImpulse);
+  btSolverConstraint zero_rows[2];
+  const int first_patch_row = contacts[patches_.front().rows[0]].m_frictionIndex;
+  for (int d = 0; d < directions; ++d) {
+    zero_rows[d] = friction[first_patch_row + d];
+    zero_rows[d].m_appliedImpulse = 0;
+  }
+  int size = 0;
+  for (int j = 0; j < old_size; ++j) {
+    if (new_index[std::size_t(j)] == kDropped) continue;
+    if (size != j) friction[size] = friction[j];
+    new_index[std::size_t(j)] = size++;
+  }
+  const int zero_index = size;
+  for (int d = 0; d < directions; ++d) friction[size++] = zero_rows[d];
+  friction.resize(size);
+  for (int c = 0; c < contacts.size(); ++c) {
+    const int old_index = contacts[c].m_frictionIndex;
+    contacts[c].m_frictionIndex = new_index[std::size_t(old_index)] == kDropped ? zero_index : new_index[std::size_t(old_index)];
+  }
 }
 
 // The patches that share a movable object, and the joint rows behind their fingertips.
@@ -302,13 +378,15 @@ void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
       }
     }
     if (grasp.chain.count > 0) {
+      // Each patch's G and G A^-1 were formed with the grasp's chain by prepare_patch.
       grasp.coupling.resize(3 * k, grasp.chain.count);
+      grasp.response.resize(3 * k, grasp.chain.count);
       for (int i = 0; i < k; ++i) {
-        const Patch& p = patches_[grasp.patches[i]];
-        grasp.coupling.middleRows<3>(3 * i) = grasp.chain.coupling(p.solver_body_fingertip, fingertip_jacobian(p));
+        const PatchSupport& support = patches_[grasp.patches[i]].support;
+        grasp.coupling.middleRows<3>(3 * i) = support.coupling;
+        grasp.response.middleRows<3>(3 * i) = support.response;
       }
-      grasp.response = grasp.coupling * grasp.chain.inverse;
-      H -= grasp.response * grasp.coupling.transpose();
+      H.noalias() -= grasp.response * grasp.coupling.transpose();
     }
     // The even share is weighted by the limits at the step's start (warm-started normal impulse);
     // without a normal impulse yet, any positive weights do: no patch can stick then.
@@ -506,17 +584,16 @@ void SoftFingerSolver::prepare_chained_normal(Patch& patch) {
   const SupportChain& chain = patch.support.chain();
   if (!joint_coupling_ || chain.count == 0 || patch.row_count == 0) return;
   const int n = patch.row_count;
+  RowSide sides[kMaxPatchPoints][2];
+  for (int i = 0; i < n; ++i) row_sides(m_tmpSolverContactConstraintPool[patch.rows[i]], m_tmpSolverBodyPool, sides[i]);
   double mean_mass = 0.0;
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < n; ++k)
-      mean_mass += row_pair_coupling(m_tmpSolverContactConstraintPool[patch.rows[i]],
-                                     m_tmpSolverContactConstraintPool[patch.rows[k]], m_tmpSolverBodyPool);
+    for (int k = 0; k < n; ++k) mean_mass += row_pair_coupling(sides[i], sides[k]);
   mean_mass /= double(n * n);
   patch.normal_coupling = SupportChain::Vector::Zero(chain.count);
-  for (int i = 0; i < n; ++i)
-    patch.normal_coupling += chain.coupling_to(m_tmpSolverContactConstraintPool[patch.rows[i]], m_tmpSolverBodyPool);
+  for (int i = 0; i < n; ++i) patch.normal_coupling += chain.coupling_to(sides[i]);
   patch.normal_coupling /= double(n);
-  patch.normal_response = chain.inverse * patch.normal_coupling;
+  patch.normal_response = chain.solve(patch.normal_coupling);
   const double chained_mass = mean_mass - patch.normal_coupling.dot(patch.normal_response);
   if (!(chained_mass > 1e-9 * mean_mass)) return;
   patch.normal_inverse_mass = 1.0 / chained_mass;
@@ -547,6 +624,8 @@ SupportChain::Vector& SoftFingerSolver::chain_error(const SupportChain& chain) {
     carry_pending();
     pending_.chain = &chain;
     pending_.error = chain.residual(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+    for (TakenChain& taken : taken_chains_)
+      if (taken.chain == &chain) taken.carried_in = iteration_;
   }
   return pending_.error;
 }
@@ -702,6 +781,7 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
                                                 const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   double residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
       iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+  iteration_ = iteration;
   for (Patch& patch : patches_) solve_chained_normal(patch);
   for (Patch& patch : patches_) patch.held = false;
   for (Grasp& grasp : grasps_) {
@@ -727,6 +807,9 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
     // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
     residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
   }
+  // Every chain is carried once an iteration, also when no block of it needed its residual.
+  for (const TakenChain& taken : taken_chains_)
+    if (taken.carried_in != iteration) chain_error(*taken.chain);
   carry_pending();
   return btScalar(residual);
 }
@@ -815,6 +898,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
   }
   patches_.clear();
   grasps_.clear();
+  taken_chains_.clear();
   return btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, info);
 }
 

@@ -2,9 +2,10 @@
 
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+
+#include "pivoted_ldlt.hpp"
 
 namespace softfinger::plugin {
 namespace {
@@ -66,10 +67,13 @@ double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectAr
          (double(row.m_cfm) * double(row.m_appliedImpulse) - double(row.m_rhs)) / double(row.m_jacDiagABInv);
 }
 
-namespace {
+void row_sides(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, RowSide (&sides)[2]) {
+  sides[0] = row_side(row, bodies, true);
+  sides[1] = row_side(row, bodies, false);
+}
 
 // sum over the sides of two rows that act on the same body of J_i . M^-1 J_j^T.
-double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
+double row_pair_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
   double sum = 0.0;
   for (const RowSide& si : i)
     for (const RowSide& sj : j)
@@ -77,20 +81,9 @@ double row_coupling(const RowSide (&i)[2], const RowSide (&j)[2]) {
   return sum;
 }
 
-}  // namespace
-
-double row_pair_coupling(const btSolverConstraint& i, const btSolverConstraint& j,
-                         const btAlignedObjectArray<btSolverBody>& bodies) {
-  const RowSide si[2] = {row_side(i, bodies, true), row_side(i, bodies, false)};
-  const RowSide sj[2] = {row_side(j, bodies, true), row_side(j, bodies, false)};
-  return row_coupling(si, sj);
-}
-
-SupportChain::Vector SupportChain::coupling_to(const btSolverConstraint& row,
-                                               const btAlignedObjectArray<btSolverBody>& bodies) const {
-  const RowSide s[2] = {row_side(row, bodies, true), row_side(row, bodies, false)};
+SupportChain::Vector SupportChain::coupling_to(const RowSide (&row)[2]) const {
   Vector c(count);
-  for (int j = 0; j < count; ++j) c(j) = row_coupling(sides[j], s);
+  for (int j = 0; j < count; ++j) c(j) = row_pair_coupling(sides[j], row);
   return c;
 }
 
@@ -134,37 +127,93 @@ void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_
   }
   if (count == 0) return;
 
-  for (int i = 0; i < count; ++i) {
-    sides[i][0] = row_side(joint_rows[rows[i]], bodies, true);
-    sides[i][1] = row_side(joint_rows[rows[i]], bodies, false);
+  for (int i = 0; i < count; ++i) row_sides(joint_rows[rows[i]], bodies, sides[i]);
+  build_delassus(joint_rows);
+  factorise();
+}
+
+// A = J_c M^-1 J_c^T + diag(c), in lower_. Rows couple only through the bodies
+// they share, so the sides are bucketed by body and only the pairs within a bucket are formed (a
+// body's own rows: at most a few joints' worth). Bullet's fixed point of a row, rhs = lambda cfm
+// + (J dv) jacDiagABInv, is J dv + (cfm / jacDiagABInv) lambda = rhs / jacDiagABInv: the CFM
+// term c. Each pair's coupling is the mean of J_i M^-1 J_j^T and J_j M^-1 J_i^T (the two differ
+// by rounding only), so A is symmetric as stored.
+void SupportChain::build_delassus(const btAlignedObjectArray<btSolverConstraint>& joint_rows) {
+  constexpr int kMaxSides = 2 * kMaxSupportRows;
+  int bucket_body[kMaxSides], head[kMaxSides], next[kMaxSides];
+  int buckets = 0;
+  for (int e = 2 * count - 1; e >= 0; --e) {
+    const RowSide& side = sides[e / 2][e % 2];
+    next[e] = -1;
+    if (side.body < 0 || side.response.isZero(0.0)) continue;  // fixed or static: no coupling
+    int b = 0;
+    while (b < buckets && bucket_body[b] != side.body) ++b;
+    if (b == buckets) {
+      bucket_body[buckets] = side.body;
+      head[buckets++] = -1;
+    }
+    next[e] = head[b];
+    head[b] = e;
   }
-  // A = J_c M^-1 J_c^T + diag(c): rows couple through the bodies they share. Bullet's fixed
-  // point of a row, rhs = lambda cfm + (J dv) jacDiagABInv, is J dv + (cfm / jacDiagABInv)
-  // lambda = rhs / jacDiagABInv: the CFM term c.
-  Matrix A = Matrix::Zero(count, count);
+  for (int j = 0; j < count; ++j)
+    for (int i = j; i < count; ++i) lower_[j][i] = 0.0;
+  for (int b = 0; b < buckets; ++b) {
+    for (int e = head[b]; e >= 0; e = next[e]) {
+      const RowSide& se = sides[e / 2][e % 2];
+      lower(e / 2, e / 2) += se.jacobian.dot(se.response);
+      for (int f = next[e]; f >= 0; f = next[f]) {
+        const RowSide& sf = sides[f / 2][f % 2];
+        const double c = 0.5 * (se.jacobian.dot(sf.response) + sf.jacobian.dot(se.response));
+        const int i = e / 2, j = f / 2;
+        if (i == j)
+          lower(i, i) += 2.0 * c;  // a row with both sides on one body
+        else
+          lower(std::max(i, j), std::min(i, j)) += c;
+      }
+    }
+  }
   for (int i = 0; i < count; ++i) {
-    for (int j = 0; j < count; ++j) A(i, j) = row_coupling(sides[i], sides[j]);
     const btSolverConstraint& row = joint_rows[rows[i]];
-    A(i, i) += double(row.m_cfm) / double(row.m_jacDiagABInv);
+    lower(i, i) += double(row.m_cfm) / double(row.m_jacDiagABInv);
   }
-  A = 0.5 * (A + A.transpose());
-  // A^-1 from A = P^T L D L^T P, with the pivots of redundant rows (a coupling that repeats a
-  // lock; D_i below 1e-10 of the largest) taken as zero: the least-squares impulses, which change
-  // nothing that can move. A regularisation of A instead would leave the fingertips a compliance
-  // of its size, and with it a stiffness of the grasp's internal twist (grasp_block.hpp).
-  const Eigen::LDLT<Matrix> factor(A);
-  double largest = 0.0;
-  for (int i = 0; i < count; ++i) largest = std::max(largest, std::abs(factor.vectorD()(i)));
-  Vector d_inverse(count);
-  for (int i = 0; i < count; ++i) {
-    const double pivot = factor.vectorD()(i);
-    d_inverse(i) = pivot > 1e-10 * largest ? 1.0 / pivot : 0.0;
+}
+
+// P A P^T = L D L^T (pivoted_ldlt.hpp), with pivots below 1e-10 of the first taken as zero:
+// redundant rows (a coupling that repeats a lock). A^+ b then gives the least-squares impulses,
+// which change nothing that can move. A regularisation of A instead would leave the fingertips a
+// compliance of its size, and with it a stiffness of the grasp's internal twist (grasp_block.hpp).
+void SupportChain::factorise() {
+  const int n = count;
+  detail::pivoted_ldlt(
+      n, [this](int i, int j) -> double& { return lower_[j][i]; }, permutation_, pivot_inverse_, 1e-10);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < i; ++k) by_row_[i][k] = lower(i, k);
+}
+
+SupportChain::Vector SupportChain::solve(const Vector& b) const {
+  const int n = count;
+  double y[kMaxSupportRows];
+  for (int k = 0; k < n; ++k) y[k] = b(permutation_[k]);
+  for (int k = 0; k < n; ++k) {  // L z = P b, column by column
+    const double* column = lower_[k];
+    const double y_k = y[k];
+    for (int i = k + 1; i < n; ++i) y[i] -= column[i] * y_k;
   }
-  Matrix x = factor.transpositionsP() * Matrix::Identity(count, count);
-  factor.matrixL().solveInPlace(x);
-  x = d_inverse.asDiagonal() * x;
-  factor.matrixU().solveInPlace(x);
-  inverse = factor.transpositionsP().transpose() * x;
+  for (int k = 0; k < n; ++k) y[k] *= pivot_inverse_[k];
+  for (int i = n - 1; i > 0; --i) {  // L^T x' = D^+ z, by the rows of L
+    const double* row = by_row_[i];
+    const double x_i = y[i];
+    for (int k = 0; k < i; ++k) y[k] -= row[k] * x_i;
+  }
+  Vector x(n);
+  for (int k = 0; k < n; ++k) x(permutation_[k]) = y[k];
+  return x;
+}
+
+SupportChain::Coupling SupportChain::solve_rows(const Coupling& m) const {
+  Coupling out(3, count);
+  for (int r = 0; r < 3; ++r) out.row(r) = solve(m.row(r).transpose()).transpose();
+  return out;
 }
 
 SupportChain::Coupling SupportChain::coupling(int fingertip_body,
@@ -186,7 +235,7 @@ Eigen::Matrix3d PatchSupport::prepare(const btAlignedObjectArray<btSolverConstra
   const SupportChain& c = chain();
   if (c.count == 0) return Eigen::Matrix3d::Zero();
   coupling = c.coupling(fingertip_body, fingertip_jacobian);
-  response = coupling * c.inverse;
+  response = c.solve_rows(coupling);
   return response * coupling.transpose();
 }
 
@@ -200,8 +249,7 @@ SupportChain::Vector SupportChain::residual(const btAlignedObjectArray<btSolverC
 void SupportChain::carry(btAlignedObjectArray<btSolverConstraint>& joint_rows,
                          btAlignedObjectArray<btSolverBody>& bodies, const Vector& load) const {
   if (count == 0) return;
-  Vector change(count);
-  change.noalias() = -(inverse * load);
+  const Vector change = -solve(load);
   for (int i = 0; i < count; ++i) apply_row_impulse(joint_rows[rows[i]], bodies, btScalar(change(i)));
 }
 

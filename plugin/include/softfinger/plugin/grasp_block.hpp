@@ -18,8 +18,9 @@
 //
 // which with S = diag(sqrt F_i, sqrt F_i, sqrt M_i) and H_s = S H S is
 //
-//     P' = S H_s^+ S (H P - w)          (H_s^+: pseudo-inverse, eigenvalues below 1e-6 of the
-//                                         largest taken as zero)
+//     P' = S H_s^+ S (H P - w)          (H_s^+: pseudo-inverse, from a pivoted L D L^T of H_s
+//                                         whose pivots below 1e-6 of the first are taken as
+//                                         zero: the directions the grasp leaves free)
 //
 // For identical fingertips this is the symmetric share; in general it keeps the patches at equal
 // fractions of their limits in the loop's free direction. The caller applies P' only if every

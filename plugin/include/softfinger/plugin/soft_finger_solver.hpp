@@ -295,6 +295,12 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   };
   SupportChain::Vector& chain_error(const SupportChain& chain);
   void carry_pending();
+  void take_over_chains();
+  void drop_patch_friction_rows(const btContactSolverInfo& info);
+  struct TakenChain {
+    const SupportChain* chain;
+    int carried_in;  // the last iteration whose carry included it
+  };
 
   btDiscreteDynamicsWorld* world_ = nullptr;
   bool joint_coupling_ = true;
@@ -306,6 +312,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   std::vector<PatchReport> reports_;       // this step
   std::vector<WarmStart> warm_previous_, warm_next_;
   PendingCarry pending_;
+  std::vector<TakenChain> taken_chains_;  // the chains of this solveGroup call, whose rows Bullet skips
+  int iteration_ = -1;                     // the iteration being solved
+  std::vector<int> friction_row_index_;    // drop_patch_friction_rows' scratch, capacity kept
 };
 
 }  // namespace softfinger::plugin

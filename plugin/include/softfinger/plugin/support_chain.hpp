@@ -49,9 +49,10 @@ void apply_row_impulse(btSolverConstraint& row, btAlignedObjectArray<btSolverBod
 // bias and CFM: zero where Bullet's own solve of the row would change nothing; the row's own
 // update would be -error * m_jacDiagABInv.
 double row_velocity_error(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies);
-// J_i M^-1 J_j^T of two of Bullet's rows (through the bodies they share).
-double row_pair_coupling(const btSolverConstraint& i, const btSolverConstraint& j,
-                         const btAlignedObjectArray<btSolverBody>& bodies);
+// The two sides (A, B) of one of Bullet's rows.
+void row_sides(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies, RowSide (&sides)[2]);
+// J_i M^-1 J_j^T of two of Bullet's rows, from their sides (through the bodies they share).
+double row_pair_coupling(const RowSide (&i)[2], const RowSide (&j)[2]);
 
 struct SupportChain {
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSupportRows, 1>;
@@ -61,7 +62,6 @@ struct SupportChain {
   int count = 0;
   int rows[kMaxSupportRows];  // indices into Bullet's non-contact row pool
   RowSide sides[kMaxSupportRows][2];
-  Matrix inverse;             // A^-1
 
   // Finds the chain of the fingertips' solver bodies (never crossing the object's) among
   // Bullet's joint rows of this solve, breadth first from the fingertips, and factorises A.
@@ -69,12 +69,17 @@ struct SupportChain {
               const btAlignedObjectArray<btSolverBody>& bodies, const int* fingertip_bodies,
               int fingertip_count, int object_body);
 
+  // A^+ b: A^-1 b, with the redundant rows' pivots taken as zero (see gather).
+  Vector solve(const Vector& b) const;
+  // (A^+ M^T)^T = M A^+ for a patch's three rows M (A is symmetric).
+  Coupling solve_rows(const Coupling& m) const;
+
   // G for the patch rows of one fingertip, from the patch's Jacobian on the fingertip J_f
   // (patch_jacobian, patch_block.hpp), entered with the sign it has in the patch twist: minus.
   Coupling coupling(int fingertip_body, const Eigen::Matrix<double, 3, 6>& fingertip_jacobian) const;
 
   // J_c M^-1 J_r^T: how an impulse on another row r changes the chain rows' velocity errors.
-  Vector coupling_to(const btSolverConstraint& row, const btAlignedObjectArray<btSolverBody>& bodies) const;
+  Vector coupling_to(const RowSide (&row)[2]) const;
 
   // r_c: each row's velocity error (m/s or rad/s along its Jacobian) at the bodies' current
   // velocities, including its bias and CFM (zero when Bullet's own row solve would change
@@ -86,6 +91,20 @@ struct SupportChain {
   // r_c + G^T dp for a patch change dp.
   void carry(btAlignedObjectArray<btSolverConstraint>& joint_rows, btAlignedObjectArray<btSolverBody>& bodies,
              const Vector& load) const;
+
+ private:
+  void build_delassus(const btAlignedObjectArray<btSolverConstraint>& joint_rows);
+  void factorise();
+
+  // A's lower triangle (column j from its diagonal down: lower_[j][i] = A_ij, i >= j), then its
+  // factor P A P^T = L D L^T in place: L's strict lower triangle (unit diagonal) in the permuted
+  // order; by_row_ holds L by rows (by_row_[i][k] = L_ik, k < i), so that both triangular solves
+  // run along contiguous memory; D^+ in pivot_inverse_, P as the row each position took.
+  double& lower(int i, int j) { return lower_[j][i]; }  // i >= j
+  double lower_[kMaxSupportRows][kMaxSupportRows];
+  double by_row_[kMaxSupportRows][kMaxSupportRows];
+  double pivot_inverse_[kMaxSupportRows];
+  int permutation_[kMaxSupportRows];
 };
 
 // One patch with its chain: G, G A^-1 and the Schur term G A^-1 G^T. The chain is its own, or
