@@ -10,6 +10,7 @@ packages=(
   libbullet-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev
   libassimp-dev libbullet-extras-dev libyaml-cpp-dev
   gnuplot-nox
+  slurm-wlm munge   # the Slurm test starts its own munged, slurmctld and slurmd
 )
 missing=()
 for p in "${packages[@]}"; do

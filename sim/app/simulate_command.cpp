@@ -40,7 +40,7 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.shape = sim::parse_shape_option(o.fingertip, "--fingertip");
   s.urdf_dir = softfinger::sim::urdf_directory();
   if (!o.urdf.empty()) s.gripper_urdf = o.urdf;
-  if (!o.object.empty()) s.object = sim::parse_grasp_object(o.object, "--object");
+  if (!o.object.empty()) s.object = sim::parse_scenario_object(o.object, "--object");
   s.grip_force = o.grip_force;
   s.mu = o.mu;
   s.k = o.k;
@@ -80,7 +80,8 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--urdf", options->urdf,
                       "Gripper URDF (default: urdf/gripper_<fingertip>.urdf)");
   command->add_option("--object", options->object,
-                      "box, cylinder or bar (default: bar for pivot and wrist-rotate, else box)");
+                      "box, cylinder, bar (default: bar for pivot and wrist-rotate, else box), or a URDF "
+                      "object file (ending in .urdf or holding a '/'; relative to the current directory)");
   command->add_option("--grip-force", options->grip_force,
                       "Grip force per fingertip (N, > 0, at most the gripper's <limit effort>: 20 N in urdf/): the set force, or where a ramp starts");
   command->add_option("--mu", options->mu, "Friction coefficient, 0 <= mu <= 10 (default: the URDF's)");
@@ -88,7 +89,8 @@ void setup_simulate(CLI::App& parent) {
                       "Pressure shape factor, 0.1 <= k <= inf (default: the URDF's)");
   command->add_option("--mass", options->mass, "Object mass (kg, > 0, default: the URDF's)");
   command->add_option("--offset", options->offset,
-                      "Bar only: centre of mass from the grip point (m, within +-0.14, default 0.02)");
+                      "Bar, or a URDF object in hold, pivot or wrist-rotate: centre of mass from the grip point "
+                      "(m, the bar within +-0.14; default 0.02 in pivot and wrist-rotate)");
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
   softfinger::app::add_solver_options(*command, options->solver);

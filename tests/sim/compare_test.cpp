@@ -271,7 +271,7 @@ TEST(CompareCli, RefusesBadArguments) {
 }
 
 // The settings before the joint coupling (100 iterations, patches solved alone) stay within 1 %
-// of the model too (measured: release +0.13 % and +0.04 %, pivot -0.51 % and -0.65 %,
+// of the model too (measured: release +0.00 % and -0.01 %, pivot -0.28 % and -0.57 %,
 // wrist-rotate -0.19 % and -0.47 %), and the JSON says what it ran with.
 TEST(CompareCli, AtHundredIterationsWithoutTheJointCoupling) {
   const CliResult r =

@@ -157,6 +157,21 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
                   std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/malformed.urdf"},
                  "malformed.urdf"},
+        // Object files: pivot's default offset of 20 mm is beyond the 50 mm box's reach (15 mm);
+        // release grips an object file at its centre of mass; too wide for the open gripper; no
+        // collision to grip.
+        BadInput{{"--scenario", "pivot", "--fingertip", "hemisphere", "--object",
+                  std::string(SOFTFINGER_URDF_DIR) + "/box.urdf"},
+                 "--offset"},
+        BadInput{{"--scenario", "release", "--fingertip", "hemisphere", "--object",
+                  std::string(SOFTFINGER_URDF_DIR) + "/box.urdf", "--offset", "0.01"},
+                 "--offset"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object",
+                  std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/object_too_wide.urdf"},
+                 "--object"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object",
+                  std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/object_without_collision.urdf"},
+                 "--object"},
         // The shape asked for must be the URDF's (it used to simulate the URDF's silently).
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
                   std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemicylinder.urdf"},
@@ -198,6 +213,56 @@ TEST(SimulateCli, PredictsOnTheFingertipsLimitSurfaceAndShowsTheOther) {
   EXPECT_EQ(bad.exit_code, 2);
   ASSERT_EQ(bad.error_lines().size(), 1u) << bad.err;
   EXPECT_NE(bad.err.find("--limit-surface"), std::string::npos) << bad.err;
+}
+
+// --object takes a URDF object file as well as a built-in name: urdf/box.urdf by its path (absolute,
+// and relative to the current directory) gives the run that `--object box` gives, to the last digit,
+// and the report names the file.
+TEST(SimulateCli, AnObjectFileGivesTheSameRunAsItsBuiltInName) {
+  const auto box = std::filesystem::path(SOFTFINGER_URDF_DIR) / "box.urdf";
+  const std::string relative = std::filesystem::relative(box).string();
+  ASSERT_FALSE(std::filesystem::path(relative).is_absolute());
+  for (const char* scenario : {"release", "hold"}) {
+    const auto simulate = [&](const std::string& object) {
+      const CliResult r = run_softfinger({"simulate", "--scenario", scenario, "--fingertip", "hemicylinder",
+                                          "--object", object, "--format", "json"});
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+    };
+    nlohmann::json by_name = simulate("box");
+    ASSERT_FALSE(by_name.empty());
+    EXPECT_EQ(by_name["object"]["name"], "box");
+    by_name.erase("wall_s");
+    for (const std::string& file : {box.string(), relative}) {
+      nlohmann::json by_file = simulate(file);
+      ASSERT_FALSE(by_file.empty());
+      EXPECT_EQ(by_file["object"]["name"], file);
+      EXPECT_EQ(by_file["object_urdf"], file);
+      by_file.erase("wall_s");
+      by_file["object"]["name"] = "box";
+      by_file["object_urdf"] = by_name["object_urdf"];
+      EXPECT_EQ(by_file, by_name) << scenario << " " << file;
+    }
+    // The grasped width is the box's 50 mm across the grip axis (its URDF), its one link the grasped one.
+    EXPECT_NEAR(by_name["object"]["grasped_width"].get<double>(), 0.05, 1e-6);
+    EXPECT_EQ(by_name["object"]["grasped_link"], "box");
+    EXPECT_EQ(by_name["object"]["links"], 1);
+  }
+}
+
+// An object file that is missing, or that is not an object (not well-formed URDF; a gripper),
+// exits 2 with one line naming --object and the file.
+TEST(SimulateCli, AnObjectFileThatIsMissingOrNotAnObjectIsNamed) {
+  const std::string data = std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/";
+  for (const std::string& file : {std::string("missing_object.urdf"), data + "missing/box.urdf", data + "malformed.urdf",
+                                  std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf"}) {
+    const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--object", file});
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.err;
+    ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+    EXPECT_NE(r.err.find("--object: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
 }
 
 // A gripper whose fingers cannot close on the object (their travel limited to 1 mm) fails the

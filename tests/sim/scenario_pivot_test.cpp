@@ -58,5 +58,32 @@ TEST(Pivot, HemicylinderHoldsTheBarAtLowerGripForceByTheModelsFactor) {
       << "measured ratio " << measured << ", oracle " << predicted;
 }
 
+// urdf/bar.urdf given as a file (its own centre of mass 50 mm along x) is gripped 20 mm from its
+// centre of mass as the built-in bar is (whose centre of mass the scenario moves there instead): the
+// same weight, offset and inertia about the centre of mass, so the same prediction and onset.
+TEST(Pivot, ABarFileIsGrippedAtTheOffsetFromItsOwnCentreOfMass) {
+  for (const models::FingertipShape shape : kShapes) {
+    sim::ScenarioOptions o = scenario(sim::Scenario::pivot, shape);
+    o.object = sim::ScenarioObject::from_file(o.urdf_dir / "bar.urdf");
+    o.offset = 0.02;
+    const sim::ScenarioResult file = sim::run_scenario(o);
+    const sim::ScenarioResult builtin = run_pivot(shape, 0.02);
+    ASSERT_TRUE(file.slipped) << "no onset found";
+    EXPECT_EQ(outcome_of<sim::PivotOutcome>(file).predicted.onset_grip_force_N,
+              outcome_of<sim::PivotOutcome>(builtin).predicted.onset_grip_force_N);
+    const double onset = oracle_onset(shape, 0.02);
+    const double measured = onset_force(file);
+    std::printf("pivot bar file %s: file / built-in - 1 = %+.2e, file / oracle - 1 = %+.4f %%\n",
+                models::to_string(shape).data(), measured / onset_force(builtin) - 1.0,
+                100.0 * (measured / onset - 1.0));
+    // Measured: 0 (hemisphere) and +3.0e-5 (hemicylinder, one step of the slow ramp) from the
+    // built-in bar; bounded at 1e-4, about three times that.
+    EXPECT_NEAR(measured / onset_force(builtin), 1.0, 1e-4);
+    // Against the oracle as the built-in bar (PivotOnset at 20 mm): within the same bounds.
+    const double bound = shape == models::FingertipShape::hemicylinder ? 0.0055 : 0.0017;
+    EXPECT_NEAR(measured / onset, 1.0, bound) << "measured " << measured << " N, oracle " << onset << " N";
+  }
+}
+
 }  // namespace
 }  // namespace softfinger::test

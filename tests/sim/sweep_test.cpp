@@ -4,9 +4,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,6 +53,18 @@ std::string jsonl_without_wall_times(const std::string& jsonl) {
     out += row.dump() + "\n";
   }
   return out;
+}
+// The bytes of an output with each wall time replaced by "W": the CSV's last cell, every
+// "wall_s" of the JSON lines. Unlike the two above, which compare what the rows say, this
+// compares the files as written.
+std::string bytes_without_wall_times(const std::string& text, bool csv) {
+  if (csv) {
+    std::string out;
+    for (const std::string& line : lines_of(text)) out += line.substr(0, line.rfind(',')) + ",W\n";
+    return out;
+  }
+  static const std::regex wall_time(R"("wall_s":[^,}]*)");
+  return std::regex_replace(text, wall_time, "\"wall_s\":W");
 }
 
 TEST(SweepSpec, ExpandsTheGridInAxisOrderWithGripForceFastest) {
@@ -137,12 +154,50 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{"text_for_a_number", "scenario: hold\nfingertip: hemisphere\nmass: heavy\n", {"mass", "a number"}},
         BadSpec{"dt_too_large", "scenario: hold\nfingertip: hemisphere\ndt: 0.1\n", {"dt", "0.02"}},
         BadSpec{"not_yaml", "scenario: [hold\n", {"not YAML"}},
+        BadSpec{"missing_object_file", "scenario: hold\nfingertip: hemisphere\nobject: [box, nowhere/box.urdf]\n",
+                {"trial 1", "object: ", "nowhere/box.urdf", "no such file"}},
+        BadSpec{"object_file_not_an_object",
+                "scenario: hold\nfingertip: hemisphere\nobject: " SOFTFINGER_TEST_DATA_DIR "/urdf/malformed.urdf\n",
+                {"object: ", "malformed.urdf", "malformed XML"}},
         BadSpec{"not_utf8_name", "scenario: hold\nfingertip: hemi\xd2sphere\n", {"fingertip", "unknown shape"}},
         BadSpec{"too_many_trials",
                 "scenario: hold\nfingertip: hemisphere\nmu: {from: 0.1, to: 1, count: 100}\n"
                 "trials: [{mass: {from: 0.1, to: 1, count: 1000}}, {grip_force: [2, 3]}]\n",
                 {"100200 trials", "more than 100000"}}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// An object file in a spec is relative to the spec's folder; its trial is simulate's run of the
+// same file, and its row names the file.
+TEST(Sweep, AnObjectFileIsRelativeToTheSpecsFolder) {
+  TemporaryDirectory dir;
+  write(dir, "my_box.urdf", read_whole_file(std::filesystem::path(SOFTFINGER_URDF_DIR) / "box.urdf"));
+  const auto spec = write(dir, "objects.yaml", "scenario: release\nfingertip: hemisphere\nobject: [box, my_box.urdf]\n");
+  const sim::SweepSpec s = sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR);
+  ASSERT_EQ(s.trials.size(), 2u);
+  ASSERT_TRUE(s.trials[1].options.object.has_value());
+  EXPECT_EQ(s.trials[1].options.object->file(), dir.path() / "my_box.urdf");
+  EXPECT_EQ(s.trials[1].inputs["object"], "my_box.urdf");  // as the spec gives it
+
+  const CliResult r = run_softfinger({"sweep", "--spec", spec.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> jsonl = lines_of(read_whole_file(dir.path() / "objects.jsonl"));
+  ASSERT_EQ(jsonl.size(), 2u);
+  const nlohmann::json builtin = nlohmann::json::parse(jsonl[0]), file = nlohmann::json::parse(jsonl[1]);
+  const std::string path = (dir.path() / "my_box.urdf").string();
+  EXPECT_EQ(file["object"], path);
+  EXPECT_EQ(file["result"]["object"]["name"], path);
+  EXPECT_THAT(lines_of(read_whole_file(dir.path() / "objects.csv"))[2], HasSubstr("," + path + ","));
+  // The same box: the same prediction and onset as the built-in.
+  EXPECT_EQ(file["predicted"], builtin["predicted"]);
+  EXPECT_EQ(file["measured"], builtin["measured"]);
+  const CliResult simulate = run_softfinger(
+      {"simulate", "--scenario", "release", "--fingertip", "hemisphere", "--object", path, "--format", "json"});
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  nlohmann::json alone = nlohmann::json::parse(simulate.out), in_sweep = file["result"];
+  alone.erase("wall_s");
+  in_sweep.erase("wall_s");
+  EXPECT_EQ(in_sweep, alone);
+}
 
 TEST(Sweep, MissingSpecIsNamed) {
   const CliResult r = run_softfinger({"sweep", "--spec", "/nonexistent/spec.yaml"});
@@ -238,6 +293,492 @@ TEST(Sweep, ProgressShowsTheCountRateAndTimeLeft) {
   const CliResult r = run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "p").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, ::testing::ContainsRegex(R"(\[2/2\] [0-9.]+ trials/s, [0-9]+ s left)"));
+}
+
+// ---- Shards, merge and Slurm ----
+
+// 8 cheap trials (hold, about 0.2 s each), for the shard, merge and Slurm tests.
+constexpr const char* kShardSweep = R"(scenario: hold
+fingertip: [hemicylinder, hemisphere]
+grip_force: [2, 3, 4, 5]
+)";
+
+std::vector<long> trials_in(const std::filesystem::path& jsonl) {
+  std::vector<long> trials;
+  for (const std::string& line : lines_of(read_whole_file(jsonl)))
+    trials.push_back(nlohmann::json::parse(line)["trial"].get<long>());
+  return trials;
+}
+
+TEST(SweepShard, ParsesIOfNAndSplitsTheTrialsRoundRobin) {
+  const sim::SweepShard shard = sim::parse_sweep_shard("2/3", "--shard");
+  EXPECT_EQ(shard.number, 2);
+  EXPECT_EQ(shard.count, 3);
+  EXPECT_EQ(shard.text(), "2/3");
+  EXPECT_EQ(sim::sweep_shard_prefix("out/big", shard), "out/big.shard-2-of-3");
+
+  TemporaryDirectory dir;
+  const sim::SweepSpec spec = sim::read_sweep_spec(write(dir, "s.yaml", kShardSweep), SOFTFINGER_URDF_DIR);
+  ASSERT_EQ(spec.trials.size(), 8u);
+  EXPECT_EQ(spec.total_trials, 8);
+  std::vector<int> seen(8, 0);
+  for (long number = 1; number <= 3; ++number) {
+    const sim::SweepSpec part = sim::read_sweep_spec(dir.path() / "s.yaml", SOFTFINGER_URDF_DIR, sim::SweepShard{number, 3});
+    EXPECT_EQ(part.total_trials, 8);
+    for (const sim::SweepTrial& trial : part.trials) {
+      EXPECT_EQ(trial.index % 3, number - 1);
+      EXPECT_EQ(trial.inputs, spec.trials[static_cast<std::size_t>(trial.index)].inputs);
+      EXPECT_EQ(trial.options.grip_force, spec.trials[static_cast<std::size_t>(trial.index)].options.grip_force);
+      ++seen[static_cast<std::size_t>(trial.index)];
+    }
+  }
+  EXPECT_EQ(seen, std::vector<int>(8, 1));  // every trial in exactly one shard
+  const sim::SweepSpec second = sim::read_sweep_spec(dir.path() / "s.yaml", SOFTFINGER_URDF_DIR, sim::SweepShard{2, 3});
+  ASSERT_EQ(second.trials.size(), 3u);
+  EXPECT_EQ(second.trials[2].index, 7);  // 1, 4, 7
+  EXPECT_EQ(sim::read_sweep_spec(dir.path() / "s.yaml", SOFTFINGER_URDF_DIR, sim::SweepShard{1, 1}).trials.size(), 8u);
+}
+
+// A shard's trials are made and checked, the others' only counted: a value out of range in
+// another shard's trial is that shard's to report (--slurm checks every trial).
+TEST(SweepShard, ChecksOnlyItsOwnTrials) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", "scenario: hold\nfingertip: hemisphere\nmu: [0.8, -1]\n");
+  EXPECT_THROW(sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR), std::invalid_argument);
+  EXPECT_THROW(sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR, sim::SweepShard{2, 2}), std::invalid_argument);
+  const sim::SweepSpec first = sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR, sim::SweepShard{1, 2});
+  ASSERT_EQ(first.trials.size(), 1u);
+  EXPECT_EQ(first.total_trials, 2);
+}
+
+class SweepBadShard : public ::testing::TestWithParam<const char*> {};
+
+// Exit 2, one line naming --shard, before any trial runs.
+TEST_P(SweepBadShard, IsRefusedWithOneLine) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  const CliResult r =
+      run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "out").string(), "--shard", GetParam()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--shard"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename(), "s.yaml") << "written: " << entry.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, SweepBadShard,
+                         ::testing::Values("0/4", "5/4", "1/0", "4", "x/4", "1/", "/4", "-1/4", "1/4/2", "1.5/4",
+                                           " 1/4", "9999999999/4"));
+
+// The shards, each run on its own, hold each trial once, in the shard of its index modulo N; a
+// killed shard resumes its own trials only; the merge writes the bytes a local run writes, apart
+// from the wall times.
+TEST(Sweep, ShardsMergeIntoTheBytesOfALocalRun) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  std::filesystem::create_directory(dir.path() / "shards");
+  const std::string shards = (dir.path() / "shards" / "s").string();
+  const auto shard_run = [&](const std::string& shard) {
+    return run_softfinger({"sweep", "--spec", spec.string(), "--output", shards, "--shard", shard, "--quiet"});
+  };
+  for (int number = 1; number <= 3; ++number) {
+    const std::string shard = std::to_string(number) + "/3";
+    const CliResult r = shard_run(shard);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string prefix = shards + ".shard-" + std::to_string(number) + "-of-3";
+    EXPECT_THAT(r.out, HasSubstr("shard " + shard + ": " + (number < 3 ? "3" : "2") + " of 8 trials (")) << r.out;
+    EXPECT_THAT(r.out, HasSubstr(prefix + ".csv, " + prefix + ".jsonl"));
+    const std::vector<long> trials = trials_in(prefix + ".jsonl");
+    ASSERT_FALSE(trials.empty());
+    for (const long trial : trials) EXPECT_EQ(trial % 3, number - 1) << prefix;
+    EXPECT_EQ(lines_of(read_whole_file(prefix + ".csv")).size(), trials.size() + 1);
+  }
+  // Shard 2/3 killed after one row and half of the next: rerun, it runs only the rest of its own.
+  const std::string second = shards + ".shard-2-of-3.jsonl";
+  const std::vector<std::string> rows = lines_of(read_whole_file(second));
+  ASSERT_EQ(rows.size(), 3u);
+  std::ofstream(second) << rows[0] << "\n" << rows[1].substr(0, rows[1].size() / 2);
+  const CliResult resumed = shard_run("2/3");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr("shard 2/3: 3 of 8 trials (2 run, 1 already done)"));
+  EXPECT_EQ(lines_of(read_whole_file(second))[0], rows[0]);
+
+  const std::string merged = (dir.path() / "merged").string(), local = (dir.path() / "local").string();
+  const CliResult merge = run_softfinger(
+      {"sweep", "--spec", spec.string(), "--output", merged, "--merge", (dir.path() / "shards").string()});
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  EXPECT_THAT(merge.out, HasSubstr("8 trials from 3 shards"));
+  const CliResult whole = run_softfinger({"sweep", "--spec", spec.string(), "--output", local, "--jobs", "2", "--quiet"});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  for (const bool csv : {true, false}) {
+    const std::string extension = csv ? ".csv" : ".jsonl";
+    const std::string merged_bytes = read_whole_file(merged + extension);
+    EXPECT_EQ(lines_of(merged_bytes).size(), csv ? 9u : 8u);
+    EXPECT_EQ(bytes_without_wall_times(merged_bytes, csv), bytes_without_wall_times(read_whole_file(local + extension), csv))
+        << extension;
+  }
+}
+
+// Shard outputs written here, split by trial modulo N as the shards write them, of rows of a
+// local run (`simulated`) or of rows made up for each trial (for the merge's checks, which need
+// no simulation).
+class ShardFolder {
+ public:
+  explicit ShardFolder(bool simulated = false) {
+    spec_ = write(dir_, "s.yaml", kShardSweep);
+    if (simulated) {
+      const CliResult r = run_softfinger({"sweep", "--spec", spec_.string(), "--output", local(), "--jobs", "2", "--quiet"});
+      if (r.exit_code != 0) throw std::runtime_error("the local run failed: " + r.err);
+      rows_ = lines_of(read_whole_file(local() + ".jsonl"));
+    } else {
+      for (const sim::SweepTrial& trial : sim::read_sweep_spec(spec_, SOFTFINGER_URDF_DIR).trials) {
+        sim::SweepRow row;
+        row.trial = trial.index;
+        row.inputs = trial.inputs;
+        row.result = {{"made", "up"}};
+        rows_.push_back(sim::sweep_row_json(row).dump());
+      }
+    }
+    std::filesystem::create_directory(shards());
+  }
+  // Writes NAME.shard-I-of-N.jsonl with the rows of the trials `trials` (all of shard I if empty).
+  void write_shard(long number, long count, std::vector<long> trials = {}, const std::string& name = "s") const {
+    if (trials.empty())
+      for (long t = number - 1; t < static_cast<long>(rows_.size()); t += count) trials.push_back(t);
+    std::ofstream out(shards() / (name + ".shard-" + std::to_string(number) + "-of-" + std::to_string(count) + ".jsonl"));
+    for (const long t : trials) out << rows_[static_cast<std::size_t>(t)] << "\n";
+  }
+  CliResult merge(const std::filesystem::path& spec = {}) const {
+    return run_softfinger({"sweep", "--spec", (spec.empty() ? spec_ : spec).string(), "--output", merged(), "--merge",
+                           shards().string()});
+  }
+  // Every row in trial order: what a merge of all of them writes.
+  std::string all_rows() const {
+    std::string text;
+    for (const std::string& row : rows_) text += row + "\n";
+    return text;
+  }
+  std::filesystem::path shards() const { return dir_.path() / "shards"; }
+  std::string local() const { return (dir_.path() / "local").string(); }
+  std::string merged() const { return (dir_.path() / "merged").string(); }
+  const TemporaryDirectory& dir() const { return dir_; }
+
+ private:
+  TemporaryDirectory dir_;
+  std::filesystem::path spec_;
+  std::vector<std::string> rows_;
+};
+
+// Rows split into shards and merged are the local run's files again, wall times and all: the merge
+// writes rows exactly as a run does.
+TEST(SweepMerge, OfALocalRunsRowsIsThatRunByteForByte) {
+  const ShardFolder folder(true);
+  for (long number = 1; number <= 4; ++number) folder.write_shard(number, 4);
+  std::ofstream(folder.shards() / "s.shard-1-of-4.csv") << "not read\n";  // the CSVs are not read
+  std::ofstream(folder.shards() / "notes.txt") << "other files are left alone\n";
+  const CliResult r = folder.merge();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("8 trials from 4 shards, 0 slipped: " + folder.merged() + ".csv, " + folder.merged() + ".jsonl"));
+  EXPECT_EQ(read_whole_file(folder.merged() + ".jsonl"), read_whole_file(folder.local() + ".jsonl"));
+  EXPECT_EQ(read_whole_file(folder.merged() + ".csv"), read_whole_file(folder.local() + ".csv"));
+}
+
+// A half written last line (a killed shard) is no row: its trial is reported missing.
+TEST(SweepMerge, NamesTheMissingTrialsAndTheirShards) {
+  const ShardFolder folder;
+  folder.write_shard(1, 4);
+  folder.write_shard(2, 4, {1});  // trial 5 missing
+  folder.write_shard(3, 4);
+  folder.write_shard(4, 4, {3});  // trial 7 half written
+  std::ofstream(folder.shards() / "s.shard-4-of-4.jsonl", std::ios::app) << "{\"trial\": 7, \"inp";
+  const CliResult r = folder.merge();
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--merge: " + folder.shards().string() + ": 2 of 8 trials missing: 5, 7 (shard 2/4, 4/4;"));
+  EXPECT_FALSE(std::filesystem::exists(folder.merged() + ".jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(folder.merged() + ".csv"));
+}
+
+struct BadMerge {
+  const char* name;
+  std::function<void(const ShardFolder&)> prepare;
+  std::vector<std::string> expected;  // in the one line on stderr
+};
+
+void PrintTo(const BadMerge& bad, std::ostream* out) { *out << bad.name; }
+
+class SweepBadMerge : public ::testing::TestWithParam<BadMerge> {};
+
+TEST_P(SweepBadMerge, IsRefusedWithOneLineAndWritesNothing) {
+  const ShardFolder folder;
+  GetParam().prepare(folder);
+  const CliResult r = folder.merge();
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--merge: "));
+  for (const std::string& part : GetParam().expected) EXPECT_THAT(r.err, HasSubstr(part));
+  EXPECT_FALSE(std::filesystem::exists(folder.merged() + ".jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(folder.merged() + ".csv"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SweepBadMerge,
+    ::testing::Values(
+        BadMerge{"no_shards", [](const ShardFolder&) {}, {"holds no shard outputs"}},
+        BadMerge{"not_a_folder",
+                 [](const ShardFolder& f) { std::filesystem::remove(f.shards()); },
+                 {"shards: not a folder"}},
+        BadMerge{"a_shard_missing",
+                 [](const ShardFolder& f) {
+                   f.write_shard(1, 4);
+                   f.write_shard(2, 4);
+                   f.write_shard(4, 4);
+                 },
+                 {"shard 3/4 missing (no s.shard-3-of-4.jsonl)"}},
+        BadMerge{"two_shard_counts",
+                 [](const ShardFolder& f) {
+                   for (long i = 1; i <= 2; ++i) f.write_shard(i, 2);
+                   for (long i = 1; i <= 4; ++i) f.write_shard(i, 4);
+                 },
+                 {"shards of runs in 2 and 4 shards"}},
+        BadMerge{"a_row_in_the_wrong_shard",
+                 [](const ShardFolder& f) {
+                   f.write_shard(1, 2, {0, 2, 4, 6, 3});
+                   f.write_shard(2, 2, {1, 5, 7});
+                 },
+                 {"s.shard-1-of-2.jsonl: trial 3 is one of shard 2/2's, not of 1/2's"}},
+        BadMerge{"a_row_twice",
+                 [](const ShardFolder& f) {
+                   f.write_shard(1, 2, {0, 2, 4, 6});
+                   f.write_shard(2, 2, {1, 3, 5, 3, 7});
+                 },
+                 {"s.shard-2-of-2.jsonl: holds trial 3 twice"}},
+        BadMerge{"shards_of_several_sweeps_none_the_outputs",
+                 [](const ShardFolder& f) {
+                   f.write_shard(1, 1, {}, "a");
+                   f.write_shard(1, 1, {}, "b");
+                 },
+                 {"several sweeps (\"a\", \"b\"), none named \"merged\""}}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// The rows are checked against the spec given with --merge.
+TEST(SweepMerge, RefusesTheShardsOfAnotherSpec) {
+  const ShardFolder folder;
+  for (long number = 1; number <= 2; ++number) folder.write_shard(number, 2);
+  const auto other = write(folder.dir(), "other.yaml", "scenario: hold\nfingertip: hemisphere\ngrip_force: [2, 3]\n");
+  const CliResult r = folder.merge(other);
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("s.shard-1-of-2.jsonl: holds rows of another spec (trial 0 "));
+  EXPECT_FALSE(std::filesystem::exists(folder.merged() + ".jsonl"));
+}
+
+// The merge picks the shards named as its --output among several sweeps' shards, and the only
+// sweep's shards whatever their name.
+TEST(SweepMerge, FindsTheShardsByTheOutputsNameOrTheOnlyOnes) {
+  const ShardFolder folder;
+  folder.write_shard(1, 1, {}, "merged");
+  folder.write_shard(1, 2, {0}, "other");
+  const CliResult named = folder.merge();
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(read_whole_file(folder.merged() + ".jsonl"), folder.all_rows());
+  std::filesystem::remove(folder.shards() / "merged.shard-1-of-1.jsonl");
+  std::filesystem::remove(folder.shards() / "other.shard-1-of-2.jsonl");
+  std::filesystem::remove(folder.merged() + ".jsonl");
+  folder.write_shard(1, 2, {}, "anything");
+  folder.write_shard(2, 2, {}, "anything");
+  const CliResult only = folder.merge();
+  ASSERT_EQ(only.exit_code, 0) << only.err;
+  EXPECT_THAT(only.out, HasSubstr("8 trials from 2 shards"));
+  EXPECT_EQ(read_whole_file(folder.merged() + ".jsonl"), folder.all_rows());
+}
+
+std::string sbatch_line(const std::string& script, const std::string& option) {
+  for (const std::string& line : lines_of(script))
+    if (line.starts_with("#SBATCH " + option + "=")) return line.substr(std::string("#SBATCH ").size());
+  return "";
+}
+
+// --slurm writes the array job and the merge job, each calling this softfinger by its absolute
+// path with absolute paths; it runs no trial.
+TEST(SweepSlurm, WritesAnArrayJobOfTheShardsAndAMergeJob) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  const CliResult r = run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "big").string(),
+                                      "--slurm", "--shards", "3", "--time", "0:10:00", "--mem", "500M",
+                                      "--cpus-per-task", "2", "--partition", "debug"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::filesystem::path folder = dir.path() / "big.slurm";
+  EXPECT_THAT(r.out, HasSubstr("wrote " + (folder / "shards.sbatch").string() + " (3 shards of 8 trials)"));
+  EXPECT_THAT(r.out, HasSubstr("sbatch --dependency=afterok:$(sbatch --parsable"));
+  const std::string program = "'" + std::filesystem::canonical(SOFTFINGER_EXE).string() + "'";
+
+  const std::string shards = read_whole_file(folder / "shards.sbatch");
+  EXPECT_TRUE(shards.starts_with("#!/bin/bash\n"));
+  EXPECT_EQ(sbatch_line(shards, "--array"), "--array=1-3");
+  EXPECT_EQ(sbatch_line(shards, "--time"), "--time=0:10:00");
+  EXPECT_EQ(sbatch_line(shards, "--mem"), "--mem=500M");
+  EXPECT_EQ(sbatch_line(shards, "--cpus-per-task"), "--cpus-per-task=2");
+  EXPECT_EQ(sbatch_line(shards, "--partition"), "--partition=debug");
+  EXPECT_EQ(sbatch_line(shards, "--account"), "");
+  EXPECT_EQ(sbatch_line(shards, "--output"), "--output=" + (folder / "big.shard-").string() + "%a-of-3.%A.log");
+  EXPECT_EQ(lines_of(shards).back(), "exec " + program + " sweep --spec '" + spec.string() + "' --output '" +
+                                         (folder / "big").string() +
+                                         "' --shard \"${SLURM_ARRAY_TASK_ID}/3\" --jobs 2");
+
+  const std::string merge = read_whole_file(folder / "merge.sbatch");
+  EXPECT_EQ(sbatch_line(merge, "--array"), "");
+  EXPECT_EQ(sbatch_line(merge, "--time"), "--time=0:10:00");
+  EXPECT_EQ(sbatch_line(merge, "--cpus-per-task"), "--cpus-per-task=1");
+  EXPECT_EQ(sbatch_line(merge, "--output"), "--output=" + (folder / "big.merge.").string() + "%j.log");
+  EXPECT_EQ(lines_of(merge).back(), "exec " + program + " sweep --spec '" + spec.string() + "' --output '" +
+                                        (dir.path() / "big").string() + "' --merge '" + folder.string() + "'");
+  for (const char* script : {"shards.sbatch", "merge.sbatch"})
+    EXPECT_NE(std::filesystem::status(folder / script).permissions() & std::filesystem::perms::owner_exec,
+              std::filesystem::perms::none);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "big.csv"));
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    EXPECT_THAT(entry.path().filename().string(), ::testing::EndsWith(".sbatch"));
+}
+
+// The defaults, and a path that sbatch needs quoted and escaped.
+TEST(SweepSlurm, DefaultsAndAPathWithABlankAndAPercent) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  std::filesystem::create_directory(dir.path() / "my runs");
+  const CliResult r = run_softfinger(
+      {"sweep", "--spec", spec.string(), "--output", (dir.path() / "my runs" / "100%").string(), "--slurm", "--shards", "8"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::filesystem::path folder = dir.path() / "my runs" / "100%.slurm";
+  const std::string shards = read_whole_file(folder / "shards.sbatch");
+  EXPECT_EQ(sbatch_line(shards, "--array"), "--array=1-8");
+  EXPECT_EQ(sbatch_line(shards, "--time"), "--time=1:00:00");
+  EXPECT_EQ(sbatch_line(shards, "--mem"), "--mem=2G");
+  EXPECT_EQ(sbatch_line(shards, "--cpus-per-task"), "--cpus-per-task=1");
+  EXPECT_EQ(sbatch_line(shards, "--partition"), "");
+  EXPECT_EQ(sbatch_line(shards, "--job-name"), "--job-name=softfinger-100_");
+  EXPECT_EQ(sbatch_line(shards, "--output"), "--output=\"" + (dir.path() / "my runs" / "100%%.slurm" / "100%%.shard-").string() +
+                                                 "%a-of-8.%A.log\"");
+  EXPECT_THAT(lines_of(shards).back(), HasSubstr(" --output '" + (folder / "100%").string() + "' --shard"));
+}
+
+struct BadSlurm {
+  const char* name;
+  std::vector<std::string> arguments;
+  std::vector<std::string> expected;  // in the one line on stderr
+};
+
+void PrintTo(const BadSlurm& bad, std::ostream* out) { *out << bad.name; }
+
+class SweepBadSlurm : public ::testing::TestWithParam<BadSlurm> {};
+
+// Exit 2, one line naming the option, nothing written and nothing run.
+TEST_P(SweepBadSlurm, IsRefusedWithOneLine) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  std::vector<std::string> arguments{"sweep", "--spec", spec.string()};
+  const std::vector<std::string>& given = GetParam().arguments;
+  if (std::find(given.begin(), given.end(), "--output") == given.end())
+    arguments.insert(arguments.end(), {"--output", (dir.path() / "out").string()});
+  arguments.insert(arguments.end(), given.begin(), given.end());
+  const CliResult r = run_softfinger(arguments, {{"PATH", "/nonexistent"}});  // no sbatch to call
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(r.error_lines().size(), 1u) << r.err;
+  for (const std::string& part : GetParam().expected) EXPECT_THAT(r.err, HasSubstr(part));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename(), "s.yaml") << "written: " << entry.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SweepBadSlurm,
+    ::testing::Values(
+        BadSlurm{"no_shards", {"--slurm"}, {"--slurm requires --shards"}},
+        BadSlurm{"zero_shards", {"--slurm", "--shards", "0"}, {"--shards"}},
+        BadSlurm{"more_shards_than_trials", {"--slurm", "--shards", "9"}, {"--shards: more shards (9) than trials (8)"}},
+        BadSlurm{"bad_time", {"--slurm", "--shards", "2", "--time", "1 hour"}, {"--time: expected Slurm's time limit"}},
+        BadSlurm{"bad_time_text", {"--slurm", "--shards", "2", "--time", "1:00:00\n#SBATCH --x"}, {"--time"}},
+        BadSlurm{"bad_memory", {"--slurm", "--shards", "2", "--mem", "2GB"}, {"--mem: expected Slurm's memory"}},
+        BadSlurm{"zero_cpus", {"--slurm", "--shards", "2", "--cpus-per-task", "0"}, {"--cpus-per-task"}},
+        BadSlurm{"bad_partition", {"--slurm", "--shards", "2", "--partition", "a b"}, {"--partition"}},
+        BadSlurm{"bad_account", {"--slurm", "--shards", "2", "--account", "x;y"}, {"--account"}},
+        BadSlurm{"jobs_with_slurm", {"--slurm", "--shards", "2", "--jobs", "2"}, {"--slurm", "--jobs"}},
+        BadSlurm{"submit_without_slurm", {"--submit"}, {"--submit requires --slurm"}},
+        BadSlurm{"shards_without_slurm", {"--shards", "2"}, {"--shards requires --slurm"}},
+        BadSlurm{"time_without_slurm", {"--time", "1:00"}, {"--time requires --slurm"}},
+        BadSlurm{"shard_and_slurm", {"--slurm", "--shards", "2", "--shard", "1/2"}, {"--shard", "--slurm"}},
+        BadSlurm{"shard_and_merge", {"--shard", "1/2", "--merge", "x"}, {"--shard", "--merge"}},
+        BadSlurm{"merge_and_jobs", {"--merge", "x", "--jobs", "2"}, {"--merge", "--jobs"}},
+        BadSlurm{"a_quote_in_the_path", {"--slurm", "--shards", "2", "--output", "/tmp/a\"b"},
+                 {"--output", "double quote"}}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// A stand-in for sbatch on PATH: records its arguments, one call a line, and answers as
+// `sbatch --parsable` does, or fails as sbatch does.
+std::filesystem::path fake_sbatch(const TemporaryDirectory& dir, const std::string& body) {
+  std::filesystem::create_directory(dir.path() / "bin");
+  const std::filesystem::path program = dir.path() / "bin" / "sbatch";
+  std::ofstream(program) << "#!/bin/sh\necho \"$@\" >> '" << (dir.path() / "sbatch.calls").string() << "'\n" << body;
+  std::filesystem::permissions(program, std::filesystem::perms::owner_all);
+  return dir.path() / "bin";
+}
+
+std::map<std::string, std::string> path_with(const std::filesystem::path& folder) {
+  const char* path = std::getenv("PATH");
+  return {{"PATH", folder.string() + ":" + (path != nullptr ? path : "/usr/bin:/bin")}};
+}
+
+// --submit submits the array, then the merge after it (afterok on the array's id), and says both ids.
+TEST(SweepSlurm, SubmitsTheArrayThenTheMergeAfterIt) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  const auto bin = fake_sbatch(dir, "if [ $# -eq 2 ]; then echo 41; else echo '42;cluster'; fi\n");
+  const CliResult r = run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "big").string(),
+                                      "--slurm", "--shards", "2", "--submit"},
+                                     path_with(bin));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::filesystem::path folder = dir.path() / "big.slurm";
+  EXPECT_THAT(r.out, HasSubstr("submitted array job 41 (2 shards of 8 trials, " + (folder / "shards.sbatch").string() +
+                               ") and merge job 42 after it"));
+  const std::vector<std::string> calls = lines_of(read_whole_file(dir.path() / "sbatch.calls"));
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_EQ(calls[0], "--parsable " + (folder / "shards.sbatch").string());
+  EXPECT_EQ(calls[1], "--parsable --dependency=afterok:41 " + (folder / "merge.sbatch").string());
+}
+
+TEST(SweepSlurm, ASubmissionThatFailsSaysWhySbatchRefused) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  const auto bin =
+      fake_sbatch(dir, "echo 'sbatch: error: Batch job submission failed: Invalid partition name specified' >&2\nexit 1\n");
+  const std::vector<std::string> arguments{"sweep",  "--spec",   spec.string(), "--output", (dir.path() / "big").string(),
+                                           "--slurm", "--shards", "2",           "--submit"};
+  const CliResult refused = run_softfinger(arguments, path_with(bin));
+  EXPECT_EQ(refused.exit_code, 1);
+  ASSERT_EQ(refused.error_lines().size(), 1u) << refused.err;
+  EXPECT_THAT(refused.err, HasSubstr("shards.sbatch: exit code 1: sbatch: error: Batch job submission failed: Invalid partition"));
+
+  const CliResult missing = run_softfinger(arguments, {{"PATH", "/nonexistent"}});
+  EXPECT_EQ(missing.exit_code, 1);
+  ASSERT_EQ(missing.error_lines().size(), 1u) << missing.err;
+  EXPECT_THAT(missing.err, HasSubstr("sbatch: cannot run it"));
+  EXPECT_THAT(missing.err, HasSubstr("on PATH"));
+}
+
+// A folder holding the shards of a run in another count is refused: a merge could not join them.
+TEST(SweepSlurm, RefusesAnotherShardCountThanTheShardsAlreadyThere) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "s.yaml", kShardSweep);
+  std::filesystem::create_directory(dir.path() / "big.slurm");
+  std::ofstream(dir.path() / "big.slurm" / "big.shard-1-of-3.jsonl") << "";
+  const std::vector<std::string> base{"sweep", "--spec", spec.string(), "--output", (dir.path() / "big").string(), "--slurm", "--shards"};
+  std::vector<std::string> four = base, three = base;
+  four.push_back("4");
+  three.push_back("3");
+  const CliResult r = run_softfinger(four);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--shards: " + (dir.path() / "big.slurm").string() + " holds the shards of a run in 3 shards"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "big.slurm" / "shards.sbatch"));
+  EXPECT_EQ(run_softfinger(three).exit_code, 0);
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 // urdf/meshes/mug.obj becomes convex parts that hold a ball and leave its cavity free, filenames
 // resolve (relative, package://, absolute, file://), and every bad mesh is refused naming the
 // file, the link and the mesh. Expected values come from the shapes' own formulas, not from the
-// code under test. Bad files are written to a scratch folder by the tests themselves.
+// code under test. Bad files are written to a scratch folder by the tests themselves. And the
+// meshed box as the object of the grasp scenarios (simulate --object FILE) slips where the
+// primitive box does.
 #include <LinearMath/btConvexHullComputer.h>
 #include <btBulletDynamicsCommon.h>
 #include <gmock/gmock.h>
@@ -23,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "scenario_test_support.hpp"
+#include "softfinger/sim/scenarios.hpp"
 #include "softfinger/sim/urdf_loader.hpp"
 
 namespace softfinger::sim {
@@ -714,6 +718,121 @@ TEST(UrdfMesh, TheDensityOptionMustBePositive) {
     EXPECT_THAT(load_error(kDataDir + "/box_mesh_package.urdf", options),
                 HasSubstr("mesh_density option must be > 0"))
         << density;
+  }
+}
+
+// ---- object files in the grasp scenarios (simulate --object FILE) ------------------------------
+//
+// The meshed box of urdf/box_mesh.urdf in the gripper against the primitive box of box.urdf run
+// the same way, and against the oracle's prediction from the input files' own text (the object's
+// <inertial> masses summed by tests/oracle, the gripper's mu), never from the loaded bodies.
+
+const std::string kBoxMeshUrdf = kUrdfDir + "/box_mesh.urdf";
+constexpr double kHoldGripForce = 5.0;  // N, hold and lift
+
+ScenarioOptions with_object_file(Scenario kind, models::FingertipShape shape, const std::string& file) {
+  ScenarioOptions o = test::scenario(kind, shape);
+  o.object = ScenarioObject::from_file(file);
+  return o;
+}
+
+class MeshedBoxScenario : public ::testing::TestWithParam<models::FingertipShape> {};
+
+TEST_P(MeshedBoxScenario, SlipsOutAtThePrimitiveBoxsGripForce) {
+  const ScenarioOptions primitive = test::scenario(Scenario::release, GetParam());
+  const ScenarioOptions meshed = with_object_file(Scenario::release, GetParam(), kBoxMeshUrdf);
+  const ScenarioResult p = run_scenario(primitive), m = run_scenario(meshed);
+  ASSERT_TRUE(p.slipped && m.slipped) << "no onset found";
+  EXPECT_EQ(m.object_urdf, kBoxMeshUrdf);
+  const double oracle_onset = oracle::release_onset_grip_force(oracle::mass_from_urdf(kBoxMeshUrdf),
+                                                               test::oracle_fingertip(meshed).mu);
+  const double measured = test::onset_force(m);
+  std::printf("release %s: meshed / primitive - 1 = %+.3e, meshed / oracle - 1 = %+.4f %%\n",
+              models::to_string(GetParam()).data(), measured / test::onset_force(p) - 1.0,
+              100.0 * (measured / oracle_onset - 1.0));
+  // Measured: the meshed box's onset is the primitive box's to the last digit (Bullet's contacts
+  // with the 12-triangle hull are the box's). Bounded at 1e-4, three steps of the slow ramp (3e-5
+  // of the force each), the resolution of an onset.
+  EXPECT_NEAR(measured / test::onset_force(p), 1.0, 1e-4);
+  // Measured: -0.109 % for both shapes (the ramp's detection lag, as for the primitive box);
+  // bounded at 0.33 %, three times that.
+  EXPECT_NEAR(measured / oracle_onset, 1.0, 0.0033) << "measured " << measured << " N, oracle " << oracle_onset;
+}
+
+TEST_P(MeshedBoxScenario, IsHeldAsThePrimitiveBoxIs) {
+  ScenarioOptions primitive = test::scenario(Scenario::hold, GetParam());
+  primitive.grip_force = kHoldGripForce;
+  ScenarioOptions meshed = with_object_file(Scenario::hold, GetParam(), kBoxMeshUrdf);
+  meshed.grip_force = kHoldGripForce;
+  const ScenarioResult p = run_scenario(primitive), m = run_scenario(meshed);
+  EXPECT_FALSE(m.slipped);
+  const double oracle_utilisation = oracle::hold_utilisation(oracle::mass_from_urdf(kBoxMeshUrdf),
+                                                             test::oracle_fingertip(meshed).mu, kHoldGripForce);
+  const double measured = test::hold_measurement(m).utilisation;
+  const double primitive_measured = test::hold_measurement(p).utilisation;
+  std::printf("hold %s: meshed / primitive - 1 = %+.3e, meshed / oracle - 1 = %+.3e\n",
+              models::to_string(GetParam()).data(), measured / primitive_measured - 1.0,
+              measured / oracle_utilisation - 1.0);
+  // Measured: 5.9e-7 (hemicylinder) and 1.3e-7 (hemisphere) from the primitive box, 3.2e-7 and
+  // 1.5e-7 from the oracle (4.4e-7 and 4.0e-7 at most with the plugin a few edits earlier);
+  // bounded at about three times the largest: 1.8e-6 and 1.2e-6.
+  EXPECT_NEAR(measured / primitive_measured, 1.0, 1.8e-6);
+  EXPECT_NEAR(measured / oracle_utilisation, 1.0, 1.2e-6);
+}
+
+TEST_P(MeshedBoxScenario, IsLiftedOffTheTableAsThePrimitiveBoxIs) {
+  ScenarioOptions primitive = test::scenario(Scenario::lift, GetParam());
+  primitive.grip_force = kHoldGripForce;
+  ScenarioOptions meshed = with_object_file(Scenario::lift, GetParam(), kBoxMeshUrdf);
+  meshed.grip_force = kHoldGripForce;
+  const ScenarioResult p = run_scenario(primitive), m = run_scenario(meshed);
+  EXPECT_FALSE(m.slipped);
+  const LiftMeasurement& lifted = test::outcome_of<LiftOutcome>(m).measured;
+  const double oracle_utilisation = oracle::hold_utilisation(oracle::mass_from_urdf(kBoxMeshUrdf),
+                                                             test::oracle_fingertip(meshed).mu, kHoldGripForce);
+  const double measured = lifted.hold.utilisation;
+  const double primitive_measured = test::hold_measurement(p).utilisation;
+  std::printf("lift %s: meshed / primitive - 1 = %+.3e, meshed / oracle - 1 = %+.3e, lift %.9f m\n",
+              models::to_string(GetParam()).data(), measured / primitive_measured - 1.0,
+              measured / oracle_utilisation - 1.0, lifted.lift_m);
+  // Measured: 1.0e-4 (hemisphere) and 4.7e-5 (hemicylinder) from the primitive box, 2.1e-4 and
+  // 4.7e-6 from the oracle (the primitive box: 1.1e-4 and 4.3e-5); bounded at about three times
+  // the larger: 3e-4 and 6.5e-4. The box rises with the gripper's 50 mm to within 1.3e-8 m;
+  // bounded at 4e-8 m.
+  EXPECT_NEAR(measured / primitive_measured, 1.0, 3e-4);
+  EXPECT_NEAR(measured / oracle_utilisation, 1.0, 6.5e-4);
+  EXPECT_NEAR(lifted.lift_m, 0.05, 4e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothShapes, MeshedBoxScenario, ::testing::ValuesIn(test::kShapes),
+                         [](const auto& info) { return std::string(models::to_string(info.param)); });
+
+// Mass from the mesh: tests/data/urdf/box_mesh_package.urdf has no <inertial>, so the box of
+// meshes/box.stl weighs its volume at the loader's 1000 kg/m^3; and an object of two links (a body
+// and a lid on a fixed joint, tests/data/urdf/box_two_links.urdf) weighs both. Each slips out at the
+// oracle's grip force for that weight.
+TEST(ObjectFileScenario, SlipsAtTheWeightOfItsMeshOrOfAllItsLinks) {
+  const double mesh_mass = 8.0 * kBoxHalf[0] * kBoxHalf[1] * kBoxHalf[2] * 1000.0;  // 0.25 kg
+  const std::string two_links = kDataDir + "/box_two_links.urdf";
+  struct Case {
+    std::string file;
+    double mass;  // kg, the oracle's
+    int links;
+  };
+  for (const Case& c : {Case{kDataDir + "/box_mesh_package.urdf", mesh_mass, 1},
+                        Case{two_links, oracle::mass_from_urdf(two_links), 2}}) {
+    const ScenarioOptions o = with_object_file(Scenario::release, models::FingertipShape::hemisphere, c.file);
+    const ScenarioResult r = run_scenario(o);
+    ASSERT_TRUE(r.slipped) << c.file;
+    EXPECT_EQ(r.object_links, c.links) << c.file;
+    // The loaded bodies' float masses: 1e-7 of rounding.
+    EXPECT_NEAR(r.mass / c.mass, 1.0, 1e-6) << c.file;
+    EXPECT_NEAR(r.grasped_width, 2.0 * kBoxHalf[1], 1e-6) << c.file;
+    const double onset = oracle::release_onset_grip_force(c.mass, test::oracle_fingertip(o).mu);
+    const double measured = test::onset_force(r);
+    std::printf("release %s: measured / oracle - 1 = %+.4f %%\n", c.file.c_str(), 100.0 * (measured / onset - 1.0));
+    // Measured: -0.111 % (mesh mass) and -0.112 % (two links); bounded at 0.34 %, three times that.
+    EXPECT_NEAR(measured / onset, 1.0, 0.0034) << c.file;
   }
 }
 

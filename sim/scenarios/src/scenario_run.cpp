@@ -1,5 +1,6 @@
 // run_scenario and the report of `softfinger simulate` (scenarios.hpp).
 #include <chrono>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -32,6 +33,37 @@ GraspObject parse_grasp_object(std::string_view name, std::string_view option) {
     if (name == kObjectNames[i]) return GraspObject(i);
   throw std::invalid_argument(std::string(option) + ": unknown object '" + std::string(name) +
                               "' (expected box, cylinder or bar)");
+}
+
+ScenarioObject ScenarioObject::from_file(std::filesystem::path urdf_file) {
+  ScenarioObject object;
+  object.builtin_.reset();
+  object.file_ = std::move(urdf_file);
+  return object;
+}
+
+std::string to_string(const ScenarioObject& object) {
+  return object.builtin() ? std::string(to_string(*object.builtin())) : object.file().string();
+}
+
+ScenarioObject parse_scenario_object(std::string_view text, std::string_view option,
+                                     const std::filesystem::path& relative_to) {
+  const bool file = text.ends_with(".urdf") || text.find('/') != std::string_view::npos;
+  if (!file) {
+    for (int i = 0; i < 3; ++i)
+      if (text == kObjectNames[i]) return GraspObject(i);
+    throw std::invalid_argument(std::string(option) + ": unknown object '" + std::string(text) +
+                                "' (expected box, cylinder, bar or a URDF file ending in .urdf)");
+  }
+  std::filesystem::path path(text);
+  if (path.is_relative() && !relative_to.empty()) path = relative_to / path;
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status))
+    throw std::invalid_argument(std::string(option) + ": " + path.string() + ": no such file");
+  if (!std::filesystem::is_regular_file(status))
+    throw std::invalid_argument(std::string(option) + ": " + path.string() + ": not a regular file");
+  return ScenarioObject::from_file(path);
 }
 
 namespace detail {
@@ -71,6 +103,9 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.object = resolved.object;
   result.gripper_urdf = resolved.gripper_urdf;
   result.object_urdf = resolved.object_urdf;
+  result.grasped_link = scene.grasped_link();
+  result.object_links = scene.object_links();
+  result.grasped_width = scene.grasped_width();
   result.fingertip = scene.fingertip();
   result.contact_length = scene.contact_length();
   result.mass = scene.mass();
@@ -181,9 +216,12 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
   out["gripper_urdf"] = r.gripper_urdf.string();
   out["object_urdf"] = r.object_urdf.string();
   out["contact_length"] = json_number(r.contact_length);
-  out["object"] = {{"name", std::string(to_string(r.object))},
+  out["object"] = {{"name", to_string(r.object)},
                    {"mass", json_number(r.mass)},
-                   {"offset", json_number(r.offset)}};
+                   {"offset", json_number(r.offset)},
+                   {"grasped_link", r.grasped_link},
+                   {"links", r.object_links},
+                   {"grasped_width", json_number(r.grasped_width)}};
   out["grip_force"] = json_number(r.grip_force);
   out["iterations"] = r.solver_iterations;
   out["dt"] = json_number(r.time_step);
@@ -223,8 +261,10 @@ std::string scenario_text(const ScenarioResult& r) {
   };
   line("scenario", std::string(to_string(r.scenario)));
   line("fingertip", std::string(models::to_string(r.fingertip.shape)));
-  line("object", std::string(to_string(r.object)) + ", mass " + exact_number(r.mass) +
-                     " kg, offset " + exact_number(r.offset) + " m");
+  line("object", to_string(r.object) + ", mass " + exact_number(r.mass) + " kg, offset " +
+                     exact_number(r.offset) + " m");
+  line("grasped", "link " + r.grasped_link + " (of " + std::to_string(r.object_links) + "), width " +
+                      exact_number(r.grasped_width) + " m across the grip");
   line("grip force (N)", exact_number(r.grip_force));
   line("friction", r.friction == plugin::ContactFriction::native
                        ? "native (Bullet's own; spinning friction " +

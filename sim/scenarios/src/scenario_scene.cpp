@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -27,8 +29,98 @@ constexpr double kTableThickness = 0.02;  // m
 constexpr double kTableHalfSize = 0.2;    // m
 // Largest offset of the bar's centre of mass (bar.urdf: keep it inside the 300 mm bar).
 constexpr double kMaxBarOffset = 0.14;
+// Default offset of pivot and wrist-rotate. 20 mm: both default fingertips can hold the default bar
+// horizontally within the gripper's 20 N (the hemisphere cannot at bar.urdf's own 50 mm).
+constexpr double kDefaultOffset = 0.02;
+// An object file reaching further than this into the open gripper's links is refused.
+constexpr double kGripperClearance = 1e-4;  // m
 
 std::string object_file(GraspObject object) { return std::string(to_string(object)) + ".urdf"; }
+
+using Extent = std::pair<double, double>;  // [low, high] along a direction (m)
+
+Extent merged(const std::optional<Extent>& a, const Extent& b) {
+  return a ? Extent{std::min(a->first, b.first), std::max(a->second, b.second)} : b;
+}
+
+std::optional<Extent> shape_extent(const btCollisionShape& shape, const btTransform& pose,
+                                   const btVector3& direction) {
+  if (shape.isCompound()) {
+    const auto& compound = static_cast<const btCompoundShape&>(shape);
+    std::optional<Extent> out;
+    for (int i = 0; i < compound.getNumChildShapes(); ++i)
+      if (const auto part = shape_extent(*compound.getChildShape(i), pose * compound.getChildTransform(i), direction))
+        out = merged(out, *part);
+    return out;
+  }
+  if (shape.isConvex()) {
+    const auto& convex = static_cast<const btConvexShape&>(shape);
+    const btVector3 local = pose.getBasis().transpose() * direction;
+    return Extent{double(direction.dot(pose * convex.localGetSupportingVertex(-local))),
+                  double(direction.dot(pose * convex.localGetSupportingVertex(local)))};
+  }
+  if (shape.getShapeType() == EMPTY_SHAPE_PROXYTYPE) return std::nullopt;
+  // A concave shape (the loader makes none): its bounding box, projected.
+  btVector3 low, high;
+  shape.getAabb(pose, low, high);
+  const btVector3 centre = btScalar(0.5) * (low + high), half = btScalar(0.5) * (high - low);
+  const double reach = double(half.dot(direction.absolute()));
+  return Extent{double(centre.dot(direction)) - reach, double(centre.dot(direction)) + reach};
+}
+
+// The root link of a model loaded without a fixed base: every joint then has a constraint whose
+// body B is the joint's child (urdf_loader.cpp), and the root is the one link that is no child.
+std::string root_link(const UrdfModel& model) {
+  std::set<const btRigidBody*> children;
+  for (const std::string& joint : model.joint_names())
+    if (const btTypedConstraint* constraint = model.constraint(joint))
+      children.insert(&constraint->getRigidBodyB());
+  for (const std::string& link : model.link_names())
+    if (!children.contains(&model.body(link))) return link;
+  throw std::logic_error(model.source() + ": no root link among the loaded links");
+}
+
+// Where the scenarios grip an object file: r.offset from its centre of mass along -x (0 unless
+// pivot or wrist-rotate, or hold given --offset), at the centre of mass's height, in the middle of
+// its extent across the grip; at least kGripEdgeMargin inside its collision geometry along x.
+void place_object_file(ResolvedScenario& r, const ObjectGeometry& g) {
+  const Scenario s = r.options.scenario;
+  const bool off_centre = s == Scenario::pivot || s == Scenario::wrist_rotate;
+  const std::string file = r.object.file().string();
+  if (r.options.offset && !off_centre && s != Scenario::hold)
+    throw std::invalid_argument("--offset: " + std::string(to_string(s)) +
+                                " grips a URDF object at its centre of mass (hold, pivot and wrist-rotate take an "
+                                "offset)");
+  r.offset = r.options.offset.value_or(off_centre ? kDefaultOffset : 0.0);
+  const double centre = double(g.centre_of_mass.x());
+  const double smallest = centre - (double(g.high.x()) - kGripEdgeMargin);
+  const double largest = centre - (double(g.low.x()) + kGripEdgeMargin);
+  const std::string geometry = "its collision geometry spans x = " + exact_number(double(g.low.x())) + " to " +
+                               exact_number(double(g.high.x())) + " m, its centre of mass is at x = " +
+                               exact_number(centre) + " m";
+  if (!(r.offset >= smallest && r.offset <= largest)) {
+    if (!(smallest <= largest))
+      throw std::invalid_argument("--object: " + file + ": too short along x to be gripped at least " +
+                                  exact_number(kGripEdgeMargin) + " m inside its collision geometry (" + geometry +
+                                  ")");
+    if (!r.options.offset && !off_centre)
+      throw std::invalid_argument("--object: " + file + ": its centre of mass, where " + std::string(to_string(s)) +
+                                  " grips it, is not at least " + exact_number(kGripEdgeMargin) +
+                                  " m inside its collision geometry along x (" + geometry + ")");
+    throw std::invalid_argument("--offset: must be from " + exact_number(smallest) + " to " + exact_number(largest) +
+                                " m for " + file + ", to grip it at least " + exact_number(kGripEdgeMargin) +
+                                " m inside its collision geometry along x (" + geometry + "; got " +
+                                exact_number(r.offset) + (r.options.offset ? "" : ", the default") + ")");
+  }
+  if (!(g.centre_of_mass.z() >= g.low.z() && g.centre_of_mass.z() <= g.high.z()))
+    throw std::invalid_argument("--object: " + file + ": its centre of mass (z = " +
+                                exact_number(double(g.centre_of_mass.z())) +
+                                " m) is outside its collision geometry along z (" +
+                                exact_number(double(g.low.z())) + " to " + exact_number(double(g.high.z())) +
+                                " m): there is nothing to grip at its height");
+  const btVector3 grip(btScalar(centre - r.offset), btScalar(0.5) * (g.low.y() + g.high.y()), g.centre_of_mass.z());
+  r.object_in_grip = btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0) - grip);
+}
 
 // v without its component along the unit (or zero) vector axis.
 btVector3 across(const btVector3& axis, const btVector3& v) { return v - axis * axis.dot(v); }
@@ -40,18 +132,67 @@ btVector3 point_velocity(const btRigidBody& body, const btVector3& point) {
 
 }  // namespace
 
-ResolvedScenario resolve(const ScenarioOptions& options) {
+std::optional<Extent> extent_along(const btCollisionObject& body, const btVector3& direction) {
+  return shape_extent(*body.getCollisionShape(), body.getWorldTransform(), direction);
+}
+
+ObjectGeometry measure_object_file(const std::filesystem::path& file, std::string_view option) {
+  const std::string named = std::string(option) + ": ";
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher(&configuration);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &configuration);
+  std::optional<UrdfModel> model;  // removed from the world before the world goes
+  try {
+    model.emplace(UrdfModel::load(file.string(), world));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(named + e.what());
+  }
+  if (!model->fingertips().empty())
+    throw std::invalid_argument(named + file.string() +
+                                ": has softfinger:fingertip elements: a gripper, not an object to grasp (a "
+                                "gripper goes to --urdf)");
+  ObjectGeometry g;
+  g.root_link = root_link(*model);
+  const std::vector<std::string> links = model->link_names();
+  g.links = int(links.size());
+  double moment[3] = {0.0, 0.0, 0.0};
+  std::optional<Extent> extents[3];
+  for (const std::string& link : links) {
+    const btRigidBody& body = model->body(link);
+    const double mass = 1.0 / double(body.getInvMass());
+    g.mass += mass;
+    for (int i = 0; i < 3; ++i) {
+      moment[i] += mass * double(body.getCenterOfMassPosition()[i]);
+      btVector3 axis(0, 0, 0);
+      axis[i] = 1;
+      if (const auto extent = extent_along(body, axis)) extents[i] = merged(extents[i], *extent);
+    }
+  }
+  if (!extents[0])
+    throw std::invalid_argument(named + file.string() + ": no link has a <collision>: nothing to grasp");
+  for (int i = 0; i < 3; ++i) {
+    g.centre_of_mass[i] = btScalar(moment[i] / g.mass);
+    g.low[i] = btScalar(extents[i]->first);
+    g.high[i] = btScalar(extents[i]->second);
+  }
+  return g;
+}
+
+ResolvedScenario resolve(const ScenarioOptions& options, ObjectGeometries* measured) {
   ResolvedScenario r;
   r.options = options;
   const Scenario s = options.scenario;
   const bool needs_bar = s == Scenario::pivot || s == Scenario::wrist_rotate;
   r.object = options.object.value_or(needs_bar ? GraspObject::bar : GraspObject::box);
-  if (needs_bar && r.object != GraspObject::bar)
+  const std::optional<GraspObject> builtin = r.object.builtin();
+  if (builtin && needs_bar && *builtin != GraspObject::bar)
     throw std::invalid_argument("--object: " + std::string(to_string(s)) + " needs the bar (got " +
-                                std::string(to_string(r.object)) + ")");
-  if (options.offset && r.object != GraspObject::bar)
+                                std::string(to_string(*builtin)) + ")");
+  if (builtin && options.offset && *builtin != GraspObject::bar)
     throw std::invalid_argument("--offset: only the bar has a centre-of-mass offset (object is " +
-                                std::string(to_string(r.object)) + ")");
+                                std::string(to_string(*builtin)) + ")");
   if (options.grip_force) models::require_positive(*options.grip_force, "--grip-force");
   if (options.mu) models::require_friction_coefficient(*options.mu, "--mu");
   if (options.k) models::require_shape_factor(*options.k, "--k");
@@ -65,19 +206,27 @@ ResolvedScenario resolve(const ScenarioOptions& options) {
   if (options.solver_iterations < 1)
     throw std::invalid_argument("solver_iterations: must be >= 1 (got " +
                                 std::to_string(options.solver_iterations) + ")");
-  if (r.object == GraspObject::bar) {
-    // Default 20 mm: both default fingertips can hold the default bar horizontally within the
-    // gripper's 20 N (the hemisphere cannot at bar.urdf's own 50 mm).
-    r.offset = options.offset.value_or(0.02);
+  if (builtin == GraspObject::bar) {
+    r.offset = options.offset.value_or(kDefaultOffset);
     if (!std::isfinite(r.offset) || std::abs(r.offset) > kMaxBarOffset)
       throw std::invalid_argument("--offset: must be within +-" + exact_number(kMaxBarOffset) +
                                   " m, inside the bar (got " + exact_number(r.offset) + ")");
+  }
+  if (r.object.is_file()) {
+    const std::filesystem::path& file = r.object.file();
+    if (measured && measured->contains(file)) {
+      r.object_geometry = measured->at(file);
+    } else {
+      r.object_geometry = measure_object_file(file, "--object");
+      if (measured) measured->emplace(file, *r.object_geometry);
+    }
+    place_object_file(r, *r.object_geometry);
   }
   r.gripper_urdf = options.gripper_urdf.empty()
                        ? options.urdf_dir /
                              ("gripper_" + std::string(models::to_string(options.shape)) + ".urdf")
                        : options.gripper_urdf;
-  r.object_urdf = options.urdf_dir / object_file(r.object);
+  r.object_urdf = builtin ? options.urdf_dir / object_file(*builtin) : r.object.file();
   r.table = s == Scenario::lift;
   r.grip_force = options.grip_force.value_or(default_grip_force(s));
   // wrist-rotate starts with the bar hanging: pitch +90 degrees turns the gripper's x (the bar's
@@ -147,38 +296,9 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
 
   // The object at the grip point (the palm frame's origin), in the palm's orientation.
   const btTransform grip_frame = gripper_model_->link_world_transform("palm");
-  UrdfLoadOptions object_options;
-  object_options.base_pose = grip_frame;
-  const std::string object_link(to_string(scenario_.object));
-  if (scenario_.object == GraspObject::bar)
-    object_options.centre_of_mass[object_link] = {scenario_.offset, 0.0, 0.0};
-  object_model_.emplace(UrdfModel::load(scenario_.object_urdf.string(), *world_, object_options));
-  object_body_ = &object_model_->body(object_link);
-  object_body_->setActivationState(DISABLE_DEACTIVATION);
-  if (scenario_.options.mass) {
-    // Same shape, other density: the inertia scales with the mass.
-    const double urdf_mass = 1.0 / double(object_body_->getInvMass());
-    const btVector3 inertia =
-        object_body_->getLocalInertia() * btScalar(*scenario_.options.mass / urdf_mass);
-    object_body_->setMassProps(btScalar(*scenario_.options.mass), inertia);
-    object_body_->updateInertiaTensor();
-  }
-  mass_ = 1.0 / double(object_body_->getInvMass());
-
-  btVector3 low, high;
-  object_body_->getCollisionShape()->getAabb(object_body_->getWorldTransform(), low, high);
-  if (fingertip_.shape == models::FingertipShape::hemicylinder) {
-    // The length of the cylinder in contact: the object's extent along the fingertip axis (the
-    // scenes keep objects aligned with the gripper), at most the fingertip's length.
-    const std::array<double, 3> a = plugin::unit_axis(fingertip_);
-    const btVector3 axis = tips_[0]->getWorldTransform().getBasis() *
-                           btVector3(btScalar(a[0]), btScalar(a[1]), btScalar(a[2]));
-    const btVector3 extent = high - low;
-    const double along = std::abs(double(extent.x() * axis.x())) +
-                         std::abs(double(extent.y() * axis.y())) +
-                         std::abs(double(extent.z() * axis.z()));
-    contact_length_ = std::min(fingertip_.length, along);
-  }
+  load_object(grip_frame);
+  measure_object_in_grasp(grip_frame);
+  if (scenario_.object.is_file()) require_object_clear_of_gripper();
   if (scenario_.options.friction == plugin::ContactFriction::native) use_native_friction();
 
   // Relative motion until grasp() sets the real reference: the object in the left tip's frame now.
@@ -189,8 +309,10 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
     const btScalar half = btScalar(0.5 * kTableThickness);
     table_shape_ = std::make_unique<btBoxShape>(
         btVector3(btScalar(kTableHalfSize), btScalar(kTableHalfSize), half));
-    const btVector3 top_centre(grip_frame.getOrigin().x(), grip_frame.getOrigin().y(), low.z());
-    // The object's AABB includes its collision margin: the table top sits at the margin's edge.
+    const btVector3 top_centre(grip_frame.getOrigin().x(), grip_frame.getOrigin().y(),
+                               btScalar(object_bottom_));
+    // The object's lowest point includes its collision margin: the table top sits at the margin's
+    // edge.
     btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, table_shape_.get(),
                                                   btVector3(0, 0, 0));
     info.m_startWorldTransform =
@@ -199,6 +321,113 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
     table_ = std::make_unique<btRigidBody>(info);
     world_->addRigidBody(table_.get());
   }
+}
+
+// The object's URDF at the grip frame: a built-in with its link frame at the grip point (the bar's
+// centre of mass at the offset), an object file where resolve() placed it.
+void ScenarioScene::load_object(const btTransform& grip_frame) {
+  const std::optional<GraspObject> builtin = scenario_.object.builtin();
+  UrdfLoadOptions object_options;
+  object_options.base_pose = grip_frame * scenario_.object_in_grip;
+  object_link_ = builtin ? std::string(to_string(*builtin)) : scenario_.object_geometry->root_link;
+  if (builtin == GraspObject::bar) object_options.centre_of_mass[object_link_] = {scenario_.offset, 0.0, 0.0};
+  try {
+    object_model_.emplace(UrdfModel::load(scenario_.object_urdf.string(), *world_, object_options));
+  } catch (const std::invalid_argument& e) {
+    if (builtin) throw;
+    throw std::invalid_argument("--object: " + std::string(e.what()));
+  }
+  object_body_ = &object_model_->body(object_link_);
+  object_bodies_ = {object_body_};
+  for (const std::string& link : object_model_->link_names())
+    if (link != object_link_) object_bodies_.push_back(&object_model_->body(link));
+  for (btRigidBody* body : object_bodies_) body->setActivationState(DISABLE_DEACTIVATION);
+  if (scenario_.options.mass) set_object_mass(*scenario_.options.mass);
+  mass_ = 0.0;
+  for (const btRigidBody* body : object_bodies_) mass_ += 1.0 / double(body->getInvMass());
+}
+
+// Same shapes, another density: every link's mass and inertia scaled by the same factor.
+void ScenarioScene::set_object_mass(double mass) {
+  double urdf_mass = 0.0;
+  for (const btRigidBody* body : object_bodies_) urdf_mass += 1.0 / double(body->getInvMass());
+  for (btRigidBody* body : object_bodies_) {
+    const double link_mass = 1.0 / double(body->getInvMass());
+    const double scaled = mass * (link_mass / urdf_mass);
+    body->setMassProps(btScalar(scaled), body->getLocalInertia() * btScalar(scaled / link_mass));
+    body->updateInertiaTensor();
+  }
+}
+
+// An object file that reaches into the open gripper (wider than its opening, or up into the palm)
+// would be thrown out by the solver at the first step: refused instead. A query only: it leaves
+// the world's pairs and manifolds as they were.
+void ScenarioScene::require_object_clear_of_gripper() const {
+  struct Deepest : btCollisionWorld::ContactResultCallback {
+    double distance = 0.0;
+    btScalar addSingleResult(btManifoldPoint& point, const btCollisionObjectWrapper*, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
+      distance = std::min(distance, double(point.getDistance()));
+      return 0;
+    }
+  };
+  for (const std::string& link : gripper_model_->link_names()) {
+    btRigidBody& part = gripper_model_->body(link);
+    for (btRigidBody* body : object_bodies_) {
+      Deepest deepest;
+      world_->contactPairTest(body, &part, deepest);
+      if (deepest.distance < -kGripperClearance)
+        throw std::invalid_argument("--object: " + scenario_.object_urdf.string() +
+                                    " reaches into the open gripper's link '" + link + "' by " +
+                                    exact_number(-deepest.distance) + " m where it is gripped (it is " +
+                                    exact_number(grasped_width_) + " m across the grip axis)");
+    }
+  }
+}
+
+// Along the unit direction `d` of the world: the extent of every link of the object.
+std::pair<double, double> ScenarioScene::object_extent(const btVector3& d) const {
+  std::optional<std::pair<double, double>> out;
+  for (const btRigidBody* body : object_bodies_)
+    if (const auto extent = extent_along(*body, d)) out = merged(out, *extent);
+  return out.value_or(std::pair{0.0, 0.0});
+}
+
+// The grasped width, the lift's table height and the hemicylinder's length in contact.
+void ScenarioScene::measure_object_in_grasp(const btTransform& grip_frame) {
+  const auto [near_side, far_side] = object_extent(grip_frame.getBasis() * grip_normal_in_palm_);
+  grasped_width_ = far_side - near_side;
+  const std::array<double, 3> a = plugin::unit_axis(fingertip_);
+  const btVector3 axis = tips_[0]->getWorldTransform().getBasis() *
+                         btVector3(btScalar(a[0]), btScalar(a[1]), btScalar(a[2]));
+  const bool hemicylinder = fingertip_.shape == models::FingertipShape::hemicylinder;
+  if (scenario_.object.builtin()) {
+    btVector3 low, high;
+    object_body_->getCollisionShape()->getAabb(object_body_->getWorldTransform(), low, high);
+    object_bottom_ = double(low.z());
+    // The length of the cylinder in contact: the object's extent along the fingertip axis (the
+    // scenes keep objects aligned with the gripper), at most the fingertip's length.
+    const btVector3 extent = high - low;
+    const double along = std::abs(double(extent.x() * axis.x())) +
+                         std::abs(double(extent.y() * axis.y())) +
+                         std::abs(double(extent.z() * axis.z()));
+    if (hemicylinder) contact_length_ = std::min(fingertip_.length, along);
+    return;
+  }
+  object_bottom_ = object_extent(btVector3(0, 0, 1)).first;
+  if (!hemicylinder) return;
+  // The part of the cylinder's length within the object's extent along its axis (its middle is
+  // the fingertip body's centre).
+  const auto [low, high] = object_extent(axis);
+  const double middle = double(axis.dot(tips_[0]->getCenterOfMassPosition()));
+  const double half = 0.5 * fingertip_.length;
+  contact_length_ = low <= middle - half && middle + half <= high
+                        ? fingertip_.length
+                        : std::max(0.0, std::min(middle + half, high) - std::max(middle - half, low));
+}
+
+bool ScenarioScene::is_object(const btCollisionObject* body) const {
+  return std::find(object_bodies_.begin(), object_bodies_.end(), body) != object_bodies_.end();
 }
 
 // Bullet's friction on the fingertips, as PinchScene sets it: the combined friction of two bodies
@@ -281,9 +510,11 @@ void ScenarioScene::grasp(double grip_force) {
   if (scenario_.table) {
     for (long i = 0; i < std::lround(kTableSettleS / dt_); ++i) step();
   } else {
-    object_body_->setLinearFactor(btVector3(0, 0, 0));
-    object_body_->setAngularFactor(btVector3(0, 0, 0));
-    object_body_->setGravity(btVector3(0, 0, 0));
+    for (btRigidBody* body : object_bodies_) {
+      body->setLinearFactor(btVector3(0, 0, 0));
+      body->setAngularFactor(btVector3(0, 0, 0));
+      body->setGravity(btVector3(0, 0, 0));
+    }
   }
   handle_->set_grip_force(grip_force);
   // Closed: both fingertips have a patch, or (the object held still: how the coupled fingers
@@ -302,18 +533,22 @@ void ScenarioScene::grasp(double grip_force) {
   while (!closed()) {
     if (++closing > std::lround(kMaxClosingS / dt_))
       throw std::runtime_error(scenario_.gripper_urdf.string() + ": grasp: the fingertips did not reach the " +
-                               std::string(to_string(scenario_.object)) + " (" + scenario_.object_urdf.string() +
-                               ") within " + exact_number(kMaxClosingS) + " s");
+                               (scenario_.object.is_file() ? "object " + scenario_.object_urdf.string()
+                                                           : to_string(scenario_.object) + " (" +
+                                                                 scenario_.object_urdf.string() + ")") +
+                               " within " + exact_number(kMaxClosingS) + " s");
     step();
   }
   for (long i = 0; i < settle_steps; ++i) step();
   if (!scenario_.table) {
-    object_body_->setLinearFactor(btVector3(1, 1, 1));
-    object_body_->setAngularFactor(btVector3(1, 1, 1));
+    for (btRigidBody* body : object_bodies_) {
+      body->setLinearFactor(btVector3(1, 1, 1));
+      body->setAngularFactor(btVector3(1, 1, 1));
+    }
     const long fade = std::lround(kGravityFadeS / dt_);
     for (long i = 1; i <= fade; ++i) {
       const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * double(i) / double(fade));
-      object_body_->setGravity(btVector3(0, 0, btScalar(-kGravity * s)));
+      for (btRigidBody* body : object_bodies_) body->setGravity(btVector3(0, 0, btScalar(-kGravity * s)));
       step();
     }
     for (long i = 0; i < std::lround(kHoldSettleS / dt_); ++i) step();
@@ -360,14 +595,14 @@ RelativeMotion ScenarioScene::relative_motion(FingerSide side) const {
 }
 
 btTransform ScenarioScene::object_link_pose() const {
-  return object_model_->link_world_transform(to_string(scenario_.object));
+  return object_model_->link_world_transform(object_link_);
 }
 
 std::optional<plugin::PatchReport> ScenarioScene::patch(FingerSide side) const {
   const btCollisionObject* tip = tips_[side == FingerSide::left ? 0 : 1];
   std::optional<plugin::PatchReport> found;
   for (const plugin::PatchReport& r : solver_->patch_reports()) {
-    if (r.fingertip != tip || r.object != object_body_) continue;
+    if (r.fingertip != tip || !is_object(r.object)) continue;
     if (!found || r.normal_force > found->normal_force) found = r;
   }
   return found;
@@ -376,7 +611,7 @@ std::optional<plugin::PatchReport> ScenarioScene::patch(FingerSide side) const {
 double ScenarioScene::largest_utilisation() const {
   double u = 0.0;
   for (const plugin::PatchReport& r : solver_->patch_reports())
-    if (r.object == object_body_) u = std::max(u, r.utilisation);
+    if (is_object(r.object)) u = std::max(u, r.utilisation);
   return u;
 }
 

@@ -12,8 +12,11 @@
 // without a jolt. The lift scenario skips the holding: its object rests on the table.
 #include <btBulletDynamicsCommon.h>
 
+#include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "softfinger/plugin/soft_finger_solver.hpp"
@@ -23,18 +26,46 @@
 
 namespace softfinger::sim::detail {
 
+// A URDF object file as the scenarios grasp it (scenarios.hpp, Objects), measured with the object
+// loaded alone at the origin, where its root link's frame is the world's.
+struct ObjectGeometry {
+  std::string root_link;
+  int links = 0;
+  double mass = 0.0;                     // kg, every link
+  btVector3 centre_of_mass{0, 0, 0};     // every link's, root link frame
+  // The extent of the collision geometry along the root link's axes (margins included; from the
+  // shapes' supporting points, so exact for a shape turned in its link, unlike an AABB).
+  btVector3 low{0, 0, 0}, high{0, 0, 0};
+};
+// Loads `file` into a scratch world. Throws std::invalid_argument "<option>: <why>" for a file the
+// loader refuses (its message names the file), one without collision geometry, and a gripper (one
+// with softfinger:fingertip elements).
+ObjectGeometry measure_object_file(const std::filesystem::path& file, std::string_view option);
+using ObjectGeometries = std::map<std::filesystem::path, ObjectGeometry>;
+
+// The extent [low, high] of a body's collision shape along a unit direction of the world, from its
+// supporting points (exact for convex shapes and compounds of them); empty for an empty shape.
+std::optional<std::pair<double, double>> extent_along(const btCollisionObject& body,
+                                                      const btVector3& direction);
+
 // The options with every default filled in and checked.
 struct ResolvedScenario {
   ScenarioOptions options;
-  GraspObject object = GraspObject::box;
+  ScenarioObject object = GraspObject::box;
+  std::optional<ObjectGeometry> object_geometry;  // an object file's
   std::filesystem::path gripper_urdf, object_urdf;
-  double offset = 0.0;  // m (bar)
+  double offset = 0.0;  // m (bar, object files): centre of mass from the grip point along x
+  // The object's root link frame in the grip frame (the palm's): identity for the built-ins, whose
+  // link frame is the grip point.
+  btTransform object_in_grip = btTransform::getIdentity();
   double grip_force = 0.0;  // N: the set force, or where a ramp starts
   bool table = false;
   btTransform wrist_start = btTransform::getIdentity();  // base pose of the gripper
   double pitch_start = 0.0;                              // rad
 };
-ResolvedScenario resolve(const ScenarioOptions& options);
+// Measures an object file (measure_object_file, option "--object") unless `measured` has it, and
+// adds it there.
+ResolvedScenario resolve(const ScenarioOptions& options, ObjectGeometries* measured = nullptr);
 
 // Motion of the object relative to the left fingertip since the grasp was completed.
 struct RelativeMotion {
@@ -84,8 +115,11 @@ class ScenarioScene {
   // speed and spin relative to the given fingertip (slide and turn then 0).
   RelativeMotion relative_motion() const;
   RelativeMotion relative_motion(FingerSide side) const;
-  // The object's URDF link frame in the world (the bar's axis is its x).
+  // The object's grasped (root) URDF link frame in the world (the bar's axis is its x).
   btTransform object_link_pose() const;
+  const std::string& grasped_link() const { return object_link_; }
+  int object_links() const { return int(object_bodies_.size()); }
+  double grasped_width() const { return grasped_width_; }  // m, along the grip axis
   // Patch reports of this step between a fingertip and the object (left, right; empty if none).
   std::optional<plugin::PatchReport> patch(FingerSide side) const;
   double largest_utilisation() const;
@@ -97,6 +131,12 @@ class ScenarioScene {
   void record_trace();
   void record_patch_frame_in_palm();
   void use_native_friction();
+  void load_object(const btTransform& grip_frame);
+  void set_object_mass(double mass);
+  void require_object_clear_of_gripper() const;
+  void measure_object_in_grasp(const btTransform& grip_frame);
+  std::pair<double, double> object_extent(const btVector3& direction) const;
+  bool is_object(const btCollisionObject* body) const;
   // Unit vector along the line through both fingertips (zero if they coincide). Relative motion
   // along it is the fingertips' indentation changing, not slip, and is left out of speed and
   // slide.
@@ -113,7 +153,11 @@ class ScenarioScene {
   std::unique_ptr<GripperHandle> handle_;
   std::unique_ptr<btCollisionShape> table_shape_;
   std::unique_ptr<btRigidBody> table_;
-  btRigidBody* object_body_ = nullptr;
+  btRigidBody* object_body_ = nullptr;      // the grasped (root) link
+  std::vector<btRigidBody*> object_bodies_;  // every link of the object, the root first
+  std::string object_link_;
+  double grasped_width_ = 0.0;
+  double object_bottom_ = 0.0;  // m, world z of the object's lowest point (lift's table top)
   btRigidBody* tips_[2] = {nullptr, nullptr};
   plugin::FingertipDescription fingertip_;
   double contact_length_ = 0.0;
@@ -166,14 +210,14 @@ GraspSnapshot snapshot(const ScenarioScene& scene);
 
 namespace softfinger::sim::detail {
 
-// Relative ramp rates of the grip force (1/s, dN/dt = -rate N): fast while the largest patch
+// Relative ramp rates of the grip force (1/s, dN/dt = -rate N): fast while the mean patch
 // utilisation is below kSlowRampUtilisation, slow after. The detection lag at the slow rate:
 // once N falls below the onset N*, the excess load grows like q r t (q = d ln capacity / d ln N,
 // 1 for release, 1 + gamma for a pure moment) and the object reaches the threshold speed v after
 // t = sqrt(2 v / (acc q r)), i.e. N lags by r t = sqrt(2 v r / (acc q)). For release (acc = g,
 // v = kSlipSpeed, r = 0.03) that is 1.1e-3 of N*; for the pivot's spin (angular acceleration per
 // unit excess W e / I ~ 25 rad/s^2 for the default bar, q = 1.5, v = kSlipSpin) 1.8e-3.
-inline constexpr double kFastGripRate = 0.5;
+inline constexpr double kFastGripRate = 2.0;  // 0.2 % a 1 ms step, quasi-static for the grasp
 inline constexpr double kSlowGripRate = 0.03;
 
 // The outcome of ramping a quantity until the object moves in the grasp.

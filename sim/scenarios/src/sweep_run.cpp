@@ -12,9 +12,12 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
+#include <set>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/sweep.hpp"
@@ -62,30 +65,56 @@ class AppendFile {
   int fd_ = -1;
 };
 
-// The rows already in the JSON lines output that belong to this spec's trials. A line that is not
-// a whole row (the tail of a killed run) is dropped; a row of another spec is refused.
-std::map<long, SweepRow> rows_already_written(const SweepSpec& spec, const std::filesystem::path& jsonl) {
-  std::map<long, SweepRow> rows;
+// The whole rows of a JSON lines output in file order. A line that is not JSON is the partly
+// written tail of a killed run: skipped (its trial is run again, or reported missing by a merge).
+std::vector<SweepRow> read_rows(const std::filesystem::path& jsonl) {
+  std::vector<SweepRow> rows;
   std::ifstream in(jsonl);
-  if (!in) return rows;
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     nlohmann::json parsed = nlohmann::json::parse(line, nullptr, false);
-    if (parsed.is_discarded()) continue;  // a partly written last line
-    SweepRow row = sweep_row_from_json(parsed);
-    if (row.trial < 0 || row.trial >= static_cast<long>(spec.trials.size()) ||
-        row.inputs != spec.trials[static_cast<std::size_t>(row.trial)].inputs)
-      throw std::invalid_argument(jsonl.string() + ": holds rows of another spec (trial " + std::to_string(row.trial) +
-                                  " " + json_text(row.inputs) + "); write the sweep to another output");
+    if (parsed.is_discarded()) continue;
+    try {
+      rows.push_back(sweep_row_from_json(parsed));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(jsonl.string() + ": " + e.what());
+    }
+  }
+  return rows;
+}
+
+// The spec's trial of that index (the trials are in index order; a shard's skip some), or null.
+const SweepTrial* find_trial(const SweepSpec& spec, long index) {
+  const auto it = std::lower_bound(spec.trials.begin(), spec.trials.end(), index,
+                                   [](const SweepTrial& trial, long i) { return trial.index < i; });
+  return it != spec.trials.end() && it->index == index ? &*it : nullptr;
+}
+
+bool is_trial_of(const SweepSpec& spec, const SweepRow& row) {
+  const SweepTrial* trial = find_trial(spec, row.trial);
+  return trial != nullptr && row.inputs == trial->inputs;
+}
+
+std::string trial_text(const SweepRow& row) { return "trial " + std::to_string(row.trial) + " " + json_text(row.inputs); }
+
+// The rows already in the JSON lines output that belong to this spec's trials; a row of another
+// spec (or of another shard) is refused.
+std::map<long, SweepRow> rows_already_written(const SweepSpec& spec, const std::filesystem::path& jsonl) {
+  std::map<long, SweepRow> rows;
+  for (SweepRow& row : read_rows(jsonl)) {
+    if (!is_trial_of(spec, row))
+      throw std::invalid_argument(jsonl.string() + ": holds rows of another spec or shard (" + trial_text(row) +
+                                  "); write the sweep to another output");
     rows.emplace(row.trial, std::move(row));
   }
   return rows;
 }
 
 // Both outputs in trial order, each written whole and renamed over the target.
-void write_in_order(const std::map<long, SweepRow>& rows, const SweepRunOptions& options) {
-  ReplacingFile csv(options.csv, "--output"), jsonl(options.jsonl, "--output");
+void write_in_order(const std::map<long, SweepRow>& rows, const std::filesystem::path& csv_path,
+                    const std::filesystem::path& jsonl_path) {
+  ReplacingFile csv(csv_path, "--output"), jsonl(jsonl_path, "--output");
   {
     std::ofstream csv_out(csv.temporary()), jsonl_out(jsonl.temporary());
     csv_out << sweep_csv_header();
@@ -94,10 +123,64 @@ void write_in_order(const std::map<long, SweepRow>& rows, const SweepRunOptions&
       jsonl_out << json_text(sweep_row_json(row)) << '\n';
     }
     if (!csv_out.flush() || !jsonl_out.flush())
-      throw std::runtime_error(options.csv.string() + ": cannot write the sweep's output");
+      throw std::runtime_error(csv_path.string() + ": cannot write the sweep's output");
   }
   csv.commit();
   jsonl.commit();
+}
+
+// A whole number of at most 9 digits (no sign, no spaces), or nullopt.
+std::optional<long> whole_number(std::string_view text) {
+  if (text.empty() || text.size() > 9 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  return std::stol(std::string(text));
+}
+
+struct ShardFileName {
+  std::string name;
+  SweepShard shard;
+};
+
+// What a file name NAME.shard-I-of-N.jsonl names, written as sweep_shard_prefix writes it (no
+// leading zeros), or nullopt.
+std::optional<ShardFileName> parse_shard_file_name(const std::string& file_name) {
+  const std::string_view tail = ".jsonl", mark = ".shard-";
+  if (!file_name.ends_with(tail)) return std::nullopt;
+  const std::string_view stem = std::string_view(file_name).substr(0, file_name.size() - tail.size());
+  const std::size_t at = stem.rfind(mark);
+  if (at == std::string_view::npos) return std::nullopt;
+  const std::string_view middle = stem.substr(at + mark.size());
+  const std::size_t of = middle.find("-of-");
+  if (of == std::string_view::npos) return std::nullopt;
+  const std::optional<long> number = whole_number(middle.substr(0, of)), count = whole_number(middle.substr(of + 4));
+  if (!number || !count || *count < 1 || *number < 1 || *number > *count) return std::nullopt;
+  if (std::to_string(*number) + "-of-" + std::to_string(*count) != middle) return std::nullopt;
+  return ShardFileName{std::string(stem.substr(0, at)), SweepShard{*number, *count}};
+}
+
+// "3, 5-7, 12" for sorted trial numbers, the first `most` runs of them and "..." after.
+std::string trial_ranges(const std::vector<long>& trials, std::size_t most) {
+  std::string text;
+  std::size_t runs = 0;
+  for (std::size_t i = 0; i < trials.size(); ++runs) {
+    std::size_t j = i;
+    while (j + 1 < trials.size() && trials[j + 1] == trials[j] + 1) ++j;
+    if (runs == most) return text + ", ...";
+    if (!text.empty()) text += ", ";
+    text += std::to_string(trials[i]);
+    if (j > i) text += "-" + std::to_string(trials[j]);
+    i = j + 1;
+  }
+  return text;
+}
+
+std::string shard_list(const std::set<long>& numbers, long count) {
+  std::string text;
+  for (const long number : numbers) {
+    if (!text.empty()) text += ", ";
+    text += SweepShard{number, count}.text();
+  }
+  return text;
 }
 
 class Progress {
@@ -284,7 +367,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepRunOptions& options) {
     if (!rows.contains(trial.index)) pending.push_back(&trial);
 
   // The rows already there, in order, so that the files hold exactly them before appending.
-  write_in_order(rows, options);
+  write_in_order(rows, options.csv, options.jsonl);
   {
     AppendFile csv(options.csv), jsonl(options.jsonl);
     Progress progress(options, summary.trials, summary.resumed);
@@ -317,10 +400,114 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepRunOptions& options) {
     for (std::thread& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);  // the rows written so far stay for a resume
   }
-  write_in_order(rows, options);
+  write_in_order(rows, options.csv, options.jsonl);
   summary.run = static_cast<long>(pending.size());
   for (const auto& [trial, row] : rows) summary.slipped += row.slipped ? 1 : 0;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+SweepShard parse_sweep_shard(std::string_view text, std::string_view option) {
+  const std::string given = " (got '" + std::string(text) + "')";
+  const std::size_t slash = text.find('/');
+  const std::optional<long> number = whole_number(text.substr(0, slash));
+  const std::optional<long> count =
+      slash == std::string_view::npos ? std::nullopt : whole_number(text.substr(slash + 1));
+  if (!number || !count)
+    throw std::invalid_argument(std::string(option) + ": expected I/N, shard I of N counted from 1, e.g. 1/4" + given);
+  if (*count < 1) throw std::invalid_argument(std::string(option) + ": the shard count N must be >= 1" + given);
+  if (*number < 1 || *number > *count)
+    throw std::invalid_argument(std::string(option) + ": the shard I must be from 1 to " + std::to_string(*count) + given);
+  return SweepShard{*number, *count};
+}
+
+std::filesystem::path sweep_shard_prefix(const std::filesystem::path& prefix, const SweepShard& shard) {
+  return prefix.string() + ".shard-" + std::to_string(shard.number) + "-of-" + std::to_string(shard.count);
+}
+
+SweepShardFiles find_sweep_shards(const std::filesystem::path& folder) {
+  SweepShardFiles found;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    if (const std::optional<ShardFileName> file = parse_shard_file_name(entry.path().filename().string()))
+      found[file->name][file->shard.count][file->shard.number] = entry.path();
+  }
+  return found;
+}
+
+SweepMergeSummary merge_sweep(const SweepSpec& spec, const std::filesystem::path& folder, const std::string& name,
+                              const std::filesystem::path& csv, const std::filesystem::path& jsonl) {
+  const std::string where = "--merge: " + folder.string();
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error)) throw std::invalid_argument(where + ": not a folder");
+  require_replaceable_file(csv, "--output");
+  require_replaceable_file(jsonl, "--output");
+  const SweepShardFiles found = find_sweep_shards(folder);
+  if (found.empty())
+    throw std::invalid_argument(where + ": holds no shard outputs NAME.shard-I-of-N.jsonl (written by sweep --shard I/N)");
+  auto sweep = found.find(name);
+  if (sweep == found.end() && found.size() == 1) sweep = found.begin();
+  if (sweep == found.end()) {
+    std::string names;
+    for (const auto& other : found) {
+      if (!names.empty()) names += ", ";
+      names += json_text(other.first);
+    }
+    throw std::invalid_argument(where + ": holds the shards of several sweeps (" + names + "), none named " +
+                                json_text(name) + " as --output; give --output a prefix named as the shards");
+  }
+  const std::string& shards_name = sweep->first;
+  if (sweep->second.size() > 1) {
+    std::string counts;
+    for (const auto& shards : sweep->second) {
+      if (!counts.empty()) counts += " and ";
+      counts += std::to_string(shards.first);
+    }
+    throw std::invalid_argument(where + ": holds the shards of runs in " + counts + " shards (" + shards_name +
+                                ".shard-I-of-N.jsonl); merge one set, move the others away");
+  }
+  const long count = sweep->second.begin()->first;
+  const std::map<long, std::filesystem::path>& files = sweep->second.begin()->second;
+  std::set<long> absent;
+  for (long number = 1; number <= count; ++number)
+    if (!files.contains(number)) absent.insert(number);
+  if (!absent.empty())
+    throw std::invalid_argument(where + ": shard " + shard_list(absent, count) + " missing (no " +
+                                sweep_shard_prefix(shards_name, {*absent.begin(), count}).string() +
+                                ".jsonl): run it, then merge");
+
+  std::map<long, SweepRow> rows;
+  for (const auto& [number, file] : files) {
+    const SweepShard shard{number, count};
+    for (SweepRow& row : read_rows(file)) {
+      const std::string at = "--merge: " + file.string() + ": ";
+      if (!is_trial_of(spec, row))
+        throw std::invalid_argument(at + "holds rows of another spec (" + trial_text(row) + "); merge with the spec the shards ran");
+      if (!shard.holds(row.trial))
+        throw std::invalid_argument(at + "trial " + std::to_string(row.trial) + " is one of shard " +
+                                    SweepShard{row.trial % count + 1, count}.text() + "'s, not of " + shard.text() + "'s");
+      const long trial = row.trial;
+      if (!rows.emplace(trial, std::move(row)).second)
+        throw std::invalid_argument(at + "holds trial " + std::to_string(trial) + " twice");
+    }
+  }
+  std::vector<long> missing;
+  std::set<long> unfinished;
+  for (const SweepTrial& trial : spec.trials) {
+    if (rows.contains(trial.index)) continue;
+    missing.push_back(trial.index);
+    unfinished.insert(trial.index % count + 1);
+  }
+  if (!missing.empty())
+    throw std::invalid_argument(where + ": " + std::to_string(missing.size()) + " of " + std::to_string(spec.trials.size()) +
+                                " trials missing: " + trial_ranges(missing, 20) + " (shard " + shard_list(unfinished, count) +
+                                "; rerun it, it resumes, then merge)");
+  write_in_order(rows, csv, jsonl);
+
+  SweepMergeSummary summary;
+  summary.trials = static_cast<long>(rows.size());
+  summary.shards = count;
+  for (const auto& [trial, row] : rows) summary.slipped += row.slipped ? 1 : 0;
   return summary;
 }
 

@@ -100,8 +100,8 @@ nlohmann::json read_document(const std::filesystem::path& file) {
 
 class SpecReader {
  public:
-  SpecReader(std::filesystem::path file, std::filesystem::path urdf_dir)
-      : file_(std::move(file)), urdf_dir_(std::move(urdf_dir)) {}
+  SpecReader(std::filesystem::path file, std::filesystem::path urdf_dir, std::optional<SweepShard> shard)
+      : file_(std::move(file)), urdf_dir_(std::move(urdf_dir)), shard_(shard) {}
 
   SweepSpec read() {
     const nlohmann::json document = read_document(file_);
@@ -195,7 +195,7 @@ class SpecReader {
     return out;
   }
 
-  void expand(const nlohmann::json& grid, SweepSpec& spec) const {
+  void expand(const nlohmann::json& grid, SweepSpec& spec) {
     for (const std::string_view required : {"scenario", "fingertip"})
       if (!grid.contains(std::string(required))) fail(std::string(required), "required");
     std::vector<std::vector<nlohmann::json>> axis_values;
@@ -204,19 +204,22 @@ class SpecReader {
       axis_values.push_back(values(grid, axis, ""));
       grid_trials *= double(axis_values.back().size());
     }
-    const double count = double(spec.trials.size()) + grid_trials;
+    const double count = double(spec.total_trials) + grid_trials;
     if (count > double(kMaxTrials))
       fail("", "expands to " + exact_number(count) + " trials, more than " + std::to_string(kMaxTrials));
     std::vector<std::size_t> at(kAxes.size(), 0);
     while (true) {
-      nlohmann::json inputs = nlohmann::json::object();
-      for (std::size_t a = 0; a < kAxes.size(); ++a)
-        if (!axis_values[a][at[a]].is_null()) inputs[std::string(kAxes[a].key)] = axis_values[a][at[a]];
-      SweepTrial trial;
-      trial.index = static_cast<long>(spec.trials.size());
-      trial.inputs = inputs;
-      trial.options = options(inputs, trial.index);
-      spec.trials.push_back(std::move(trial));
+      const long index = spec.total_trials++;
+      if (!shard_ || shard_->holds(index)) {
+        nlohmann::json inputs = nlohmann::json::object();
+        for (std::size_t a = 0; a < kAxes.size(); ++a)
+          if (!axis_values[a][at[a]].is_null()) inputs[std::string(kAxes[a].key)] = axis_values[a][at[a]];
+        SweepTrial trial;
+        trial.index = index;
+        trial.inputs = inputs;
+        trial.options = options(inputs, trial.index);
+        spec.trials.push_back(std::move(trial));
+      }
       std::size_t a = kAxes.size();
       while (a > 0 && ++at[a - 1] == axis_values[a - 1].size()) at[--a] = 0;
       if (a == 0) break;
@@ -224,7 +227,7 @@ class SpecReader {
   }
 
   // The scenario options of one trial's inputs; a value outside its range names the key.
-  ScenarioOptions options(const nlohmann::json& inputs, long index) const {
+  ScenarioOptions options(const nlohmann::json& inputs, long index) {
     ScenarioOptions o;
     o.urdf_dir = urdf_dir_;
     const auto text = [&](const char* key) { return inputs.at(key).get<std::string>(); };
@@ -236,7 +239,7 @@ class SpecReader {
     try {
       o.scenario = parse_scenario(text("scenario"), "scenario");
       o.shape = parse_shape_option(text("fingertip"), "fingertip");
-      if (inputs.contains("object")) o.object = parse_grasp_object(text("object"), "object");
+      if (inputs.contains("object")) o.object = object(text("object"));
       if (inputs.contains("friction")) {
         const std::string f = text("friction");
         if (f != "soft" && f != "native") throw std::invalid_argument("friction: '" + f + "' (expected soft or native)");
@@ -265,27 +268,43 @@ class SpecReader {
       if (inputs.contains("mass")) o.mass = number("mass");
       if (inputs.contains("offset")) o.offset = number("offset");
       if (inputs.contains("grip_force")) o.grip_force = number("grip_force");
-      detail::resolve(o);  // the ranges of the rest, named as simulate's options
+      detail::resolve(o, &objects_);  // the ranges of the rest, named as simulate's options
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(file_.string() + ": " + trial + ": " + e.what());
     }
     return o;
   }
 
+  // A built-in name, or an object file relative to the spec's folder, measured once (its problems
+  // named by the key).
+  ScenarioObject object(const std::string& text) {
+    // The CSV's cells are not quoted.
+    if (text.find_first_of(",\"\r\n") != std::string::npos)
+      throw std::invalid_argument("object: '" + text + "': a comma, quote or line break cannot go into the CSV");
+    ScenarioObject parsed = parse_scenario_object(text, "object", file_.parent_path());
+    if (parsed.is_file() && !objects_.contains(parsed.file()))
+      objects_.emplace(parsed.file(), detail::measure_object_file(parsed.file(), "object"));
+    return parsed;
+  }
+
   std::filesystem::path file_, urdf_dir_;
+  std::optional<SweepShard> shard_;  // the trials made; none: all
+  detail::ObjectGeometries objects_;  // the object files measured so far
 };
 
 }  // namespace
 
-SweepSpec read_sweep_spec(const std::filesystem::path& file, const std::filesystem::path& urdf_dir) {
-  return SpecReader(file, urdf_dir).read();
+SweepSpec read_sweep_spec(const std::filesystem::path& file, const std::filesystem::path& urdf_dir,
+                          const std::optional<SweepShard>& shard) {
+  return SpecReader(file, urdf_dir, shard).read();
 }
 
 void check_sweep(const SweepSpec& spec) {
   // The grip force against each gripper's <limit effort>, read once per gripper URDF.
   std::map<std::filesystem::path, double> effort_limits;
+  detail::ObjectGeometries objects;  // each object file measured once
   for (const SweepTrial& trial : spec.trials) {
-    const detail::ResolvedScenario resolved = detail::resolve(trial.options);
+    const detail::ResolvedScenario resolved = detail::resolve(trial.options, &objects);
     auto limit = effort_limits.find(resolved.gripper_urdf);
     if (limit == effort_limits.end()) {
       btDefaultCollisionConfiguration configuration;

@@ -24,6 +24,23 @@
 //                 gripped, lifted 50 mm and held; prediction as for hold with the lift's
 //                 largest upward acceleration added to g.
 //
+// Objects. The built-in objects are urdf/box.urdf, cylinder.urdf and bar.urdf, each with its link
+// frame at the grip point (the bar's centre of mass moved to --offset along its x). Any other URDF
+// object file (one or more links, no softfinger:fingertip) is grasped as follows:
+//   - the grasped link is its root link; the weight is that of all its links, the mass and inertia
+//     those of the file (<inertial>, or the closed collision mesh at the loader's density);
+//   - it is placed in the palm's orientation (its x along the palm's x, its y along the grip axis)
+//     with the grip point at its centre of mass (all links) along x and z and at the middle of its
+//     collision geometry's extent along the grip axis, so that both fingertips reach it together;
+//     pivot and wrist-rotate grip it at --offset (default 0.02 m) from its centre of mass along -x,
+//     as they grip the bar, and refuse an object too short for that (the grip point must be at
+//     least kGripEdgeMargin inside its collision geometry along x); hold takes --offset too;
+//   - its grasped width is the extent of its collision geometry along the grip axis, and the
+//     hemicylinder's contact length the part of the fingertip's length within its extent along the
+//     fingertip axis; every prediction is computed from these and the mass, as for the built-ins.
+// A centre of mass off the grasped faces' mid-plane (along the grip axis) tilts the patches, which
+// the predictions leave out.
+//
 // Onset detection (release, pivot, wrist-rotate). The measurement is the value of the ramped
 // quantity (grip force or wrist angle) at the start of the motion that carries the object out
 // of the grasp: the first step of an unbroken run in which the object moves relative to the
@@ -52,18 +69,53 @@ namespace softfinger::sim {
 enum class Scenario { hold, release, pivot, wrist_rotate, lift };
 enum class GraspObject { box, cylinder, bar };
 
+// The object a scenario grasps: a built-in object or a URDF object file of one's own (see
+// "Objects" above). Converts from GraspObject, so `options.object = GraspObject::bar` still reads.
+class ScenarioObject {
+ public:
+  ScenarioObject(GraspObject builtin = GraspObject::box) : builtin_(builtin) {}  // NOLINT: implicit
+  static ScenarioObject from_file(std::filesystem::path urdf_file);
+
+  bool is_file() const { return !builtin_.has_value(); }
+  std::optional<GraspObject> builtin() const { return builtin_; }
+  const std::filesystem::path& file() const { return file_; }  // empty for a built-in
+  bool operator==(const ScenarioObject&) const = default;
+
+ private:
+  std::optional<GraspObject> builtin_;
+  std::filesystem::path file_;
+};
 
 std::string_view to_string(
     Scenario scenario);  // "hold", "release", "pivot", "wrist-rotate", "lift"
 std::string_view to_string(GraspObject object);  // "box", "cylinder", "bar"
+std::string to_string(const ScenarioObject& object);  // the built-in's name, or the file's path
 // Throw std::invalid_argument "<option>: unknown scenario '<name>' (expected ...)".
 Scenario parse_scenario(std::string_view name, std::string_view option);
 GraspObject parse_grasp_object(std::string_view name, std::string_view option);
+// A built-in object's name, or a URDF object file: text that ends in ".urdf" or holds a '/' is a
+// file, a relative one relative to `relative_to` (empty: the current directory). Throws
+// std::invalid_argument "<option>: ..." for an unknown name and for a file that does not exist or
+// is not a regular file (what is in the file is checked by run_scenario, naming the option).
+ScenarioObject parse_scenario_object(std::string_view text, std::string_view option,
+                                     const std::filesystem::path& relative_to = {});
+
+// A URDF object is gripped at least this far inside its collision geometry along x (pivot and
+// wrist-rotate): the fingertips' radius in urdf/, and the bar's own margin (--offset up to 0.14 m
+// in its 0.15 m half-length).
+inline constexpr double kGripEdgeMargin = 0.01;  // m
 
 inline constexpr double kGravity = 9.81;    // m/s^2
 inline constexpr double kSlipSpeed = 2e-4;  // m/s, onset threshold on relative speed
 inline constexpr double kSlipSpin = 2e-3;   // rad/s, onset threshold on relative spin
-inline constexpr double kSlowRampUtilisation = 0.9;
+// Where the grip-force ramps turn slow. The fast part is there for throughput: from 0.9 to 0.95
+// (with the fast rate from 0.5 to 2 per second) pivot trials take 1.6 to 1.9 times fewer steps
+// and release trials 2, and over Bullet's settings (tests/sim/settings_matrix.cpp, pivot and
+// release, 192 runs) the largest onset error moved from 0.32 % to 0.35 % (pivot) and stayed at
+// 0.11 % (release). Higher is not safe: with the patches solved alone (--joint-coupling off, 100
+// iterations) the mean utilisation is 0.96 to 0.97 when the bar starts to turn, so at 0.98 the
+// onset was taken on the fast ramp, 2.7 % and 5.8 % late.
+inline constexpr double kSlowRampUtilisation = 0.95;
 
 // What the user (command line, tests) asks for. Empty optionals take the scenario's default.
 struct ScenarioOptions {
@@ -71,13 +123,15 @@ struct ScenarioOptions {
   models::FingertipShape shape = models::FingertipShape::hemicylinder;
   std::filesystem::path urdf_dir;      // where gripper_*.urdf, box.urdf, bar.urdf ... are
   std::filesystem::path gripper_urdf;  // empty: urdf_dir / "gripper_<shape>.urdf"
-  std::optional<GraspObject> object;   // default: box (hold, release, lift), bar (pivot, wrist)
+  // default: box (hold, release, lift), bar (pivot, wrist); or a URDF object file (see Objects)
+  std::optional<ScenarioObject> object;
   std::optional<double> grip_force;    // N per fingertip; hold, lift, wrist-rotate: the set
                                        // force; release, pivot: where the ramp starts
   std::optional<double> mu;            // overrides the URDF fingertips' mu
   std::optional<double> k;             // overrides the URDF fingertips' k
   std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
-  std::optional<double> offset;        // m, bar only: centre of mass from the grip point
+  // m, the bar and URDF object files (hold, pivot, wrist-rotate): centre of mass from the grip point
+  std::optional<double> offset;
   // Overrides the URDF fingertips' limit surface (ellipse or integrated, docs/model.md sections 6
   // and 10); the predictions are on the surface the fingertips have, and on the other one too.
   std::optional<models::LimitSurfaceKind> limit_surface;
@@ -136,12 +190,15 @@ struct TraceSample {
 
 struct ScenarioResult {
   Scenario scenario = Scenario::release;
-  GraspObject object = GraspObject::box;
+  ScenarioObject object = GraspObject::box;
   std::filesystem::path gripper_urdf, object_urdf;  // the files the scene was built from
+  std::string grasped_link;    // the object's link the fingertips close on (its root link)
+  int object_links = 1;        // links in the object's URDF
+  double grasped_width = 0.0;  // m, the object's collision geometry's extent along the grip axis
   plugin::FingertipDescription fingertip;  // as registered (overrides applied)
   double contact_length = 0.0;             // hemicylinder length in contact (m); 0 for a hemisphere
-  double mass = 0.0;                       // kg
-  double offset = 0.0;                     // m
+  double mass = 0.0;                       // kg, of every link of the object
+  double offset = 0.0;                     // m, of the centre of mass from the grip point along x
   double grip_force = 0.0;                 // N, the set or starting grip force
   // The simulation settings it ran with (ScenarioOptions).
   int solver_iterations = 100;
@@ -173,7 +230,9 @@ struct ScenarioResult {
 };
 
 // Validates (std::invalid_argument naming the option: "--mass: ...", "--object: ...", or the
-// URDF loader's "<file>: ..."), builds the scene, runs it.
+// URDF loader's "<file>: ..." for the gripper; an object file that the loader refuses, that has no
+// collision geometry or fingertips, or that overlaps the open gripper: "--object: <file>: ..."),
+// builds the scene, runs it.
 ScenarioResult run_scenario(const ScenarioOptions& options);
 
 // The report object of `softfinger simulate --format json`.

@@ -10,7 +10,8 @@
 // (count >= 1 evenly spaced values from `from` to `to`):
 //   scenario       hold, release, pivot, wrist-rotate, lift                    (required)
 //   fingertip      hemicylinder, hemisphere                                     (required)
-//   object         box, cylinder, bar
+//   object         box, cylinder, bar, or a URDF object file (ending in .urdf or holding a '/'),
+//                  a relative path relative to the spec's folder
 //   friction       soft, native
 //   limit_surface  ellipse, integrated
 //   iterations     Bullet solver iterations, 1 to 10000
@@ -22,11 +23,17 @@
 //
 // Trials are numbered 0, 1, ... in expansion order: the grids in order, and in each the product of
 // its axes in the order above with grip_force varying fastest.
+//
+// On a cluster the trials are split into shards (SweepShard), each read (read_sweep_spec with the
+// shard) and run on its own into its own outputs, and merge_sweep joins those into the outputs a
+// run of the whole spec writes.
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "softfinger/sim/scenarios.hpp"
@@ -41,14 +48,28 @@ struct SweepTrial {
 
 struct SweepSpec {
   std::filesystem::path source;
-  std::vector<SweepTrial> trials;
+  std::vector<SweepTrial> trials;  // in index order
+  long total_trials = 0;           // of the whole spec: more than trials.size() for a shard's
+};
+
+// One shard of a sweep (`sweep --shard I/N`, numbered from 1 like Slurm's array `--array=1-N`):
+// shard I of N holds the trials whose index modulo N is I - 1. Round robin rather than blocks
+// of consecutive trials, because neighbours in a grid cost alike (the last axes vary fastest)
+// and blocks would give one shard all the slow ones.
+struct SweepShard {
+  long number = 1;  // I, from 1 to count
+  long count = 1;   // N
+  bool holds(long trial) const { return trial % count == number - 1; }
+  std::string text() const { return std::to_string(number) + "/" + std::to_string(count); }
 };
 
 // Reads and expands a spec; urdf_dir is where the scenarios find their URDFs. Throws
 // std::invalid_argument "<file>: <what>" naming the key or value that is wrong: an unknown key,
 // an empty list or range, a value of the wrong type or outside its range, a file that cannot
-// be read or parsed.
-SweepSpec read_sweep_spec(const std::filesystem::path& file, const std::filesystem::path& urdf_dir);
+// be read or parsed. With a shard, only its trials are made (and their values checked): the
+// others are counted, so that a shard of a large spec does not build every other shard's trials.
+SweepSpec read_sweep_spec(const std::filesystem::path& file, const std::filesystem::path& urdf_dir,
+                          const std::optional<SweepShard>& shard = std::nullopt);
 
 // Checks every trial as run_scenario would, without simulating (each gripper URDF is loaded once
 // for its force limit). Throws std::invalid_argument "<file>: trial <n> (<inputs>): <what>".
@@ -78,6 +99,18 @@ SweepRow sweep_row_from_json(const nlohmann::json& line);
 std::string sweep_csv_header();
 std::string sweep_csv_line(const SweepRow& row);
 
+// "I/N" given to `option`: whole numbers, N >= 1 and I from 1 to N; throws
+// std::invalid_argument "<option>: <what>" otherwise.
+SweepShard parse_sweep_shard(std::string_view text, std::string_view option);
+// Where a shard's rows go: PREFIX.shard-I-of-N, to which .csv and .jsonl are added. The name
+// says the shard so that `--merge` finds every shard's output by name in one folder.
+std::filesystem::path sweep_shard_prefix(const std::filesystem::path& prefix, const SweepShard& shard);
+
+// The shards' JSON lines outputs NAME.shard-I-of-N.jsonl in `folder`, by NAME, N and I (all that
+// are there, so that a caller can refuse a folder holding shards of two sweeps or two counts).
+using SweepShardFiles = std::map<std::string, std::map<long, std::map<long, std::filesystem::path>>>;
+SweepShardFiles find_sweep_shards(const std::filesystem::path& folder);
+
 struct SweepRunOptions {
   std::filesystem::path csv, jsonl;  // the outputs
   int jobs = 1;                      // threads
@@ -97,7 +130,25 @@ struct SweepSummary {
 // last line from a killed run is dropped; rows of another spec are refused with
 // std::invalid_argument naming the file). Each finished row is appended to both files at once, so
 // a kill leaves whole rows; at the end both files are rewritten in trial order, so that the
-// outputs are the same whatever the number of jobs, apart from each row's wall time.
+// outputs are the same whatever the number of jobs, apart from each row's wall time. `spec` may be
+// a shard's: only its trials are run, and a row of any other trial is refused.
 SweepSummary run_sweep(const SweepSpec& spec, const SweepRunOptions& options);
+
+struct SweepMergeSummary {
+  long trials = 0;
+  long shards = 0;
+  long slipped = 0;
+};
+
+// Joins the shard outputs NAME.shard-I-of-N.jsonl in `folder` into `csv` and `jsonl`: those
+// named `name` if there are any, else those of the one NAME in the folder. They are written in
+// trial order as run_sweep writes a run of the whole spec, the same bytes apart from each row's
+// wall time. The shards' CSV files are not read (the JSON lines hold every column); a partly
+// written last line is not a row. Throws std::invalid_argument "--merge: ..." before writing
+// anything when the folder holds no shards, shards of several sweeps none named `name`, or shards
+// of two counts; when a shard is missing; when a row is not a trial of its shard of this spec or
+// is there twice; or when trials are missing (naming them and their shards).
+SweepMergeSummary merge_sweep(const SweepSpec& spec, const std::filesystem::path& folder, const std::string& name,
+                              const std::filesystem::path& csv, const std::filesystem::path& jsonl);
 
 }  // namespace softfinger::sim
