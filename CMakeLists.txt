@@ -13,6 +13,19 @@ endif()
 option(SOFTFINGER_DOUBLE "Build against Bullet's double-precision libraries (bullet-float64)" OFF)
 option(SOFTFINGER_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
 option(SOFTFINGER_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+# Precompiled headers: the third-party and standard headers that every source file of a target
+# parses again (JSON, CLI11, Bullet, Eigen, GoogleTest), a third to a half of a file's compile time
+# under the sanitizers (measured). Off by default, so that the default build checks that every
+# file includes what it uses; .ci/sanitize's build turns it on.
+option(SOFTFINGER_PRECOMPILE_HEADERS "Precompile the third-party headers each target shares" OFF)
+# softfinger_precompile_headers(<target> <header>...): those headers precompiled for the target's
+# own sources, if SOFTFINGER_PRECOMPILE_HEADERS (one precompiled header per target: clang refuses
+# one built with other flags, such as -fPIC against -fPIE or other sanitizers).
+function(softfinger_precompile_headers target)
+  if(SOFTFINGER_PRECOMPILE_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -27,6 +27,8 @@ target_include_directories(softfinger_plugin PUBLIC
 target_link_libraries(softfinger_plugin
   PUBLIC softfinger::models Eigen3::Eigen PkgConfig::SOFTFINGER_BULLET
   PRIVATE softfinger_warnings)
+softfinger_precompile_headers(softfinger_plugin <btBulletDynamicsCommon.h> <Eigen/Core> <Eigen/Geometry>
+                              <algorithm> <cmath> <vector>)
 # Lets code (and tests) check at compile time which Bullet it was built against.
 if(SOFTFINGER_DOUBLE)
   target_compile_definitions(softfinger_plugin PUBLIC SOFTFINGER_DOUBLE=1)

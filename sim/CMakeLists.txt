@@ -15,6 +15,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # urdfdom + tinyxml2 as the INTERFACE target softfinger_urdf_deps.
 include(${CMAKE_CURRENT_SOURCE_DIR}/urdf/urdf_deps.cmake)
 
+# What the layers' sources (and the command's, with CLI11) have in common, precompiled if
+# SOFTFINGER_PRECOMPILE_HEADERS.
+set(SOFTFINGER_SIM_PCH_HEADERS <nlohmann/json.hpp> <btBulletDynamicsCommon.h> <Eigen/Core>
+    <algorithm> <cmath> <filesystem> <fstream> <functional> <map> <memory> <optional> <sstream>
+    <stdexcept> <string> <string_view> <variant> <vector>)
+
 function(softfinger_sim_layer layer)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/src/*.cpp)
   add_library(softfinger_${layer} ${sources})
@@ -24,6 +30,7 @@ function(softfinger_sim_layer layer)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${layer}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(softfinger_${layer} PRIVATE softfinger_warnings)
+  softfinger_precompile_headers(softfinger_${layer} ${SOFTFINGER_SIM_PCH_HEADERS})
   install(TARGETS softfinger_${layer} EXPORT softfingerTargets)
   install(DIRECTORY ${layer}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
@@ -50,8 +57,17 @@ set_target_properties(softfinger_sim PROPERTIES EXPORT_NAME sim)
 target_link_libraries(softfinger_sim INTERFACE softfinger::scenarios)
 install(TARGETS softfinger_sim EXPORT softfingerTargets)
 
+# The command: main.cpp, and the subcommands (the other files of app/) as an object library, which
+# a fuzzing build's cli_fuzz links too (tests/fuzz) rather than compiling them again. Objects, not a
+# static library: each subcommand registers itself from a static object that nothing else refers
+# to, which the linker would leave out of an archive.
 file(GLOB SOFTFINGER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-add_executable(softfinger ${SOFTFINGER_APP_SOURCES})
-target_link_libraries(softfinger PRIVATE softfinger::sim CLI11::CLI11 softfinger_warnings)
+set(SOFTFINGER_APP_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
+list(REMOVE_ITEM SOFTFINGER_APP_SOURCES ${SOFTFINGER_APP_MAIN})
+add_library(softfinger_commands OBJECT ${SOFTFINGER_APP_SOURCES})
+target_link_libraries(softfinger_commands PUBLIC softfinger::sim CLI11::CLI11 PRIVATE softfinger_warnings)
+softfinger_precompile_headers(softfinger_commands <CLI/CLI.hpp> ${SOFTFINGER_SIM_PCH_HEADERS} <iostream>)
+add_executable(softfinger ${SOFTFINGER_APP_MAIN})
+target_link_libraries(softfinger PRIVATE softfinger_commands softfinger_warnings)
 install(TARGETS softfinger RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/urdf/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softfinger/urdf)

@@ -4,8 +4,17 @@
 #   <name>_bench.cpp -> a Google Benchmark executable, built but run by hand (performance is
 #                       measured, never asserted on time)
 find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 include(GoogleTest)
+option(SOFTFINGER_BUILD_BENCHMARKS "Build the Google Benchmark programs (run by hand, never by ctest)" ON)
+if(SOFTFINGER_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+# What the test files have in common, precompiled if SOFTFINGER_PRECOMPILE_HEADERS (the top-level
+# CMakeLists.txt): one precompiled header per area, below.
+set(SOFTFINGER_TEST_PCH_HEADERS
+    <gtest/gtest.h> <gmock/gmock.h> <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry>
+    <algorithm> <array> <cmath> <filesystem> <fstream> <functional> <limits> <map> <memory>
+    <numbers> <optional> <sstream> <stdexcept> <string> <variant> <vector>)
 
 # The simulation accuracy tests' independent oracle (tests/oracle/soft_finger_oracle.hpp): the
 # model computed again from the inputs' own values with code of its own, so that a bug shared by
@@ -25,11 +34,26 @@ set(SOFTFINGER_ACCURACY_TESTS
 # softfinger_add_area_tests(<area> <library target>)
 function(softfinger_add_area_tests area library)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
+  set(pch_owner)
   foreach(source IN LISTS tests)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${area}_${name} ${source})
     target_link_libraries(${area}_${name} PRIVATE ${library} softfinger_test_oracle GTest::gtest
                                                   GTest::gmock GTest::gtest_main softfinger_warnings)
+    # One precompiled header per area, built with its first test and used by the others (same
+    # flags and definitions); Bullet's headers only where the area's library brings them.
+    if(SOFTFINGER_PRECOMPILE_HEADERS)
+      if(NOT pch_owner)
+        set(pch_owner ${area}_${name})
+        set(headers ${SOFTFINGER_TEST_PCH_HEADERS})
+        if(NOT area STREQUAL "models")
+          list(APPEND headers <btBulletDynamicsCommon.h>)
+        endif()
+        target_precompile_headers(${pch_owner} PRIVATE ${headers})
+      else()
+        target_precompile_headers(${area}_${name} REUSE_FROM ${pch_owner})
+      endif()
+    endif()
     target_include_directories(${area}_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${area}_${name} PRIVATE
       SOFTFINGER_EXE="$<TARGET_FILE:softfinger>"
@@ -44,10 +68,19 @@ function(softfinger_add_area_tests area library)
     if(${area}_${name} IN_LIST SOFTFINGER_ACCURACY_TESTS)
       set(label ${area}-accuracy)
     endif()
+    # pinch_command_test.cpp's processes all write the command's stderr to one file of that name
+    # in TempDir(): ctest never runs two of its tests at once.
+    set(lock)
+    if(${area}_${name} STREQUAL "sim_pinch_command_test")
+      set(lock RESOURCE_LOCK pinch_command_err.txt)
+    endif()
     gtest_discover_tests(${area}_${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS ${label})
+                         PROPERTIES LABELS ${label} ${lock})
   endforeach()
-  file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_bench.cpp)
+  set(benches)
+  if(SOFTFINGER_BUILD_BENCHMARKS)
+    file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_bench.cpp)
+  endif()
   foreach(source IN LISTS benches)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
@@ -93,8 +126,10 @@ add_test(NAME install.find_package_consumer
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+# COST: these two long tests, declared last, start first (ctest -j runs tests in decreasing cost)
+# rather than being left running alone at the end.
 set_tests_properties(install.find_package_consumer PROPERTIES
-  LABELS install PASS_REGULAR_EXPRESSION "consumer printed 0\\.589049")
+  LABELS install PASS_REGULAR_EXPRESSION "consumer printed 0\\.589049" COST 1000)
 
 # The scenarios across Bullet's solver settings (iterations, time step, warm starting, order,
 # split impulse; tests/sim/settings_matrix.cpp). The whole matrix (480 runs, two minutes) runs by
@@ -105,7 +140,7 @@ add_executable(settings_matrix sim/settings_matrix.cpp)
 target_link_libraries(settings_matrix PRIVATE softfinger::sim CLI11::CLI11 softfinger_warnings)
 add_test(NAME SettingsMatrix.TenIterationsAtFourMillisecondSteps
          COMMAND settings_matrix --iterations 10 --rate 240 --jobs 2)
-set_tests_properties(SettingsMatrix.TenIterationsAtFourMillisecondSteps PROPERTIES LABELS sim)
+set_tests_properties(SettingsMatrix.TenIterationsAtFourMillisecondSteps PROPERTIES LABELS sim COST 500)
 
 # The mutation run (tests/mutation/run_mutations.py): each mutation of tests/mutation/mutations.json
 # applied to a scratch copy of the sources, built and tested; fails if a simulation accuracy test

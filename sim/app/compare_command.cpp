@@ -29,6 +29,7 @@ struct CompareCommandOptions {
   softfinger::app::SolverOptions solver;  // --iterations, --joint-coupling
   int jobs = 0;
   std::string limit_surface;  // empty: the URDFs'
+  bool table_only = false;    // no figure offsets: the table's simulations only
 };
 
 void run(const CompareCommandOptions& options) {
@@ -52,6 +53,10 @@ void run(const CompareCommandOptions& options) {
   o.solver_iterations = options.solver.iterations;
   o.joint_coupling = options.solver.joint_coupling == "on";
   o.jobs = options.jobs;
+  if (options.table_only) {
+    o.pivot_offsets.clear();
+    o.wrist_offsets.clear();
+  }
   if (!options.limit_surface.empty())
     o.limit_surface = softfinger::models::parse_limit_surface(options.limit_surface);
   // On a terminal one line rewritten in place; into a file or pipe one line per simulation.
@@ -91,6 +96,9 @@ void setup_compare(CLI::App& parent) {
                    "not depend on it)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
+  command->add_flag("--table-only", options->table_only,
+                    "Run only the table's simulations, not the figures' other offsets (the figures "
+                    "then show one measured point per shape)");
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--figures", options->figures,
                       "Directory to write torque_capacity and slip_angle figures (gnuplot)");

@@ -140,7 +140,8 @@ TEST(CliFigureTool, ATargetThatIsNotARegularFileIsRefused) {
 }
 
 // compare --figures: the figure files are checked before the first simulation, and the two
-// figures are replaced together or not at all, after the table has been printed.
+// figures are replaced together or not at all, after the table has been printed (--table-only:
+// how many measured points the figures show does not matter here).
 TEST(CliFigureTool, CompareFiguresAreCheckedFirstAndReplacedTogether) {
   TemporaryDirectory dir;
   fs::create_directory(dir.path() / "slip_angle.svg");
@@ -154,7 +155,7 @@ TEST(CliFigureTool, CompareFiguresAreCheckedFirstAndReplacedTogether) {
   fs::create_directory(tools);
   std::ofstream(dir.path() / "torque_capacity.svg") << "keep";
   std::ofstream(dir.path() / "slip_angle.svg") << "keep";
-  const auto failed = run_softfinger({"compare", "--figures", dir.path().string()},
+  const auto failed = run_softfinger({"compare", "--table-only", "--figures", dir.path().string()},
                                      {{"SOFTFINGER_GNUPLOT", dying_gnuplot(tools, "slip_angle").string()}});
   EXPECT_EQ(failed.exit_code, 1) << failed.err;
   EXPECT_NE(failed.out.find("release: grip force at slip"), std::string::npos) << "the table is printed";

@@ -206,14 +206,17 @@ TEST(Compare, TableAndFiguresAgreeWithTheModels) {
   }
 }
 
+// The text and the progress (--table-only: the table's twelve simulations are enough to see both;
+// Compare.TableAndFiguresAgreeWithTheModels runs all twenty).
 TEST(CompareCli, WritesTheTableWithProgressOnStderr) {
-  const CliResult r = run_softfinger({"compare"});
+  const CliResult r = run_softfinger({"compare", "--table-only"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("release: grip force at slip"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Normalised comparison"), std::string::npos);
   EXPECT_NE(r.out.find("Physical comparison"), std::string::npos);
   EXPECT_NE(r.out.find("cyl native"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("compare: 20/20"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("12 simulations in"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("compare: 12/12"), std::string::npos) << r.err;
 }
 
 // The simulations run on several threads; each is deterministic, so the result is the same on
@@ -236,11 +239,14 @@ TEST(Compare, ResultDoesNotDependOnTheNumberOfThreads) {
 
 // With the fingertips on the integrated surface every onset is measured against that surface's
 // prediction (measured: release -0.11 %, pivot -0.19 % and 0.00 %, wrist-rotate +0.37 % and
-// +0.57 %), and the ellipse's stands next to it.
+// +0.57 %), and the ellipse's stands next to it. The rows are the table's, so --table-only: its
+// twelve simulations, without the figures' other offsets.
 TEST(CompareCli, OnTheIntegratedSurface) {
-  const CliResult r = run_softfinger({"compare", "--limit-surface", "integrated", "--format", "json"});
+  const CliResult r =
+      run_softfinger({"compare", "--limit-surface", "integrated", "--table-only", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("simulations"), 12);
   int ratios = 0;
   for (const auto& [shape, rows] : j.at("shapes").items()) {
     EXPECT_EQ(rows.at("fingertip").at("limit_surface"), "integrated") << shape;
@@ -272,10 +278,11 @@ TEST(CompareCli, RefusesBadArguments) {
 
 // The settings before the joint coupling (100 iterations, patches solved alone) stay within 1 %
 // of the model too (measured: release +0.00 % and -0.01 %, pivot -0.28 % and -0.57 %,
-// wrist-rotate -0.19 % and -0.47 %), and the JSON says what it ran with.
+// wrist-rotate -0.19 % and -0.47 %), and the JSON says what it ran with. The table's rows only,
+// as above.
 TEST(CompareCli, AtHundredIterationsWithoutTheJointCoupling) {
-  const CliResult r =
-      run_softfinger({"compare", "--iterations", "100", "--joint-coupling", "off", "--format", "json"});
+  const CliResult r = run_softfinger(
+      {"compare", "--iterations", "100", "--joint-coupling", "off", "--table-only", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("solver").at("iterations"), 100);
