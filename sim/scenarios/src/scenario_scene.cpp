@@ -705,9 +705,9 @@ Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor) {
   GraspSnapshot previous = snapshot(scene);
   const double dt = scene.time_step();
   bool found = detector.update(scene, force);
+  const bool approach_band = scene.onset_at_full_utilisation();
   while (!found && force > floor) {
-    const double rate =
-        previous.mean_utilisation < kSlowRampUtilisation ? kFastGripRate : kSlowGripRate;
+    const double rate = grip_ramp_rate(previous.mean_utilisation, approach_band);
     force *= 1.0 - rate * dt;
     gripper.set_grip_force(force);
     scene.step();

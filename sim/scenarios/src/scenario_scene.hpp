@@ -102,6 +102,11 @@ class ScenarioScene {
   double contact_length() const { return contact_length_; }
   // Bullet's spinning friction set on the fingertips (m), 0 unless the friction is native.
   double native_spinning_friction() const { return native_spinning_friction_; }
+  // Whether the patches' reported utilisation reaches 1 at the onset: soft-finger patches with the
+  // solver's joint coupling (see grip_ramp_rate).
+  bool onset_at_full_utilisation() const {
+    return scenario_.options.joint_coupling && scenario_.options.friction == plugin::ContactFriction::soft;
+  }
   double native_rolling_friction() const { return native_rolling_friction_; }
   double wrist_pitch() const { return pitch_; }
   void set_wrist_pitch(double pitch);
@@ -217,8 +222,25 @@ namespace softfinger::sim::detail {
 // t = sqrt(2 v / (acc q r)), i.e. N lags by r t = sqrt(2 v r / (acc q)). For release (acc = g,
 // v = kSlipSpeed, r = 0.03) that is 1.1e-3 of N*; for the pivot's spin (angular acceleration per
 // unit excess W e / I ~ 25 rad/s^2 for the default bar, q = 1.5, v = kSlipSpin) 1.8e-3.
+// With the solver's joint coupling and the soft-finger patches, the ramp runs at an intermediate
+// rate between kSlowRampUtilisation and kFineRampUtilisation: there the onsets come at a mean
+// utilisation of 0.9988 to 1 (pivot and release at every setting of tests/sim/settings_matrix.cpp,
+// measured), so they are still measured at the slow rate. Without the coupling the patches have not converged and the
+// onset comes at a utilisation of 0.96 to 0.97, inside the band, where the intermediate rate made
+// it 2 % late (hemisphere pivot, 100 iterations); with Bullet's own friction the reported
+// utilisation is the model's measure of another law. Those keep the slow rate from
+// kSlowRampUtilisation.
 inline constexpr double kFastGripRate = 2.0;  // 0.2 % a 1 ms step, quasi-static for the grasp
+inline constexpr double kApproachGripRate = 0.1;
 inline constexpr double kSlowGripRate = 0.03;
+
+// The ramp rate at a mean patch utilisation (the last step's before the motion began);
+// approach_band: whether the intermediate band applies (above).
+inline double grip_ramp_rate(double mean_utilisation, bool approach_band) {
+  if (mean_utilisation < kSlowRampUtilisation) return kFastGripRate;
+  if (approach_band && mean_utilisation < kFineRampUtilisation) return kApproachGripRate;
+  return kSlowGripRate;
+}
 
 // The outcome of ramping a quantity until the object moves in the grasp.
 struct Onset {

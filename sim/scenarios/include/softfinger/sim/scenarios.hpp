@@ -50,7 +50,9 @@
 // Below onset the plugin holds the object without creep, so the thresholds only have to exceed
 // the solver's noise. The ramp is fast while the mean patch utilisation reported by the solver
 // is below kSlowRampUtilisation (a speed choice only: the onset itself is always detected from
-// motion) and slow after; the detection lag at the slow rate is derived in scenario_scene.hpp.
+// motion), with the joint coupling and the soft finger at an intermediate rate up to
+// kFineRampUtilisation, and slow after; the detection lag at the slow rate is derived in
+// scenario_scene.hpp.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -116,6 +118,13 @@ inline constexpr double kSlipSpin = 2e-3;   // rad/s, onset threshold on relativ
 // iterations) the mean utilisation is 0.96 to 0.97 when the bar starts to turn, so at 0.98 the
 // onset was taken on the fast ramp, 2.7 % and 5.8 % late.
 inline constexpr double kSlowRampUtilisation = 0.95;
+// Where the ramps take their slowest rate with the solver's joint coupling and the soft finger:
+// from kSlowRampUtilisation to here an intermediate one (scenario_scene.hpp, grip_ramp_rate). It
+// took pivot trials from 4227 to 3314 steps (hemicylinder) and 3415 to 2720 (hemisphere) at the
+// default settings; over the settings matrix (pivot and release, 192 runs) onsets moved by up to
+// 0.22 % (the pivot's stick-slip before onset, -0.2 %, coming or going) and the largest error
+// went from 0.35 % to 0.28 %.
+inline constexpr double kFineRampUtilisation = 0.99;
 
 // What the user (command line, tests) asks for. Empty optionals take the scenario's default.
 struct ScenarioOptions {
