@@ -20,6 +20,7 @@ set(SOFTFINGER_ACCURACY_TESTS
     plugin_soft_finger_solver_test sim_pinch_slip_test sim_pinch_integrated_test
     sim_scenario_release_test sim_scenario_pivot_test sim_scenario_hold_test
     sim_scenario_wrist_rotate_test sim_scenario_integrated_test sim_scenario_joint_coupling_test
+    sim_scenario_perturbation_test
     sim_compare_test)
 
 # softfinger_add_area_tests(<area> <library target>)

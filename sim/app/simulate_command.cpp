@@ -22,6 +22,7 @@ struct SimulateCommandOptions {
   std::string urdf;
   std::string object;
   std::optional<double> grip_force, mu, k, mass, offset;
+  softfinger::sim::GraspPerturbation grasp;  // --grasp-shift-x, --grasp-shift-z, --grasp-angle
   std::string format = "text";
   std::string trace;
   double dt = 1e-3;
@@ -46,6 +47,7 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.k = o.k;
   s.mass = o.mass;
   s.offset = o.offset;
+  s.grasp = o.grasp;
   s.record_trace = !o.trace.empty();
   s.solver_iterations = o.solver.iterations;
   s.time_step = o.dt;
@@ -91,6 +93,19 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--offset", options->offset,
                       "Bar, or a URDF object in hold, pivot or wrist-rotate: centre of mass from the grip point "
                       "(m, the bar within +-0.14; default 0.02 in pivot and wrist-rotate)");
+  command->add_option("--grasp-shift-x", options->grasp.shift_x,
+                      "Perturbed grasp: the object moved along its own x in the grasp (m; the grip point stays "
+                      "at least 0.01 m inside its collision geometry: the bar +-0.14, the box +-0.015; not the "
+                      "cylinder; default 0)")
+      ->capture_default_str();
+  command->add_option("--grasp-shift-z", options->grasp.shift_z,
+                      "Perturbed grasp: the object moved along its own z (m; the same margin: the bar +-0.01, the "
+                      "box and the cylinder -0.04 to about 0.02, above which they reach into the palm)")
+      ->capture_default_str();
+  command->add_option("--grasp-angle", options->grasp.angle_deg,
+                      "Perturbed grasp: the object then turned about the grip axis (deg, -45 to 45, right-handed "
+                      "about the palm's y: + turns its +x down with the wrist level; not the cylinder, not lift)")
+      ->capture_default_str();
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
   softfinger::app::add_solver_options(*command, options->solver);

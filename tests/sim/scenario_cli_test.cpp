@@ -172,6 +172,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object",
                   std::string(SOFTFINGER_TEST_DATA_DIR) + "/urdf/object_without_collision.urdf"},
                  "--object"},
+        // Perturbed grasps: beyond the largest turn, the grip point off the bar's 40 mm face,
+        // the round cylinder shifted across, a turn in lift, not a number.
+        BadInput{{"--scenario", "pivot", "--fingertip", "hemisphere", "--grasp-angle", "60"}, "--grasp-angle"},
+        BadInput{{"--scenario", "pivot", "--fingertip", "hemisphere", "--grasp-shift-z", "0.015"},
+                 "--grasp-shift-z"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--object", "cylinder", "--grasp-shift-x",
+                  "0.002"},
+                 "--grasp-shift-x"},
+        BadInput{{"--scenario", "lift", "--fingertip", "hemisphere", "--grasp-angle", "3"}, "--grasp-angle"},
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--grasp-shift-x", "nan"}, "--grasp-shift-x"},
+        // The box shifted up by 30 mm (its face allows 40) reaches into the palm.
+        BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--grasp-shift-z", "0.03"}, "--grasp-shift-z"},
         // The shape asked for must be the URDF's (it used to simulate the URDF's silently).
         BadInput{{"--scenario", "hold", "--fingertip", "hemisphere", "--urdf",
                   std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemicylinder.urdf"},

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -17,12 +18,20 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/sweep.hpp"
 
 namespace softfinger::test {
 namespace {
 
 using ::testing::HasSubstr;
+
+// draw_grasp_perturbation({1, 1, 7}, 0): the first three draws of std::mt19937_64 seeded with
+// std::seed_seq{7, 0, 0, 0}, mapped as sweep.hpp says; computed again, from the standard's text of
+// both algorithms, by a Python program of its own.
+constexpr double kPinnedShiftX = -0.5104883714341953;
+constexpr double kPinnedShiftZ = 0.10656979643256348;
+constexpr double kPinnedAngle = -0.3716816122682425;
 
 std::filesystem::path write(const TemporaryDirectory& dir, const std::string& name, const std::string& text) {
   const std::filesystem::path path = dir.path() / name;
@@ -160,6 +169,42 @@ INSTANTIATE_TEST_SUITE_P(
                 "scenario: hold\nfingertip: hemisphere\nobject: " SOFTFINGER_TEST_DATA_DIR "/urdf/malformed.urdf\n",
                 {"object: ", "malformed.urdf", "malformed XML"}},
         BadSpec{"not_utf8_name", "scenario: hold\nfingertip: hemi\xd2sphere\n", {"fingertip", "unknown shape"}},
+        BadSpec{"perturbation_unknown_key",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.001, sed: 7}\n",
+                {"perturbation.sed", "unknown key", "position, angle, seed"}},
+        BadSpec{"perturbation_negative_position",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {position: -0.001, seed: 7}\n",
+                {"perturbation.position", "from 0", "-0.001"}},
+        BadSpec{"perturbation_angle_above_45",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {angle: 60, seed: 7}\n",
+                {"perturbation.angle", "to 45"}},
+        BadSpec{"perturbation_text_for_a_number",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {angle: five, seed: 7}\n",
+                {"perturbation.angle", "a number"}},
+        BadSpec{"perturbation_seed_not_whole",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.001, seed: 7.5}\n",
+                {"perturbation.seed", "whole number", "7.5"}},
+        BadSpec{"perturbation_seed_negative",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.001, seed: -1}\n",
+                {"perturbation.seed", "whole number"}},
+        BadSpec{"perturbation_seed_missing", "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.001}\n",
+                {"perturbation.seed", "required"}},
+        BadSpec{"perturbation_not_a_mapping", "scenario: hold\nfingertip: hemisphere\nperturbation: 0.002\n",
+                {"perturbation", "a mapping"}},
+        BadSpec{"perturbation_in_a_grid_unknown_key",
+                "scenario: hold\nfingertip: hemisphere\ntrials: [{grip_force: 2}, {perturbation: {seed: 1, turn: 3}}]\n",
+                {"perturbation.turn", "unknown key"}},
+        BadSpec{"samples_without_perturbation", "scenario: hold\nfingertip: hemisphere\nsamples: 3\n",
+                {"samples", "needs a perturbation"}},
+        BadSpec{"samples_zero",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.001, seed: 1}\nsamples: 0\n",
+                {"samples", "from 1"}},
+        // The box's grip point may move 15 mm along x: draws up to 30 mm take it off the face.
+        BadSpec{"perturbation_off_the_face",
+                "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.03, seed: 7}\nsamples: 8\n",
+                {"trial ", "--grasp-shift-x", "at least 0.01 m inside"}},
+        BadSpec{"perturbation_turn_in_lift", "scenario: lift\nfingertip: hemisphere\nperturbation: {angle: 2, seed: 7}\n",
+                {"trial 0", "--grasp-angle", "lift"}},
         BadSpec{"too_many_trials",
                 "scenario: hold\nfingertip: hemisphere\nmu: {from: 0.1, to: 1, count: 100}\n"
                 "trials: [{mass: {from: 0.1, to: 1, count: 1000}}, {grip_force: [2, 3]}]\n",
@@ -293,6 +338,159 @@ TEST(Sweep, ProgressShowsTheCountRateAndTimeLeft) {
   const CliResult r = run_softfinger({"sweep", "--spec", spec.string(), "--output", (dir.path() / "p").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, ::testing::ContainsRegex(R"(\[2/2\] [0-9.]+ trials/s, [0-9]+ s left)"));
+}
+
+// ---- Perturbed grasps ----
+
+// 3 draws of a hold (about 0.3 s each).
+constexpr const char* kPerturbedSweep = R"(scenario: hold
+fingertip: hemisphere
+grip_force: 4
+perturbation: {position: 0.003, angle: 5, seed: 7}
+samples: 3
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the text");
+  return text.replace(at, from.size(), to);
+}
+
+// Each trial's perturbation is drawn from the seed and the trial's index only: the same seed gives
+// the same draws (also in a shard, which makes only its own trials), another seed others; each
+// within its bounds, and the draws are the generator's as pinned here.
+TEST(SweepPerturbation, TrialsDrawFromTheSeedAndTheirIndexAlone) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "seven.yaml", kPerturbedSweep);
+  const sim::SweepSpec a = sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR);
+  const sim::SweepSpec again = sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR);
+  const sim::SweepSpec other =
+      sim::read_sweep_spec(write(dir, "eight.yaml", replaced(kPerturbedSweep, "seed: 7", "seed: 8")), SOFTFINGER_URDF_DIR);
+  const sim::SweepSpec second = sim::read_sweep_spec(spec, SOFTFINGER_URDF_DIR, sim::SweepShard{2, 2});
+  ASSERT_EQ(a.trials.size(), 3u);
+  ASSERT_EQ(other.trials.size(), 3u);
+  ASSERT_EQ(second.trials.size(), 1u);
+  const sim::SweepPerturbation bounds{0.003, 5.0, 7};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const sim::GraspPerturbation& drawn = a.trials[i].options.grasp;
+    EXPECT_EQ(drawn, again.trials[i].options.grasp) << i;
+    EXPECT_EQ(drawn, sim::draw_grasp_perturbation(bounds, static_cast<long>(i))) << i;
+    EXPECT_NE(drawn, other.trials[i].options.grasp) << i;
+    EXPECT_NE(drawn.shift_x, other.trials[i].options.grasp.shift_x) << i;
+    EXPECT_NE(drawn.angle_deg, other.trials[i].options.grasp.angle_deg) << i;
+    for (const double shift : {drawn.shift_x, drawn.shift_z}) {
+      EXPECT_GE(shift, -0.003);
+      EXPECT_LT(shift, 0.003);
+    }
+    EXPECT_GE(drawn.angle_deg, -5.0);
+    EXPECT_LT(drawn.angle_deg, 5.0);
+    EXPECT_EQ(a.trials[i].inputs["sample"], i);
+    EXPECT_EQ(a.trials[i].inputs["perturbation"], nlohmann::json::parse(R"({"position": 0.003, "angle": 5, "seed": 7})"));
+  }
+  EXPECT_NE(a.trials[0].options.grasp, a.trials[1].options.grasp);
+  EXPECT_EQ(second.trials[0].index, 1);
+  EXPECT_EQ(second.trials[0].options.grasp, a.trials[1].options.grasp);
+
+  // Pinned: std::mt19937_64 and std::seed_seq are the standard's to the bit and the mapping to
+  // reals is the library's own, so these hold on every standard library; a change of either
+  // changes every perturbed sweep's rows.
+  const sim::GraspPerturbation pinned = sim::draw_grasp_perturbation({1.0, 1.0, 7}, 0);
+  std::printf("draw (1, 1, seed 7), trial 0: %.17g %.17g %.17g\n", pinned.shift_x, pinned.shift_z, pinned.angle_deg);
+  EXPECT_EQ(pinned.shift_x, kPinnedShiftX);
+  EXPECT_EQ(pinned.shift_z, kPinnedShiftZ);
+  EXPECT_EQ(pinned.angle_deg, kPinnedAngle);
+  // A bound of 0 draws exactly 0, the others as before (every draw is made, in its order).
+  const sim::GraspPerturbation unturned = sim::draw_grasp_perturbation({1.0, 0.0, 7}, 0);
+  EXPECT_EQ(unturned.shift_x, pinned.shift_x);
+  EXPECT_EQ(unturned.angle_deg, 0.0);
+  EXPECT_FALSE(std::signbit(unturned.angle_deg));
+
+  // Over many trials the draws fill [-1, 1).
+  double lowest = 1.0, highest = -1.0;
+  for (long trial = 0; trial < 2000; ++trial) {
+    const sim::GraspPerturbation d = sim::draw_grasp_perturbation({1.0, 1.0, 123}, trial);
+    for (const double v : {d.shift_x, d.shift_z, d.angle_deg}) {
+      ASSERT_GE(v, -1.0);
+      ASSERT_LT(v, 1.0);
+      lowest = std::min(lowest, v);
+      highest = std::max(highest, v);
+    }
+  }
+  EXPECT_LT(lowest, -0.99);
+  EXPECT_GT(highest, 0.99);
+}
+
+// The rows of a perturbed sweep are the same bytes (apart from the wall times) on one thread, on
+// two and as two shards merged; each holds its draw as inputs, and is simulate's run of it.
+TEST(SweepPerturbation, RowsAreTheSameWhateverTheThreadsOrShards) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "p.yaml", kPerturbedSweep);
+  const auto sweep = [&](std::vector<std::string> extra) {
+    std::vector<std::string> arguments{"sweep", "--spec", spec.string(), "--quiet"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    const CliResult r = run_softfinger(arguments);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  };
+  sweep({"--output", (dir.path() / "one").string(), "--jobs", "1"});
+  sweep({"--output", (dir.path() / "two").string(), "--jobs", "2"});
+  std::filesystem::create_directory(dir.path() / "shards");
+  for (const char* shard : {"1/2", "2/2"}) sweep({"--output", (dir.path() / "shards" / "p").string(), "--shard", shard});
+  sweep({"--output", (dir.path() / "merged").string(), "--merge", (dir.path() / "shards").string()});
+  for (const bool csv : {true, false}) {
+    const std::string extension = csv ? ".csv" : ".jsonl";
+    const std::string one = bytes_without_wall_times(read_whole_file(dir.path() / ("one" + extension)), csv);
+    EXPECT_EQ(lines_of(one).size(), csv ? 4u : 3u);
+    EXPECT_EQ(bytes_without_wall_times(read_whole_file(dir.path() / ("two" + extension)), csv), one) << extension;
+    EXPECT_EQ(bytes_without_wall_times(read_whole_file(dir.path() / ("merged" + extension)), csv), one) << extension;
+  }
+  const std::vector<std::string> csv = lines_of(read_whole_file(dir.path() / "one.csv"));
+  EXPECT_THAT(csv[0], HasSubstr(",grip_force,grasp_shift_x,grasp_shift_z,grasp_angle_deg,quantity,"));
+  const std::vector<std::string> jsonl = lines_of(read_whole_file(dir.path() / "one.jsonl"));
+  for (std::size_t i = 0; i < jsonl.size(); ++i) {
+    const nlohmann::json row = nlohmann::json::parse(jsonl[i]);
+    const sim::GraspPerturbation drawn = sim::draw_grasp_perturbation({0.003, 5.0, 7}, static_cast<long>(i));
+    EXPECT_EQ(row["grasp_shift_x"].get<double>(), drawn.shift_x);
+    EXPECT_EQ(row["grasp_shift_z"].get<double>(), drawn.shift_z);
+    EXPECT_EQ(row["grasp_angle_deg"].get<double>(), drawn.angle_deg);
+    EXPECT_EQ(row["result"]["grasp"]["shift_x"].get<double>(), drawn.shift_x);
+    EXPECT_THAT(csv[i + 1], HasSubstr("," + sim::exact_number(drawn.shift_x) + "," + sim::exact_number(drawn.shift_z) +
+                                      "," + sim::exact_number(drawn.angle_deg) + ",utilisation,"));
+  }
+  // Trial 2 is simulate's run of its draw.
+  const nlohmann::json row = nlohmann::json::parse(jsonl[2]);
+  const CliResult simulate = run_softfinger(
+      {"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--grip-force", "4",
+       "--grasp-shift-x=" + sim::exact_number(row["grasp_shift_x"].get<double>()),
+       "--grasp-shift-z=" + sim::exact_number(row["grasp_shift_z"].get<double>()),
+       "--grasp-angle=" + sim::exact_number(row["grasp_angle_deg"].get<double>()), "--format", "json"});
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  nlohmann::json alone = nlohmann::json::parse(simulate.out), in_sweep = row["result"];
+  alone.erase("wall_s");
+  in_sweep.erase("wall_s");
+  EXPECT_EQ(in_sweep, alone);
+}
+
+// A row whose draw is not the spec's (another generator wrote it) is not resumed as the trial's.
+TEST(SweepPerturbation, ARowWithAnotherDrawIsNotResumed) {
+  TemporaryDirectory dir;
+  const auto spec = write(dir, "p.yaml", "scenario: hold\nfingertip: hemisphere\nperturbation: {position: 0.002, seed: 3}\n");
+  const std::string out = (dir.path() / "out").string();
+  ASSERT_EQ(run_softfinger({"sweep", "--spec", spec.string(), "--output", out, "--quiet"}).exit_code, 0);
+  nlohmann::json row = nlohmann::json::parse(lines_of(read_whole_file(out + ".jsonl"))[0]);
+  row["grasp_shift_x"] = 0.001;
+  std::ofstream(out + ".jsonl") << row.dump() << "\n";
+  const CliResult r = run_softfinger({"sweep", "--spec", spec.string(), "--output", out, "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("another spec"));
+}
+
+// The shipped example of a perturbed sweep reads and checks.
+TEST(SweepPerturbation, TheShippedExampleReads) {
+  const std::filesystem::path example = std::filesystem::path(SOFTFINGER_URDF_DIR).parent_path() / "docs" /
+                                        "examples" / "perturbed_pivot_sweep.yaml";
+  const sim::SweepSpec s = sim::read_sweep_spec(example, SOFTFINGER_URDF_DIR);
+  EXPECT_EQ(s.trials.size(), 16u);
+  EXPECT_NO_THROW(sim::check_sweep(s));
 }
 
 // ---- Shards, merge and Slurm ----

@@ -1,5 +1,6 @@
 // hold (scenarios.hpp): the object held against gravity at the set grip force for kHoldS.
-// Prediction: each patch carries W / 2 (and W e / 2 for the bar): utilisation from the ellipse,
+// Prediction: each patch carries W / 2 (and W e / 2 for the bar, e the centre of mass's horizontal
+// distance from the grip point, which a perturbed grasp moves): utilisation from the ellipse,
 // slip iff it exceeds 1. Measured: the mean patch utilisation the solver reports over the second
 // half of the hold, and how far the object moved in the grasp.
 #include <algorithm>
@@ -49,7 +50,7 @@ void run_hold(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
   const double half_weight = 0.5 * scene.weight();
   const double utilisation =
-      ellipse_utilisation(capacity, half_weight, half_weight * std::abs(result.offset));
+      ellipse_utilisation(capacity, half_weight, half_weight * std::abs(result.centre_of_mass_x));
   HoldOutcome outcome;
   outcome.predicted = {.utilisation = utilisation,
                        .slips = utilisation > 1.0,

@@ -20,11 +20,19 @@ void run_lift(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
   const double peak_acceleration = std::pow(std::numbers::pi / kLiftS, 2) * 0.5 * kLiftHeight;
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
-  const double utilisation = 0.5 * scene.weight() / capacity.force_limit;
+  // A perturbed grasp with the centre of mass off the grip point horizontally (arm e) adds the
+  // moment W e / 2 per patch: utilisation on the ellipse, as hold, and the required force pivot's.
+  const double arm = result.centre_of_mass_x;
+  const double half_weight = 0.5 * scene.weight();
+  const double utilisation = arm == 0.0 ? half_weight / capacity.force_limit
+                                        : ellipse_utilisation(capacity, half_weight, half_weight * std::abs(arm));
+  const double peak_weight = scene.mass() * (kGravity + peak_acceleration);
+  const double required =
+      arm == 0.0 ? peak_weight / (2.0 * mu)
+                 : pivot_onset_force(with_limit_surface(scene.fingertip(), models::LimitSurfaceKind::ellipse),
+                                     scene.contact_length(), peak_weight, arm, result.weight_direction);
   LiftOutcome outcome;
-  outcome.predicted = {.utilisation = utilisation,
-                       .required_grip_force_N = scene.mass() * (kGravity + peak_acceleration) / (2.0 * mu),
-                       .lift_m = kLiftHeight};
+  outcome.predicted = {.utilisation = utilisation, .required_grip_force_N = required, .lift_m = kLiftHeight};
   scene.grasp(grip_force);
   const double z0 = double(scene.object().getCenterOfMassPosition().z());
   const long steps = std::lround(kLiftS / scene.time_step());

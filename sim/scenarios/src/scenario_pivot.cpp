@@ -1,7 +1,8 @@
 // pivot (scenarios.hpp): the bar gripped at distance e from its centre of mass, held horizontal
 // with the grip axis horizontal; the grip force is ramped down until the bar moves in the grasp.
 // Each patch carries half the weight as tangential force and half the moment W e about the grip
-// axis (the patch normal); the prediction is the N* at which the fingertip's limit surface (the
+// axis (the patch normal; e the centre of mass's horizontal distance from the grip point, which a
+// perturbed grasp moves: scenarios.hpp); the prediction is the N* at which the fingertip's limit surface (the
 // ellipse of docs/model.md section 6, or the integrated surface of section 10) is reached with both
 // loads, and the other surface's N* is reported next to it.
 #include <cmath>
@@ -11,7 +12,9 @@
 namespace softfinger::sim::detail {
 
 void run_pivot(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
-  const double offset = result.offset;
+  // The moment arm: the centre of mass's horizontal distance from the grip point (the wrist is
+  // level), the offset unless the grasp is perturbed.
+  const double offset = result.centre_of_mass_x;
   const InPlaneDirection load_direction = result.weight_direction;
   const auto onset_on = [&](models::LimitSurfaceKind surface) {
     return pivot_onset_force(with_limit_surface(scene.fingertip(), surface), scene.contact_length(),

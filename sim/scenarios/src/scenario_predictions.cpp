@@ -112,29 +112,35 @@ double pivot_onset_force(const plugin::FingertipDescription& fingertip, double c
 std::optional<double> wrist_rotate_onset_angle(const plugin::FingertipDescription& fingertip,
                                                double contact_length, double weight, double offset,
                                                double grip_force, InPlaneDirection hanging,
-                                               InPlaneDirection level) {
+                                               InPlaneDirection level, double phase) {
   const PatchCapacity cap = patch_capacity(fingertip, contact_length, grip_force);
   if (0.5 * weight >= cap.force_limit) return 0.0;
-  const double moment_at_horizontal = 0.5 * weight * std::abs(offset);
+  const double largest_moment = 0.5 * weight * std::abs(offset);
   if (fingertip.limit_surface == models::LimitSurfaceKind::ellipse) {
-    // Per patch f_t = W/2 at every angle, m_z = W e sin(theta) / 2: the ellipse is reached at
-    // sin(theta*) = (m_z,max / (W e / 2)) sqrt(1 - (W / (2 mu N))^2), whatever the direction.
+    // Per patch f_t = W/2 at every angle, m_z = W e |sin(theta + phase)| / 2: the ellipse is
+    // reached where sin(theta + phase) = (m_z,max / (W e / 2)) sqrt(1 - (W / (2 mu N))^2) =: s,
+    // whatever the direction. theta + phase rises from phase (|phase| <= pi/2), so the first such
+    // theta >= 0 is asin(s) - phase, unless |sin(phase)| >= s already at the start.
     const double sine =
         models::EllipticLimitSurface{cap.force_limit, cap.moment_limit}.moment_at(0.5 * weight) /
-        moment_at_horizontal;
+        largest_moment;
     if (!(sine < 1.0)) return std::nullopt;
-    return std::asin(sine);
+    if (std::abs(std::sin(phase)) >= sine) return 0.0;
+    const double theta = std::asin(sine) - phase;
+    if (!(theta <= 0.5 * std::numbers::pi)) return std::nullopt;
+    return theta;
   }
   // The integrated surface: the wrist turns about the patch normal, so the weight's direction in
-  // the patch turns with theta from `hanging` to `level` while the moment grows as sin(theta).
+  // the patch turns with theta from `hanging` to `level` while the moment follows the arm.
   const auto utilisation = [&](double theta) {
     const double c = std::cos(theta), s = std::sin(theta);
     const PatchLoad load{0.5 * weight,
                          {c * hanging.along_axis + s * level.along_axis,
                           c * hanging.across_axis + s * level.across_axis},
-                         moment_at_horizontal * s};
+                         largest_moment * std::abs(std::sin(theta + phase))};
     return patch_utilisation(fingertip, contact_length, grip_force, load);
   };
+  if (utilisation(0.0) >= 1.0) return 0.0;
   double low = 0.0;
   for (int i = 1; i <= kAngleSamples; ++i) {
     double high = 0.5 * std::numbers::pi * double(i) / double(kAngleSamples);
@@ -149,6 +155,14 @@ std::optional<double> wrist_rotate_onset_angle(const plugin::FingertipDescriptio
     return 0.5 * (low + high);
   }
   return std::nullopt;
+}
+
+TurnArm wrist_rotate_arm(double centre_of_mass_x, double centre_of_mass_z) {
+  if (centre_of_mass_z == 0.0) return {std::abs(centre_of_mass_x), 0.0};
+  double phase = std::atan2(centre_of_mass_z, centre_of_mass_x);
+  if (phase > 0.5 * std::numbers::pi) phase -= std::numbers::pi;
+  if (phase <= -0.5 * std::numbers::pi) phase += std::numbers::pi;
+  return {std::hypot(centre_of_mass_x, centre_of_mass_z), phase};
 }
 
 }  // namespace softfinger::sim

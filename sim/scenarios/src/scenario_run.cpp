@@ -110,6 +110,9 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.contact_length = scene.contact_length();
   result.mass = scene.mass();
   result.offset = resolved.offset;
+  result.grasp = options.grasp;
+  result.centre_of_mass_x = resolved.centre_of_mass_x;
+  result.centre_of_mass_z = resolved.centre_of_mass_z;
   result.grip_force = grip_force;
   result.solver_iterations = options.solver_iterations;
   result.time_step = options.time_step;
@@ -222,6 +225,11 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"grasped_link", r.grasped_link},
                    {"links", r.object_links},
                    {"grasped_width", json_number(r.grasped_width)}};
+  out["grasp"] = {{"shift_x", json_number(r.grasp.shift_x)},
+                  {"shift_z", json_number(r.grasp.shift_z)},
+                  {"angle_deg", json_number(r.grasp.angle_deg)},
+                  {"centre_of_mass_x", json_number(r.centre_of_mass_x)},
+                  {"centre_of_mass_z", json_number(r.centre_of_mass_z)}};
   out["grip_force"] = json_number(r.grip_force);
   out["iterations"] = r.solver_iterations;
   out["dt"] = json_number(r.time_step);
@@ -265,6 +273,11 @@ std::string scenario_text(const ScenarioResult& r) {
                      exact_number(r.offset) + " m");
   line("grasped", "link " + r.grasped_link + " (of " + std::to_string(r.object_links) + "), width " +
                       exact_number(r.grasped_width) + " m across the grip");
+  if (r.grasp.perturbed())
+    line("grasp", "shifted " + exact_number(r.grasp.shift_x) + " m along x, " + exact_number(r.grasp.shift_z) +
+                      " m along z, turned " + exact_number(r.grasp.angle_deg) +
+                      " deg; centre of mass at x = " + exact_number(r.centre_of_mass_x) +
+                      ", z = " + exact_number(r.centre_of_mass_z) + " m from the grip point");
   line("grip force (N)", exact_number(r.grip_force));
   line("friction", r.friction == plugin::ContactFriction::native
                        ? "native (Bullet's own; spinning friction " +

@@ -122,6 +122,92 @@ void place_object_file(ResolvedScenario& r, const ObjectGeometry& g) {
   r.object_in_grip = btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0) - grip);
 }
 
+// The command line's names of the perturbation's components that are not zero ("--grasp-shift-x,
+// --grasp-angle"), for a message about the perturbed grasp as a whole.
+std::string perturbation_options(const GraspPerturbation& p) {
+  std::string names;
+  const auto add = [&names](bool set, const char* name) {
+    if (!set) return;
+    if (!names.empty()) names += ", ";
+    names += name;
+  };
+  add(p.shift_x != 0.0, "--grasp-shift-x");
+  add(p.shift_z != 0.0, "--grasp-shift-z");
+  add(p.angle_deg != 0.0, "--grasp-angle");
+  return names;
+}
+
+// One component of a shift: the grip point, at `grip` on the object's axis without the shift,
+// moves to grip - shift and must stay at least kGripEdgeMargin inside [low, high].
+void require_grip_on_face(double shift, double grip, double low, double high, const char* option, char axis,
+                          const std::string& object) {
+  const double smallest = grip - (high - kGripEdgeMargin), largest = grip - (low + kGripEdgeMargin);
+  if (shift >= smallest && shift <= largest) return;
+  throw std::invalid_argument(std::string(option) + ": must be from " + exact_number(smallest) + " to " +
+                              exact_number(largest) + " m for " + object + ", to keep the grip point at least " +
+                              exact_number(kGripEdgeMargin) + " m inside its collision geometry along " + axis +
+                              " (it spans " + axis + " = " + exact_number(low) + " to " + exact_number(high) +
+                              " m, the grip point is at " + exact_number(grip) + " m; got " + exact_number(shift) +
+                              ")");
+}
+
+// Checks the perturbation (ScenarioOptions::grasp) and applies it: the object moved by the shift
+// along its own x and z, then turned about the grip axis (scenarios.hpp, Perturbed grasps); its
+// centre of mass in the palm's x-z plane, from which every prediction takes its moment arm.
+void perturb_grasp(ResolvedScenario& r, ObjectGeometries* measured) {
+  const GraspPerturbation& p = r.options.grasp;
+  const auto require_finite = [](double value, const char* option, const char* unit) {
+    if (!std::isfinite(value))
+      throw std::invalid_argument(std::string(option) + ": must be a finite number of " + unit + " (got " +
+                                  exact_number(value) + ")");
+  };
+  require_finite(p.shift_x, "--grasp-shift-x", "metres");
+  require_finite(p.shift_z, "--grasp-shift-z", "metres");
+  require_finite(p.angle_deg, "--grasp-angle", "degrees");
+  if (!(std::abs(p.angle_deg) <= kMaxGraspAngleDeg))
+    throw std::invalid_argument("--grasp-angle: must be within +-" + exact_number(kMaxGraspAngleDeg) +
+                                " degrees (got " + exact_number(p.angle_deg) + ")");
+  r.centre_of_mass_x = r.offset;
+  r.centre_of_mass_z = 0.0;
+  if (!p.perturbed()) return;
+  const Scenario s = r.options.scenario;
+  const std::optional<GraspObject> builtin = r.object.builtin();
+  if (builtin == GraspObject::cylinder && (p.shift_x != 0.0 || p.angle_deg != 0.0))
+    throw std::invalid_argument(std::string(p.shift_x != 0.0 ? "--grasp-shift-x" : "--grasp-angle") +
+                                ": the cylinder is round across the grip: only --grasp-shift-z (along its axis) "
+                                "perturbs its grasp");
+  if (s == Scenario::lift && p.angle_deg != 0.0)
+    throw std::invalid_argument("--grasp-angle: lift grips the object where it stands on the table, unturned "
+                                "(--grasp-shift-x and --grasp-shift-z move the grip)");
+  // The object's extent in its own frame: an object file's as measured, a built-in's measured so.
+  std::optional<ObjectGeometry> geometry = r.object_geometry;
+  if (!geometry) {
+    if (measured && measured->contains(r.object_urdf)) {
+      geometry = measured->at(r.object_urdf);
+    } else {
+      geometry = measure_object_file(r.object_urdf, "--object");
+      if (measured) measured->emplace(r.object_urdf, *geometry);
+    }
+  }
+  const ObjectGeometry& g = *geometry;
+  const btVector3 grip = r.object_in_grip.inverse() * btVector3(0, 0, 0);  // on the object, unshifted
+  const std::string object = builtin ? "the " + std::string(to_string(*builtin)) : r.object.file().string();
+  if (p.shift_x != 0.0)
+    require_grip_on_face(p.shift_x, double(grip.x()), double(g.low.x()), double(g.high.x()), "--grasp-shift-x", 'x',
+                         object);
+  if (p.shift_z != 0.0)
+    require_grip_on_face(p.shift_z, double(grip.z()), double(g.low.z()), double(g.high.z()), "--grasp-shift-z", 'z',
+                         object);
+  const double angle = p.angle_deg * std::numbers::pi / 180.0;
+  const btTransform turn(btQuaternion(btVector3(0, 1, 0), btScalar(angle)));
+  const btTransform shift(btQuaternion::getIdentity(), btVector3(btScalar(p.shift_x), 0, btScalar(p.shift_z)));
+  r.object_in_grip = turn * shift * r.object_in_grip;
+  // R_y(phi) (e + dx, dz), in double from the inputs (not from the float transform above).
+  const double x = r.offset + p.shift_x, z = p.shift_z;
+  r.centre_of_mass_x = x * std::cos(angle) + z * std::sin(angle);
+  r.centre_of_mass_z = -x * std::sin(angle) + z * std::cos(angle);
+}
+
 // v without its component along the unit (or zero) vector axis.
 btVector3 across(const btVector3& axis, const btVector3& v) { return v - axis * axis.dot(v); }
 
@@ -227,6 +313,7 @@ ResolvedScenario resolve(const ScenarioOptions& options, ObjectGeometries* measu
                              ("gripper_" + std::string(models::to_string(options.shape)) + ".urdf")
                        : options.gripper_urdf;
   r.object_urdf = builtin ? options.urdf_dir / object_file(*builtin) : r.object.file();
+  perturb_grasp(r, measured);
   r.table = s == Scenario::lift;
   r.grip_force = options.grip_force.value_or(default_grip_force(s));
   // wrist-rotate starts with the bar hanging: pitch +90 degrees turns the gripper's x (the bar's
@@ -298,7 +385,10 @@ ScenarioScene::ScenarioScene(const ResolvedScenario& scenario)
   const btTransform grip_frame = gripper_model_->link_world_transform("palm");
   load_object(grip_frame);
   measure_object_in_grasp(grip_frame);
-  if (scenario_.object.is_file()) require_object_clear_of_gripper();
+  const bool perturbed = scenario_.options.grasp.perturbed();
+  if (perturbed && fingertip_.shape == models::FingertipShape::hemicylinder)
+    contact_length_ = contact_length_on_face(grip_frame);
+  if (scenario_.object.is_file() || perturbed) require_object_clear_of_gripper();
   if (scenario_.options.friction == plugin::ContactFriction::native) use_native_friction();
 
   // Relative motion until grasp() sets the real reference: the object in the left tip's frame now.
@@ -371,14 +461,21 @@ void ScenarioScene::require_object_clear_of_gripper() const {
       return 0;
     }
   };
+  // Named by the perturbation that put it there, if any; else by the object file.
+  const GraspPerturbation& perturbation = scenario_.options.grasp;
+  const std::string where =
+      perturbation.perturbed()
+          ? perturbation_options(perturbation) + ": " +
+                (scenario_.object.is_file() ? "" : "the " + to_string(scenario_.object) + " (") +
+                scenario_.object_urdf.string() + (scenario_.object.is_file() ? "" : ")") + " as perturbed"
+          : "--object: " + scenario_.object_urdf.string();
   for (const std::string& link : gripper_model_->link_names()) {
     btRigidBody& part = gripper_model_->body(link);
     for (btRigidBody* body : object_bodies_) {
       Deepest deepest;
       world_->contactPairTest(body, &part, deepest);
       if (deepest.distance < -kGripperClearance)
-        throw std::invalid_argument("--object: " + scenario_.object_urdf.string() +
-                                    " reaches into the open gripper's link '" + link + "' by " +
+        throw std::invalid_argument(where + " reaches into the open gripper's link '" + link + "' by " +
                                     exact_number(-deepest.distance) + " m where it is gripped (it is " +
                                     exact_number(grasped_width_) + " m across the grip axis)");
     }
@@ -424,6 +521,33 @@ void ScenarioScene::measure_object_in_grasp(const btTransform& grip_frame) {
   contact_length_ = low <= middle - half && middle + half <= high
                         ? fingertip_.length
                         : std::max(0.0, std::min(middle + half, high) - std::max(middle - half, low));
+}
+
+// A perturbed grasp's hemicylinder contact length: the part of the fingertip's axis (through its
+// centre, the fingertip's length long) within the object's extent along the object's own x and z,
+// the face the fingertips close on; shorter where the shifted or turned contact runs past an edge.
+// In the palm frame (the fingertip as loaded, the object where resolve() placed it), not from the
+// fingertip's body, which follows a moved wrist (wrist-rotate's start) only as the world steps.
+double ScenarioScene::contact_length_on_face(const btTransform& grip_frame) const {
+  const btVector3 centre = grip_frame * tip_centre_in_palm_;
+  const btVector3 axis = grip_frame.getBasis() * tip_axis_in_palm_;
+  const btMatrix3x3 object_basis = grip_frame.getBasis() * scenario_.object_in_grip.getBasis();
+  const double half = 0.5 * fingertip_.length;
+  double from = -half, to = half;  // along the axis from the fingertip's centre (m)
+  for (const int i : {0, 2}) {
+    const btVector3 direction = object_basis.getColumn(i);
+    const auto [low, high] = object_extent(direction);
+    const double at = double(direction.dot(centre)), along = double(direction.dot(axis));
+    if (std::abs(along) < 1e-9) {  // the axis runs along the edges of this extent
+      if (at < low || at > high) return 0.0;
+      continue;
+    }
+    const double a = (low - at) / along, b = (high - at) / along;
+    from = std::max(from, std::min(a, b));
+    to = std::min(to, std::max(a, b));
+  }
+  if (from == -half && to == half) return fingertip_.length;
+  return std::max(0.0, to - from);
 }
 
 bool ScenarioScene::is_object(const btCollisionObject* body) const {
@@ -475,6 +599,8 @@ void ScenarioScene::record_patch_frame_in_palm() {
   tip_axis_in_palm_ =
       palm_basis.transpose() * (left.body->getWorldTransform().getBasis() *
                                 btVector3(btScalar(a[0]), btScalar(a[1]), btScalar(a[2])));
+  const btTransform palm = gripper_model_->link_world_transform("palm");
+  tip_centre_in_palm_ = palm.inverse() * left.body->getCenterOfMassPosition();
   const btVector3 between = right.body->getCenterOfMassPosition() - left.body->getCenterOfMassPosition();
   if (between.length2() > btScalar(0)) grip_normal_in_palm_ = palm_basis.transpose() * between.normalized();
 }

@@ -56,8 +56,12 @@ struct ResolvedScenario {
   std::filesystem::path gripper_urdf, object_urdf;
   double offset = 0.0;  // m (bar, object files): centre of mass from the grip point along x
   // The object's root link frame in the grip frame (the palm's): identity for the built-ins, whose
-  // link frame is the grip point.
+  // link frame is the grip point; with a perturbed grasp (ScenarioOptions::grasp) shifted and turned
+  // in the grip frame.
   btTransform object_in_grip = btTransform::getIdentity();
+  // m, the centre of mass from the grip point in the palm's x-z plane, perturbation included
+  // (scenarios.hpp, Perturbed grasps): (offset, 0) for an unperturbed grasp.
+  double centre_of_mass_x = 0.0, centre_of_mass_z = 0.0;
   double grip_force = 0.0;  // N: the set force, or where a ramp starts
   bool table = false;
   btTransform wrist_start = btTransform::getIdentity();  // base pose of the gripper
@@ -135,6 +139,7 @@ class ScenarioScene {
   void set_object_mass(double mass);
   void require_object_clear_of_gripper() const;
   void measure_object_in_grasp(const btTransform& grip_frame);
+  double contact_length_on_face(const btTransform& grip_frame) const;
   std::pair<double, double> object_extent(const btVector3& direction) const;
   bool is_object(const btCollisionObject* body) const;
   // Unit vector along the line through both fingertips (zero if they coincide). Relative motion
@@ -162,6 +167,7 @@ class ScenarioScene {
   plugin::FingertipDescription fingertip_;
   double contact_length_ = 0.0;
   btVector3 tip_axis_in_palm_{0, 0, 1}, grip_normal_in_palm_{0, 1, 0};  // unit, palm frame
+  btVector3 tip_centre_in_palm_{0, 0, 0};  // the left fingertip's centre as loaded, palm frame
   double native_spinning_friction_ = 0.0, native_rolling_friction_ = 0.0;
   double mass_ = 0.0;
   double pitch_ = 0.0;

@@ -13,6 +13,16 @@
 // omega and is decelerated by a moment excess that starts at zero, which carries it
 // omega / sqrt(W e cos(theta*) / I) beyond theta* (I about the grip axis): 0.02 rad at 0.1 rad/s
 // (measured 1.5 % for the hemisphere at 10 N), hence the slow final rate below.
+//
+// A perturbed grasp (scenarios.hpp). The centre of mass, at c in the palm's x-z plane, is at the
+// angle theta + delta from hanging when the wrist has turned by theta (delta the angle of c from
+// the palm's x), so the moment per patch is W |c| |sin(theta + delta)| / 2 and the wrist's theta*
+// comes from wrist_rotate_onset_angle with that arm and phase. The bar (its x axis) is turned by
+// phi in the grasp, so its own angle from hanging is theta - phi: the prediction is theta* - phi,
+// and the measurement is then signed (negative behind the vertical, where a turn phi > 0 starts).
+// A shift along x or a turn alone leaves delta + phi = 0 and the bar's slip angle is that of
+// the arm |c|; a shift dz along the bar's z puts the centre of mass atan(dz / (e + dx)) ahead of
+// the bar's axis, and the bar slips that much earlier in its own angle.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -42,6 +52,13 @@ double bar_angle(const ScenarioScene& scene) {
   return std::atan2(std::hypot(double(axis.x()), double(axis.y())), -double(axis.z()));
 }
 
+// The same, negative while the axis is behind the vertical (world -x, where a grasp turned by a
+// positive angle starts): the wrist turns the bar towards +x.
+double signed_bar_angle(const ScenarioScene& scene) {
+  const double angle = bar_angle(scene);
+  return scene.object_link_pose().getBasis().getColumn(0).x() < 0 ? -angle : angle;
+}
+
 }  // namespace
 
 void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& result) {
@@ -50,10 +67,19 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   const InPlaneDirection hanging = result.weight_direction;
   const InPlaneDirection level = scene.gravity_in_patch(scene.wrist_pitch() - 0.5 * std::numbers::pi);
   result.weight_direction_level = level;
-  const auto onset_on = [&](models::LimitSurfaceKind surface) {
-    return wrist_rotate_onset_angle(with_limit_surface(scene.fingertip(), surface),
-                                    scene.contact_length(), scene.weight(), result.offset,
-                                    grip_force, hanging, level);
+  // The centre of mass turns with the wrist at its distance from the grip point, ahead of the wrist
+  // by its phase (0 unless a perturbed grasp moves it off the bar's axis: scenarios.hpp). The
+  // wrist's theta* is where the patches reach their limit; the bar's own angle is then
+  // theta* - phi, phi the grasp's turn (0 unperturbed: the bar hangs straight at theta = 0).
+  const TurnArm arm = result.grasp.perturbed() ? wrist_rotate_arm(result.centre_of_mass_x, result.centre_of_mass_z)
+                                               : TurnArm{result.offset, 0.0};
+  const double grasp_turn = result.grasp.angle_deg * std::numbers::pi / 180.0;
+  const auto onset_on = [&](models::LimitSurfaceKind surface) -> std::optional<double> {
+    const std::optional<double> wrist = wrist_rotate_onset_angle(with_limit_surface(scene.fingertip(), surface),
+                                                                 scene.contact_length(), scene.weight(), arm.distance,
+                                                                 grip_force, hanging, level, arm.phase);
+    if (!wrist) return std::nullopt;
+    return *wrist - grasp_turn;
   };
   const std::optional<double> on_ellipse = onset_on(models::LimitSurfaceKind::ellipse);
   const std::optional<double> on_integrated = onset_on(models::LimitSurfaceKind::integrated);
@@ -90,12 +116,12 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   }
   result.slipped = found;
   if (found) {
-    const double bar_angle_now = bar_angle(scene);
+    const double bar_angle_now = result.grasp.perturbed() ? signed_bar_angle(scene) : bar_angle(scene);
     outcome.measured.onset = WristRotateOnset{.onset_angle_rad = bar_angle_now,
                                               .bar_angle_at_start_rad = start_bar_angle,
                                               .wrist_angle_at_motion_start_rad = *detector.onset(),
                                               .onset_time_s = detector.onset_time()};
-    if (predicted && *predicted > 0.0) result.ratio = bar_angle_now / *predicted;
+    if (predicted && *predicted != 0.0) result.ratio = bar_angle_now / *predicted;
   }
   // The wrist turns on for a while so that the trace shows the slip.
   for (int i = 0; found && i < 500 && theta < 0.5 * std::numbers::pi; ++i) {

@@ -25,10 +25,14 @@
 namespace softfinger::sim {
 namespace {
 
-constexpr const char* kCsvColumns[] = {"trial",      "scenario", "fingertip", "object",   "friction",   "limit_surface",
-                                       "iterations", "dt",       "mu",        "k",        "mass",       "offset",
-                                       "grip_force", "quantity", "unit",      "predicted", "measured",  "ratio",
-                                       "slipped",    "sim_time_s", "steps",   "wall_s"};
+// The inputs, then the outputs; a column is added among its kind and never renamed or dropped, and
+// wall_s stays the last.
+constexpr const char* kCsvColumns[] = {"trial",         "scenario",      "fingertip",       "object",   "friction",
+                                       "limit_surface", "iterations",    "dt",              "mu",       "k",
+                                       "mass",          "offset",        "grip_force",      "grasp_shift_x",
+                                       "grasp_shift_z", "grasp_angle_deg", "quantity",      "unit",     "predicted",
+                                       "measured",      "ratio",         "slipped",         "sim_time_s", "steps",
+                                       "wall_s"};
 
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? json_number(*v) : nlohmann::json(nullptr); }
 std::optional<double> optional_from_json(const nlohmann::json& v) {
@@ -91,9 +95,12 @@ const SweepTrial* find_trial(const SweepSpec& spec, long index) {
   return it != spec.trials.end() && it->index == index ? &*it : nullptr;
 }
 
+// Its inputs as the spec gives them, and the perturbation drawn for it (which the inputs hold only
+// as the spec's bounds and seed).
 bool is_trial_of(const SweepSpec& spec, const SweepRow& row) {
   const SweepTrial* trial = find_trial(spec, row.trial);
-  return trial != nullptr && row.inputs == trial->inputs;
+  const GraspPerturbation drawn{row.grasp_shift_x_m, row.grasp_shift_z_m, row.grasp_angle_deg};
+  return trial != nullptr && row.inputs == trial->inputs && drawn == trial->options.grasp;
 }
 
 std::string trial_text(const SweepRow& row) { return "trial " + std::to_string(row.trial) + " " + json_text(row.inputs); }
@@ -235,6 +242,9 @@ SweepRow sweep_row(const SweepTrial& trial, const ScenarioResult& r) {
   row.mass_kg = r.mass;
   row.offset_m = r.offset;
   row.grip_force_N = r.grip_force;
+  row.grasp_shift_x_m = r.grasp.shift_x;
+  row.grasp_shift_z_m = r.grasp.shift_z;
+  row.grasp_angle_deg = r.grasp.angle_deg;
   const MainQuantity q = main_quantity(r.outcome);
   row.quantity = std::string(q.key);
   row.unit = std::string(q.unit);
@@ -264,6 +274,9 @@ nlohmann::json sweep_row_json(const SweepRow& row) {
           {"mass", json_number(row.mass_kg)},
           {"offset", json_number(row.offset_m)},
           {"grip_force", json_number(row.grip_force_N)},
+          {"grasp_shift_x", json_number(row.grasp_shift_x_m)},
+          {"grasp_shift_z", json_number(row.grasp_shift_z_m)},
+          {"grasp_angle_deg", json_number(row.grasp_angle_deg)},
           {"quantity", row.quantity},
           {"unit", row.unit},
           {"predicted", optional_json(row.predicted)},
@@ -293,6 +306,11 @@ SweepRow sweep_row_from_json(const nlohmann::json& j) {
     row.mass_kg = number_from_json(j.at("mass"));
     row.offset_m = number_from_json(j.at("offset"));
     row.grip_force_N = number_from_json(j.at("grip_force"));
+    // Rows written before the grasp's perturbation was a column had none.
+    const auto grasp = [&j](const char* key) { return j.contains(key) ? number_from_json(j.at(key)) : 0.0; };
+    row.grasp_shift_x_m = grasp("grasp_shift_x");
+    row.grasp_shift_z_m = grasp("grasp_shift_z");
+    row.grasp_angle_deg = grasp("grasp_angle_deg");
     row.quantity = j.at("quantity").get<std::string>();
     row.unit = j.at("unit").get<std::string>();
     row.predicted = optional_from_json(j.at("predicted"));
@@ -339,6 +357,9 @@ std::string sweep_csv_line(const SweepRow& row) {
                                exact_number(row.mass_kg),
                                exact_number(row.offset_m),
                                exact_number(row.grip_force_N),
+                               exact_number(row.grasp_shift_x_m),
+                               exact_number(row.grasp_shift_z_m),
+                               exact_number(row.grasp_angle_deg),
                                row.quantity,
                                row.unit,
                                optional_csv(row.predicted),

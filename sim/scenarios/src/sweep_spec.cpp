@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -40,6 +43,12 @@ constexpr std::array<Axis, 12> kAxes{{{"scenario", false},
                                       {"offset", true},
                                       {"grip_force", true}}};
 constexpr std::array<std::string_view, 3> kFreeText{"name", "description", "trials"};
+// The random perturbation of the grasp and the number of its draws per grid point: not axes (one
+// value per grid), but merged over the top level as the axes are.
+constexpr std::array<std::string_view, 2> kPerturbationKeys{"perturbation", "samples"};
+constexpr std::array<std::string_view, 3> kPerturbationFields{"position", "angle", "seed"};
+// The seed is a whole number a double holds exactly (YAML's numbers arrive as doubles).
+constexpr double kLargestSeed = 9007199254740991.0;  // 2^53 - 1
 // A spec that expands to more trials than this is refused (a typo in a count would otherwise
 // fill the memory before the first trial runs).
 constexpr long kMaxTrials = 100'000;
@@ -50,7 +59,7 @@ std::string expected_keys() {
     keys += a.key;
     keys += ", ";
   }
-  return keys + "trials, name, description";
+  return keys + "perturbation, samples, trials, name, description";
 }
 
 // YAML to JSON: mappings, sequences, and scalars as numbers where the whole scalar is one ("inf"
@@ -139,7 +148,8 @@ class SpecReader {
     for (const auto& item : object.items()) {
       const std::string& key = item.key();
       const bool axis = std::any_of(kAxes.begin(), kAxes.end(), [&](const Axis& a) { return a.key == key; });
-      const bool free = std::find(kFreeText.begin(), kFreeText.end(), key) != kFreeText.end();
+      const bool free = std::find(kFreeText.begin(), kFreeText.end(), key) != kFreeText.end() ||
+                        std::find(kPerturbationKeys.begin(), kPerturbationKeys.end(), key) != kPerturbationKeys.end();
       if (!axis && !free) fail(prefix + key, "unknown key (expected " + expected_keys() + ")");
     }
   }
@@ -195,11 +205,67 @@ class SpecReader {
     return out;
   }
 
+  // A whole number given as a JSON integer or as a double without a fraction (YAML's), or nullopt.
+  static std::optional<double> whole(const nlohmann::json& v) {
+    if (!v.is_number()) return std::nullopt;
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || std::floor(x) != x) return std::nullopt;
+    return x;
+  }
+
+  // The grid's `perturbation` mapping {position, angle, seed}, checked; none without the key.
+  std::optional<SweepPerturbation> perturbation(const nlohmann::json& grid) const {
+    const auto it = grid.find("perturbation");
+    if (it == grid.end()) return std::nullopt;
+    if (!it->is_object())
+      fail("perturbation", "must be a mapping of position (m), angle (deg) and seed (got " + json_text(*it) + ")");
+    for (const auto& item : it->items())
+      if (std::find(kPerturbationFields.begin(), kPerturbationFields.end(), item.key()) == kPerturbationFields.end())
+        fail("perturbation." + item.key(), "unknown key (expected position, angle, seed)");
+    SweepPerturbation p;
+    const auto bound = [&](const char* key, double largest, const std::string& what) {
+      const auto field = it->find(key);
+      if (field == it->end()) return 0.0;
+      const std::string name = std::string("perturbation.") + key;
+      if (!field->is_number()) fail(name, "expected a number (got " + json_text(*field) + ")");
+      const double value = field->get<double>();
+      if (!(value >= 0.0 && value <= largest))
+        fail(name, what + " from 0 to " + exact_number(largest) + " (got " + json_text(*field) + ")");
+      return value;
+    };
+    // The position's bound is the objects' own (each trial's shift is checked as simulate's
+    // --grasp-shift-x and -z are); 1 m only keeps a typo out.
+    p.position = bound("position", 1.0, "the largest shift along x and along z, metres");
+    p.angle_deg = bound("angle", kMaxGraspAngleDeg, "the largest turn about the grip axis, degrees");
+    const auto seed = it->find("seed");
+    if (seed == it->end()) fail("perturbation.seed", "required (a whole number: the draws are made from it)");
+    const std::optional<double> value = whole(*seed);
+    if (!value || *value < 0.0 || *value > kLargestSeed)
+      fail("perturbation.seed", "must be a whole number from 0 to " + exact_number(kLargestSeed) + " (got " +
+                                    json_text(*seed) + ")");
+    p.seed = static_cast<std::uint64_t>(*value);
+    return p;
+  }
+
+  // The grid's `samples`: draws of the perturbation per grid point; 1 without the key.
+  long samples(const nlohmann::json& grid, bool perturbed) const {
+    const auto it = grid.find("samples");
+    if (it == grid.end()) return 1;
+    if (!perturbed) fail("samples", "needs a perturbation to draw (perturbation: {position, angle, seed})");
+    const std::optional<double> n = whole(*it);
+    if (!n || *n < 1.0 || *n > double(kMaxTrials))
+      fail("samples", "must be a whole number from 1 to " + std::to_string(kMaxTrials) + " (got " + json_text(*it) +
+                          ")");
+    return static_cast<long>(*n);
+  }
+
   void expand(const nlohmann::json& grid, SweepSpec& spec) {
     for (const std::string_view required : {"scenario", "fingertip"})
       if (!grid.contains(std::string(required))) fail(std::string(required), "required");
+    const std::optional<SweepPerturbation> perturbed = perturbation(grid);
+    const long draws = samples(grid, perturbed.has_value());
     std::vector<std::vector<nlohmann::json>> axis_values;
-    double grid_trials = 1.0;
+    double grid_trials = double(draws);
     for (const Axis& axis : kAxes) {
       axis_values.push_back(values(grid, axis, ""));
       grid_trials *= double(axis_values.back().size());
@@ -209,15 +275,19 @@ class SpecReader {
       fail("", "expands to " + exact_number(count) + " trials, more than " + std::to_string(kMaxTrials));
     std::vector<std::size_t> at(kAxes.size(), 0);
     while (true) {
-      const long index = spec.total_trials++;
-      if (!shard_ || shard_->holds(index)) {
+      // The draws vary fastest, after grip_force: each its own trial, drawn by its index.
+      for (long sample = 0; sample < draws; ++sample) {
+        const long index = spec.total_trials++;
+        if (shard_ && !shard_->holds(index)) continue;
         nlohmann::json inputs = nlohmann::json::object();
         for (std::size_t a = 0; a < kAxes.size(); ++a)
           if (!axis_values[a][at[a]].is_null()) inputs[std::string(kAxes[a].key)] = axis_values[a][at[a]];
+        if (perturbed) inputs["perturbation"] = grid.at("perturbation");
+        if (grid.contains("samples")) inputs["sample"] = sample;
         SweepTrial trial;
         trial.index = index;
         trial.inputs = inputs;
-        trial.options = options(inputs, trial.index);
+        trial.options = options(inputs, trial.index, perturbed);
         spec.trials.push_back(std::move(trial));
       }
       std::size_t a = kAxes.size();
@@ -227,9 +297,10 @@ class SpecReader {
   }
 
   // The scenario options of one trial's inputs; a value outside its range names the key.
-  ScenarioOptions options(const nlohmann::json& inputs, long index) {
+  ScenarioOptions options(const nlohmann::json& inputs, long index, const std::optional<SweepPerturbation>& perturbed) {
     ScenarioOptions o;
     o.urdf_dir = urdf_dir_;
+    if (perturbed) o.grasp = draw_grasp_perturbation(*perturbed, index);
     const auto text = [&](const char* key) { return inputs.at(key).get<std::string>(); };
     const auto number = [&](const char* key) {
       const nlohmann::json& v = inputs.at(key);
@@ -293,6 +364,28 @@ class SpecReader {
 };
 
 }  // namespace
+
+GraspPerturbation draw_grasp_perturbation(const SweepPerturbation& perturbation, long trial) {
+  // mt19937_64 and seed_seq are specified to the bit by the standard (the distributions are not):
+  // every standard library draws the same numbers from the same seed and trial.
+  const auto seed = perturbation.seed;
+  const auto index = static_cast<std::uint64_t>(trial);
+  std::seed_seq sequence{std::uint32_t(seed & 0xffffffffu), std::uint32_t(seed >> 32),
+                         std::uint32_t(index & 0xffffffffu), std::uint32_t(index >> 32)};
+  std::mt19937_64 engine(sequence);
+  // Uniform on [-largest, largest): the top 54 bits of a draw as an integer from -2^53 to 2^53 - 1,
+  // exactly a double, times 2^-53 (exact) times largest (one rounding).
+  const auto uniform = [&engine](double largest) {
+    const auto bits = static_cast<std::int64_t>(engine() >> 10);
+    const double unit = double(bits - (std::int64_t(1) << 53)) * 0x1.0p-53;
+    return largest == 0.0 ? 0.0 : largest * unit;
+  };
+  GraspPerturbation drawn;  // drawn in this order, one statement each
+  drawn.shift_x = uniform(perturbation.position);
+  drawn.shift_z = uniform(perturbation.position);
+  drawn.angle_deg = uniform(perturbation.angle_deg);
+  return drawn;
+}
 
 SweepSpec read_sweep_spec(const std::filesystem::path& file, const std::filesystem::path& urdf_dir,
                           const std::optional<SweepShard>& shard) {

@@ -79,7 +79,8 @@ struct HoldMeasurement {
 
 // ---- release ------------------------------------------------------------------------------------
 struct ReleasePrediction {
-  double onset_grip_force_N = 0.0;  // m g / (2 mu), the same on both surfaces
+  // m g / (2 mu), the same on both surfaces; pivot's N* where a perturbed grasp adds a moment
+  double onset_grip_force_N = 0.0;
   double half_width_m = 0.0;        // a at the onset force
   double beta = 1.0;
   double onset_grip_force_ellipse_N = 0.0;
@@ -146,7 +147,7 @@ struct PivotMeasurement {
 // ---- wrist-rotate -------------------------------------------------------------------------------
 struct WristRotatePrediction {
   // theta* from hanging on the fingertip's own surface and on each; absent if the grasp holds up
-  // to horizontal.
+  // to horizontal. The bar's own angle: with a grasp turned by phi, the wrist's theta* - phi.
   std::optional<double> onset_angle_rad;
   double half_width_m = 0.0;  // a, beta and lambda at the set grip force
   double beta = 1.0;
@@ -170,7 +171,8 @@ struct WristRotatePrediction {
 };
 
 struct WristRotateOnset {
-  double onset_angle_rad = 0.0;                  // the bar's own angle from hanging at slip
+  // The bar's own angle from hanging at slip (signed with a perturbed grasp: scenario_wrist_rotate.cpp)
+  double onset_angle_rad = 0.0;
   double bar_angle_at_start_rad = 0.0;           // its angle before the wrist turned
   double wrist_angle_at_motion_start_rad = 0.0;  // the wrist's turn at the start of the motion
   double onset_time_s = 0.0;

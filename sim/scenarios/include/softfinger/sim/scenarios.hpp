@@ -41,6 +41,25 @@
 // A centre of mass off the grasped faces' mid-plane (along the grip axis) tilts the patches, which
 // the predictions leave out.
 //
+// Perturbed grasps (ScenarioOptions::grasp; `simulate --grasp-shift-x/-z, --grasp-angle`, the sweep
+// spec's random `perturbation`). The object is moved in the grasp by (dx, dz) along its own x and z
+// (the face the fingertips close on; the grip point moves by -dx, -dz on the object) and then turned
+// by phi about the grip axis (the palm's y, right-handed: with the wrist level, phi > 0 turns the
+// object's +x down). Its centre of mass, (e, 0) from the grip point in the object's x-z plane
+// without a perturbation (e the offset), is then at
+//   c = R_y(phi) (e + dx, dz) = ((e + dx) cos phi + dz sin phi, -(e + dx) sin phi + dz cos phi)
+// in the palm's x-z plane, and every prediction follows from c (docs/model.md section 6): hold,
+// release, pivot and lift hold the wrist level, so the moment arm is c_x (pivot at a shift dx is
+// pivot at the offset e + dx; a turn alone makes it e cos phi; release and lift with c_x != 0 are
+// predicted as pivot is); wrist-rotate turns c with the wrist, the moment per patch is
+// W |c| |sin(theta + delta)| / 2 with delta the angle of c from the palm's x, and the bar's own angle
+// at slip is the wrist's theta* - phi. The hemicylinder's contact length is the part of the
+// fingertip's axis within the object's extent in its x-z plane (shorter where a perturbed contact
+// runs past an edge). Refused with a message naming the option: a shift that takes the grip point
+// less than kGripEdgeMargin inside the object's collision geometry along x or z, a turn beyond
+// kMaxGraspAngleDeg, a shift across or a turn of the cylinder (round across the grip), a turn in
+// lift (the box stands on the table), and an object that the perturbation puts into the gripper.
+//
 // Onset detection (release, pivot, wrist-rotate). The measurement is the value of the ramped
 // quantity (grip force or wrist angle) at the start of the motion that carries the object out
 // of the grasp: the first step of an unbroken run in which the object moves relative to the
@@ -105,6 +124,10 @@ ScenarioObject parse_scenario_object(std::string_view text, std::string_view opt
 // in its 0.15 m half-length).
 inline constexpr double kGripEdgeMargin = 0.01;  // m
 
+// The largest turn of a perturbed grasp about the grip axis (ScenarioOptions::grasp): the bar turned
+// further would reach up into the palm near its ends' reach.
+inline constexpr double kMaxGraspAngleDeg = 45.0;
+
 inline constexpr double kGravity = 9.81;    // m/s^2
 inline constexpr double kSlipSpeed = 2e-4;  // m/s, onset threshold on relative speed
 inline constexpr double kSlipSpin = 2e-3;   // rad/s, onset threshold on relative spin
@@ -116,6 +139,16 @@ inline constexpr double kSlipSpin = 2e-3;   // rad/s, onset threshold on relativ
 // iterations) the mean utilisation is 0.96 to 0.97 when the bar starts to turn, so at 0.98 the
 // onset was taken on the fast ramp, 2.7 % and 5.8 % late.
 inline constexpr double kSlowRampUtilisation = 0.95;
+
+// How the object sits in the grasp relative to where the scenario grips it (see "Perturbed grasps"
+// above): all zero is the scenario's own grasp.
+struct GraspPerturbation {
+  double shift_x = 0.0;    // m, the object moved along its own x (the grip point by -shift_x)
+  double shift_z = 0.0;    // m, and along its own z
+  double angle_deg = 0.0;  // deg, then turned about the grip axis (palm y, right-handed)
+  bool perturbed() const { return shift_x != 0.0 || shift_z != 0.0 || angle_deg != 0.0; }
+  bool operator==(const GraspPerturbation&) const = default;
+};
 
 // What the user (command line, tests) asks for. Empty optionals take the scenario's default.
 struct ScenarioOptions {
@@ -135,6 +168,7 @@ struct ScenarioOptions {
   // Overrides the URDF fingertips' limit surface (ellipse or integrated, docs/model.md sections 6
   // and 10); the predictions are on the surface the fingertips have, and on the other one too.
   std::optional<models::LimitSurfaceKind> limit_surface;
+  GraspPerturbation grasp;             // the object's shift and turn in the grasp
   double time_step = 1e-3;             // s
   // Bullet's solver settings (btContactSolverInfo), at Bullet's own defaults: 10 iterations,
   // warm starting on, split impulse on, the rows in their given order; and the solver's joint
@@ -199,6 +233,10 @@ struct ScenarioResult {
   double contact_length = 0.0;             // hemicylinder length in contact (m); 0 for a hemisphere
   double mass = 0.0;                       // kg, of every link of the object
   double offset = 0.0;                     // m, of the centre of mass from the grip point along x
+  GraspPerturbation grasp;                 // as asked (ScenarioOptions::grasp)
+  // m, the centre of mass from the grip point in the palm's x-z plane with the grasp perturbed
+  // (c of "Perturbed grasps"; (offset, 0) without a perturbation): every moment arm comes from it.
+  double centre_of_mass_x = 0.0, centre_of_mass_z = 0.0;
   double grip_force = 0.0;                 // N, the set or starting grip force
   // The simulation settings it ran with (ScenarioOptions).
   int solver_iterations = 100;
@@ -290,13 +328,25 @@ double release_onset_force(double mu, double weight);
 // fingertip's limit surface (bisection on N).
 double pivot_onset_force(const plugin::FingertipDescription& fingertip, double contact_length,
                          double weight, double offset, InPlaneDirection load_direction = {});
-// wrist-rotate: theta* (rad from hanging) at grip force N; empty if the grasp holds up to
-// horizontal (pi/2), 0 if it cannot even hold the weight. The weight's direction in the patch turns
+// wrist-rotate: the wrist's theta* (rad from hanging) at grip force N; empty if the grasp holds up
+// to horizontal (pi/2), 0 if it cannot even hold the object at the start. Per patch the moment is
+// W offset |sin(theta + phase)| / 2: offset is the centre of mass's distance from the grip point in
+// the plane of the turn, phase its angle ahead of the wrist (0 for a centre of mass on the bar's
+// axis, which then hangs straight down at theta = 0). The weight's direction in the patch turns
 // with the wrist about the patch normal, from `hanging` (theta = 0) to `level` (theta = pi/2, at
 // right angles to it); only the integrated surface of a hemicylinder depends on it.
 std::optional<double> wrist_rotate_onset_angle(const plugin::FingertipDescription& fingertip,
                                                double contact_length, double weight, double offset,
                                                double grip_force, InPlaneDirection hanging = {},
-                                               InPlaneDirection level = {0.0, 1.0});
+                                               InPlaneDirection level = {0.0, 1.0}, double phase = 0.0);
+
+// The centre of mass's distance and phase for wrist_rotate_onset_angle from its place (x, z) in
+// the palm's x-z plane: |(x, z)|, and its angle from the palm's x reduced to (-pi/2, pi/2] (only
+// |sin| enters); (|x|, 0) exactly when z is 0.
+struct TurnArm {
+  double distance = 0.0;  // m
+  double phase = 0.0;     // rad
+};
+TurnArm wrist_rotate_arm(double centre_of_mass_x, double centre_of_mass_z);
 
 }  // namespace softfinger::sim

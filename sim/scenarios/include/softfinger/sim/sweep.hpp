@@ -21,12 +21,27 @@
 // of its own merged over the top-level axes (a list of grids instead of one). "name" and
 // "description" are free text. Anything else is refused. At most 100,000 trials in all.
 //
+// Random perturbations of the grasp (scenarios.hpp, Perturbed grasps), on the top level or in a
+// grid of "trials" (one per grid, not an axis):
+//   perturbation   {position: 0.002, angle: 5, seed: 7}: each trial's shift along the object's x
+//                  and its z is drawn uniformly from [-position, position) (m, each on its own),
+//                  its turn about the grip axis from [-angle, angle) (deg, at most 45); seed a
+//                  whole number from 0 to 2^53 - 1 (required). position and angle default to 0.
+//   samples        n >= 1 draws per grid point (needs a perturbation; default 1), each a trial.
+// Trial i's draw comes from std::mt19937_64 seeded (std::seed_seq) with the seed and i alone, and
+// the mapping to reals is written out (draw_grasp_perturbation): the same on every standard
+// library, whatever the threads, shards or resumed rows. A draw that takes the grip point off the
+// object's face (simulate's --grasp-shift-x / -z) refuses the spec, as any value out of range.
+// The trial's inputs hold the perturbation as given and, with samples, "sample" (0 to n - 1); its
+// row holds the drawn values (grasp_shift_x, grasp_shift_z, grasp_angle_deg).
+//
 // Trials are numbered 0, 1, ... in expansion order: the grids in order, and in each the product of
-// its axes in the order above with grip_force varying fastest.
+// its axes in the order above with grip_force varying fastest, then the samples faster still.
 //
 // On a cluster the trials are split into shards (SweepShard), each read (read_sweep_spec with the
 // shard) and run on its own into its own outputs, and merge_sweep joins those into the outputs a
 // run of the whole spec writes.
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
@@ -43,8 +58,21 @@ namespace softfinger::sim {
 struct SweepTrial {
   long index = 0;
   ScenarioOptions options;
-  nlohmann::json inputs;  // the axes' values of this trial as the spec gives them
+  // the axes' values of this trial as the spec gives them (and its perturbation and sample)
+  nlohmann::json inputs;
 };
+
+// The random perturbation of a grid's grasps (the spec's "perturbation").
+struct SweepPerturbation {
+  double position = 0.0;   // m, the largest |shift| along the object's x and along its z
+  double angle_deg = 0.0;  // deg, the largest |turn| about the grip axis
+  std::uint64_t seed = 0;
+};
+// Trial `trial`'s perturbation: shift_x, shift_z and angle_deg drawn in that order, each
+// largest * u with u = (b - 2^53) / 2^53 for the top 54 bits b of one draw of std::mt19937_64
+// seeded by std::seed_seq{seed low and high 32 bits, trial low and high 32 bits}; exactly 0 where
+// the bound is 0.
+GraspPerturbation draw_grasp_perturbation(const SweepPerturbation& perturbation, long trial);
 
 struct SweepSpec {
   std::filesystem::path source;
@@ -82,6 +110,8 @@ struct SweepRow {
   std::string scenario, fingertip, object, friction, limit_surface;
   int iterations = 0;
   double dt_s = 0.0, mu = 0.0, k = 0.0, mass_kg = 0.0, offset_m = 0.0, grip_force_N = 0.0;
+  // The grasp's perturbation (ScenarioOptions::grasp), drawn for the trial; 0 without one.
+  double grasp_shift_x_m = 0.0, grasp_shift_z_m = 0.0, grasp_angle_deg = 0.0;
   std::string quantity, unit;  // the scenario's main quantity (MainQuantity)
   std::optional<double> predicted, measured, ratio;
   bool slipped = false;
