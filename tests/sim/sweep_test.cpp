@@ -380,10 +380,10 @@ TEST(SweepPerturbation, TrialsDrawFromTheSeedAndTheirIndexAlone) {
     EXPECT_NE(drawn.angle_deg, other.trials[i].options.grasp.angle_deg) << i;
     for (const double shift : {drawn.shift_x, drawn.shift_z}) {
       EXPECT_GE(shift, -0.003);
-      EXPECT_LT(shift, 0.003);
+      EXPECT_LE(shift, 0.003);
     }
     EXPECT_GE(drawn.angle_deg, -5.0);
-    EXPECT_LT(drawn.angle_deg, 5.0);
+    EXPECT_LE(drawn.angle_deg, 5.0);
     EXPECT_EQ(a.trials[i].inputs["sample"], i);
     EXPECT_EQ(a.trials[i].inputs["perturbation"], nlohmann::json::parse(R"({"position": 0.003, "angle": 5, "seed": 7})"));
   }

@@ -143,12 +143,14 @@ void require_grip_on_face(double shift, double grip, double low, double high, co
                           const std::string& object) {
   const double smallest = grip - (high - kGripEdgeMargin), largest = grip - (low + kGripEdgeMargin);
   if (shift >= smallest && shift <= largest) return;
+  const std::string inside = "at least " + exact_number(kGripEdgeMargin) + " m inside its collision geometry along " +
+                             axis + " (it spans " + axis + " = " + exact_number(low) + " to " + exact_number(high) +
+                             " m, the grip point is at " + exact_number(grip) + " m; got " + exact_number(shift) + ")";
+  if (!(smallest <= largest))
+    throw std::invalid_argument(std::string(option) + ": " + object + " is too narrow along " + axis +
+                                " for any shift: the grip point cannot move and stay " + inside);
   throw std::invalid_argument(std::string(option) + ": must be from " + exact_number(smallest) + " to " +
-                              exact_number(largest) + " m for " + object + ", to keep the grip point at least " +
-                              exact_number(kGripEdgeMargin) + " m inside its collision geometry along " + axis +
-                              " (it spans " + axis + " = " + exact_number(low) + " to " + exact_number(high) +
-                              " m, the grip point is at " + exact_number(grip) + " m; got " + exact_number(shift) +
-                              ")");
+                              exact_number(largest) + " m for " + object + ", to keep the grip point " + inside);
 }
 
 // Checks the perturbation (ScenarioOptions::grasp) and applies it: the object moved by the shift

@@ -373,8 +373,9 @@ GraspPerturbation draw_grasp_perturbation(const SweepPerturbation& perturbation,
   std::seed_seq sequence{std::uint32_t(seed & 0xffffffffu), std::uint32_t(seed >> 32),
                          std::uint32_t(index & 0xffffffffu), std::uint32_t(index >> 32)};
   std::mt19937_64 engine(sequence);
-  // Uniform on [-largest, largest): the top 54 bits of a draw as an integer from -2^53 to 2^53 - 1,
-  // exactly a double, times 2^-53 (exact) times largest (one rounding).
+  // Uniform from -largest to largest: the top 54 bits of a draw as an integer from -2^53 to
+  // 2^53 - 1, exactly a double, times 2^-53 (exact: [-1, 1)) times largest (one rounding, which
+  // can round the top value up to largest itself).
   const auto uniform = [&engine](double largest) {
     const auto bits = static_cast<std::int64_t>(engine() >> 10);
     const double unit = double(bits - (std::int64_t(1) << 53)) * 0x1.0p-53;

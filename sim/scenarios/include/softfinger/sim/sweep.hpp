@@ -24,8 +24,8 @@
 // Random perturbations of the grasp (scenarios.hpp, Perturbed grasps), on the top level or in a
 // grid of "trials" (one per grid, not an axis):
 //   perturbation   {position: 0.002, angle: 5, seed: 7}: each trial's shift along the object's x
-//                  and its z is drawn uniformly from [-position, position) (m, each on its own),
-//                  its turn about the grip axis from [-angle, angle) (deg, at most 45); seed a
+//                  and its z is drawn uniformly from -position to position (m, each on its own),
+//                  its turn about the grip axis from -angle to angle (deg, at most 45); seed a
 //                  whole number from 0 to 2^53 - 1 (required). position and angle default to 0.
 //   samples        n >= 1 draws per grid point (needs a perturbation; default 1), each a trial.
 // Trial i's draw comes from std::mt19937_64 seeded (std::seed_seq) with the seed and i alone, and
