@@ -87,6 +87,10 @@ function(softfinger_add_area_tests area library)
     target_link_libraries(${name} PRIVATE ${library} benchmark::benchmark benchmark::benchmark_main
                                           softfinger_warnings)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    if(area STREQUAL "sim")  # sweep_slurm_bench runs the real binary, as the CLI tests do
+      target_compile_definitions(${name} PRIVATE SOFTFINGER_EXE="$<TARGET_FILE:softfinger>")
+      add_dependencies(${name} softfinger)
+    endif()
   endforeach()
 endfunction()
 
