@@ -2,8 +2,8 @@
 // through Slurm within 10 % of N times one shard's rate, less the scheduler's start-up. On a node of
 // C CPUs only min(N, C) one-CPU shards run at once (on the 2-core development machine, 4 shards run
 // two at a time), so the rate to expect is min(N, C) times one shard's, and the start-up is measured
-// on its own. Every benchmark runs the same 32 pivot trials (both fingertips, 16 offsets) from a
-// fresh output folder, one iteration each (a whole sweep, 20 s to a minute); time is the wall time.
+// on its own. Every benchmark runs the same 40 pivot trials (both fingertips, 20 offsets) from a
+// fresh output folder, one iteration each (a whole sweep, 5 to 30 s); time is the wall time.
 //   BM_LoneShard        the baseline in the same run: the whole spec as one shard (--shard 1/1),
 //                       run locally on one thread (--jobs 1), no Slurm.
 //   BM_SlurmArray/shards:N  the same trials as an N-shard array job through the Slurm this program
@@ -14,7 +14,7 @@
 //                       (afterok), like the sweep's two jobs; time from the first sbatch until the
 //                       second job's file is written.
 // Counters:
-//   trials                   trials run (32; 0 for BM_SchedulerStartup).
+//   trials                   trials run (40; 0 for BM_SchedulerStartup).
 //   trials_per_minute        trials over the wall time: the aggregate rate, start-up included.
 //   shard_trials_per_minute  the per-shard compute rate: trials over the sum of the rows' wall_s
 //                            (the simulations' own time, in every shard's JSON lines).
@@ -59,11 +59,11 @@ namespace {
 
 namespace test = softfinger::test;
 
-constexpr long kTrials = 32;
+constexpr long kTrials = 40;
 constexpr const char* kSpec = R"(name: shard scaling benchmark
 scenario: pivot
 fingertip: [hemicylinder, hemisphere]
-offset: {from: 0.005, to: 0.035, count: 16}
+offset: {from: 0.005, to: 0.035, count: 20}
 )";
 
 // The benchmarks' scratch folder and cluster, kept over all benchmarks and repetitions so that the
@@ -89,9 +89,8 @@ test::SlurmCluster* cluster(benchmark::State& state) {
     if (const std::string missing = test::SlurmCluster::missing_programs(); !missing.empty()) {
       s.cluster_error = "Slurm is not installed here: no " + missing;
     } else {
-      const std::filesystem::path folder = s.folder.path() / "slurm";
-      std::filesystem::create_directory(folder);
-      auto started = std::make_unique<test::SlurmCluster>(folder);
+      // In the scratch folder itself: munged wants every folder above its socket open to all.
+      auto started = std::make_unique<test::SlurmCluster>(s.folder.path());
       try {
         started->start();
         s.cluster = std::move(started);
@@ -166,11 +165,12 @@ struct RunFigures {
 void set_counters(benchmark::State& state, const RunFigures& run) {
   state.SetIterationTime(run.wall_s);
   state.counters["trials"] = static_cast<double>(run.trials);
-  state.counters["trials_per_minute"] = 60.0 * static_cast<double>(run.trials) / run.wall_s;
   state.counters["parallel_shards"] = static_cast<double>(run.parallel_shards);
   state.counters["startup_s"] = run.wall_s - run.chain_s;
   state.counters["load_average"] = load_average();
-  if (run.trials > 0) state.counters["shard_trials_per_minute"] = 60.0 * static_cast<double>(run.trials) / run.compute_s;
+  if (run.trials == 0) return;
+  state.counters["trials_per_minute"] = 60.0 * static_cast<double>(run.trials) / run.wall_s;
+  state.counters["shard_trials_per_minute"] = 60.0 * static_cast<double>(run.trials) / run.compute_s;
 }
 
 // The array's rates against BM_LoneShard's compute rate (the mean of its repetitions so far).
