@@ -3,7 +3,8 @@
 // C CPUs only min(N, C) one-CPU shards run at once (on the 2-core development machine, 4 shards run
 // two at a time), so the rate to expect is min(N, C) times one shard's, and the start-up is measured
 // on its own. Every benchmark runs the same 40 pivot trials (both fingertips, 20 offsets) from a
-// fresh output folder, one iteration each (a whole sweep, 5 to 30 s); time is the wall time.
+// fresh output folder, one iteration each (a whole sweep, about 10 s here; the trivial arrays 2 s);
+// time is the wall time. The binary finds urdf/ itself (sim::urdf_directory), as in the CLI tests.
 //   BM_LoneShard        the baseline in the same run: the whole spec as one shard (--shard 1/1),
 //                       run locally on one thread (--jobs 1), no Slurm.
 //   BM_SlurmArray/shards:N  the same trials as an N-shard array job through the Slurm this program
