@@ -21,7 +21,7 @@ struct SimulateCommandOptions {
   std::string fingertip;
   std::string urdf;
   std::string object;
-  std::optional<double> grip_force, mu, k, mass, offset;
+  std::optional<double> grip_force, mu, k, mass, offset, wrist_angle;
   std::string format = "text";
   std::string trace;
   double dt = 1e-3;
@@ -46,6 +46,7 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.k = o.k;
   s.mass = o.mass;
   s.offset = o.offset;
+  s.wrist_angle_deg = o.wrist_angle;
   s.record_trace = !o.trace.empty();
   s.solver_iterations = o.solver.iterations;
   s.time_step = o.dt;
@@ -91,6 +92,10 @@ void setup_simulate(CLI::App& parent) {
   command->add_option("--offset", options->offset,
                       "Bar, or a URDF object in hold, pivot or wrist-rotate: centre of mass from the grip point "
                       "(m, the bar within +-0.14; default 0.02 in pivot and wrist-rotate)");
+  command->add_option("--wrist-angle", options->wrist_angle,
+                      "wrist-rotate: turn the wrist to this angle from hanging (deg, 0 to 90) and hold it "
+                      "there for 1 s; slipped iff the bar slips in the grasp by then (default: turn on to "
+                      "horizontal)");
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
   softfinger::app::add_solver_options(*command, options->solver);

@@ -24,7 +24,9 @@
 
 #include "command_registry.hpp"
 #include "softfinger/sim/cli_format.hpp"
+#include "softfinger/sim/figures.hpp"
 #include "softfinger/sim/resources.hpp"
+#include "softfinger/sim/stability_map.hpp"
 #include "softfinger/sim/sweep.hpp"
 
 extern char** environ;
@@ -40,6 +42,8 @@ struct SweepCommandOptions {
   bool quiet = false;
   std::string shard;  // "I/N"; empty: every trial
   std::string merge;  // the folder of the shards' outputs to join; empty: no merge
+  std::string map;    // the folder to draw the stability maps into; empty: none
+  std::string map_format = "svg";
   // --slurm: the array job's script instead of a run.
   bool slurm = false;
   bool submit = false;
@@ -84,6 +88,36 @@ void merge_shards(const sim::SweepSpec& spec, const std::filesystem::path& prefi
       sim::merge_sweep(spec, options.merge, prefix.filename().string(), csv, jsonl);
   std::cout << summary.trials << " trials from " << summary.shards << " shards, " << summary.slipped
             << " slipped: " << csv.string() << ", " << jsonl.string() << "\n";
+}
+
+// ---- Stability maps ----
+
+std::filesystem::path map_file(const SweepCommandOptions& options, const sim::StabilityMapName& name) {
+  return std::filesystem::path(options.map) / (name.file_stem + "." + options.map_format);
+}
+
+// Before any trial runs: the folder, a map to draw, targets that may be replaced, and gnuplot.
+void check_map_targets(const sim::SweepSpec& spec, const SweepCommandOptions& options) {
+  if (!std::filesystem::is_directory(options.map)) throw std::invalid_argument("--map: not a folder: " + options.map);
+  std::vector<nlohmann::json> inputs;
+  for (const sim::SweepTrial& trial : spec.trials) inputs.push_back(trial.inputs);
+  const std::vector<sim::StabilityMapName> names = sim::stability_map_names(inputs);
+  if (names.empty())
+    throw std::invalid_argument("--map: the sweep has no trial to map (hold trials, or wrist-rotate trials with a "
+                                "wrist_angle)");
+  for (const sim::StabilityMapName& name : names) sim::require_replaceable_file(map_file(options, name), "--map");
+  sim::find_gnuplot();
+}
+
+// The maps of the rows in PREFIX.jsonl (all of them, resumed or run), all drawn or none replaced.
+void draw_maps(const std::filesystem::path& prefix, const SweepCommandOptions& options) {
+  const std::vector<sim::StabilityMap> maps = sim::build_stability_maps(sim::read_sweep_rows(prefix.string() + ".jsonl"));
+  std::vector<std::pair<const sim::FigureSpec*, std::filesystem::path>> figures;
+  for (const sim::StabilityMap& map : maps) figures.emplace_back(&map.figure, map_file(options, map.name));
+  sim::render_figures(figures, "--map");
+  for (std::size_t i = 0; i < maps.size(); ++i)
+    std::cout << "stability map: " << figures[i].second.string() << " (" << maps[i].trials << " trials, "
+              << maps[i].against_prediction << " against the model's prediction)\n";
 }
 
 // ---- Slurm ----
@@ -331,6 +365,7 @@ void run(const SweepCommandOptions& options) {
   if (!options.shard.empty()) shard = sim::parse_sweep_shard(options.shard, "--shard");
   const sim::SweepSpec spec = sim::read_sweep_spec(options.spec, sim::urdf_directory(), shard);
   const std::filesystem::path prefix = output_prefix(options);
+  if (!options.map.empty()) check_map_targets(spec, options);
   if (!options.merge.empty()) {
     merge_shards(spec, prefix, options);
   } else if (options.slurm) {
@@ -338,6 +373,7 @@ void run(const SweepCommandOptions& options) {
   } else {
     run_trials(spec, shard, prefix, options);
   }
+  if (!options.map.empty()) draw_maps(prefix, options);
 }
 
 void setup_sweep(CLI::App& parent) {
@@ -363,6 +399,17 @@ void setup_sweep(CLI::App& parent) {
                                  "name of PREFIX, or the only NAME there) into PREFIX.csv and PREFIX.jsonl, as a "
                                  "run of the whole spec writes them")
                     ->type_name("DIR");
+  auto* map = command
+                  ->add_option("--map", options->map,
+                               "After the run (or --merge), draw stability maps into folder DIR with gnuplot: hold "
+                               "trials over grip force x offset, wrist-rotate trials at a wrist_angle over grip "
+                               "force x wrist angle, held and slipped against the model's boundary; one panel per "
+                               "fingertip shape, a row per friction (stability_map_offset.svg, "
+                               "stability_map_wrist_angle.svg, a combination of other inputs in the name)")
+                  ->type_name("DIR");
+  auto* map_format = command->add_option("--map-format", options->map_format, "With --map: the image format")
+                         ->check(CLI::IsMember({"svg", "png"}))
+                         ->capture_default_str();
   auto* slurm = command->add_flag(
       "--slurm", options->slurm,
       "Write a Slurm array job running --shards shards into PREFIX.slurm/ and a job merging them");
@@ -387,6 +434,9 @@ void setup_sweep(CLI::App& parent) {
   merge->excludes(jobs);
   slurm->excludes(jobs);  // a task's threads are its --cpus-per-task
   slurm->needs(shards);
+  map->excludes(shard);  // a shard's map would be a part of the map: map the merge
+  map->excludes(slurm);
+  map_format->needs(map);
   for (CLI::Option* slurm_option : {submit, shards, time, memory, cpus, partition, account}) slurm_option->needs(slurm);
   softfinger::app::on_run(*command, [options] { run(*options); });
 }

@@ -49,3 +49,54 @@ INSTANTIATE_TEST_SUITE_P(Hemisphere, WristRotateOnset,
 
 }  // namespace
 }  // namespace softfinger::test
+
+namespace softfinger::test {
+namespace {
+
+// wrist-rotate held at a wrist angle (--wrist-angle): held a margin below the oracle's theta*,
+// slipped a margin above it, each predicted so, with the prediction the oracle's theta*.
+class WristAngleHold : public ::testing::TestWithParam<std::tuple<models::FingertipShape, double>> {};
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+// Measured (hemicylinder 3 N, theta* 0.6013 rad; hemisphere 4 N, 0.2611 rad): 0.002 rad below
+// theta* both hold with no turn in the grasp; above it the bar slips back and sticks again, turned
+// by twice the excess (0.0041 rad at +0.002, 0.0092 at +0.005), so it counts as slipped only once
+// that passes kGrossTurn (0.01 rad): from +0.006 rad (hemisphere) and +0.007 rad (hemicylinder).
+// The margin is three times the larger.
+constexpr double kWristAngleMargin = 0.02;  // rad
+
+TEST_P(WristAngleHold, HoldsBelowThePredictedAngleAndSlipsAbove) {
+  auto [shape, grip] = GetParam();
+  sim::ScenarioOptions o = scenario(sim::Scenario::wrist_rotate, shape);
+  o.grip_force = grip;
+  o.offset = 0.02;
+  const std::optional<double> onset = oracle::wrist_rotate_onset_angle(
+      oracle_fingertip(o), oracle_mass(o) * oracle::kGravity, *o.offset, grip);
+  ASSERT_TRUE(onset.has_value());
+  for (const double side : {-1.0, 1.0}) {
+    o.wrist_angle_deg = kDegrees * (*onset + side * kWristAngleMargin);
+    const sim::ScenarioResult r = sim::run_scenario(o);
+    const sim::WristRotateOutcome& outcome = outcome_of<sim::WristRotateOutcome>(r);
+    const bool above = side > 0.0;
+    EXPECT_NEAR(outcome.predicted.onset_angle_rad.value() / *onset, 1.0, 1e-7);
+    ASSERT_TRUE(outcome.predicted.slips.has_value());
+    EXPECT_EQ(*outcome.predicted.slips, above);
+    EXPECT_EQ(r.slipped, above) << *o.wrist_angle_deg << " deg, theta* " << kDegrees * *onset << " deg, bar turned "
+                                << outcome.measured.turn_rad << " rad in the grasp";
+    // The wrist stopped at the angle (or, slipping above it, on the way there).
+    EXPECT_LE(outcome.measured.final_angle_rad, *o.wrist_angle_deg / kDegrees + 1e-12);
+    if (!above) {
+      EXPECT_NEAR(outcome.measured.final_angle_rad * kDegrees, *o.wrist_angle_deg, 1e-9);
+    }
+    std::printf("wrist angle %s %g N at theta* %+g rad: slipped %d, turn in the grasp %.4g rad\n",
+                models::to_string(shape).data(), grip, side * kWristAngleMargin, int(r.slipped),
+                outcome.measured.turn_rad);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothShapes, WristAngleHold,
+                         ::testing::Values(std::tuple{models::FingertipShape::hemicylinder, 3.0},
+                                           std::tuple{models::FingertipShape::hemisphere, 4.0}));
+
+}  // namespace
+}  // namespace softfinger::test

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -288,6 +289,10 @@ std::string series_style(const PlotSeries& series) {
       return "with lines lw 2 dt (18,10) " + colour;
     case SeriesStyle::reference:
       return "with lines lw 1.5 dt (6,4) lc rgb '#555555'";
+    case SeriesStyle::dots:
+      return "with points pt 7 ps 0.9 " + colour;
+    case SeriesStyle::crosses:
+      return "with points pt 2 ps 1.1 lw 1.5 " + colour;
     case SeriesStyle::profile:
       break;
   }
@@ -413,10 +418,16 @@ std::string gnuplot_script(const FigureSpec& figure, ImageFormat format, const f
   gp << "set border lw 1.2\n";
   gp << "set key opaque box lc rgb '#a0a0a0' spacing 1.2 samplen 3\n";
   gp << "set tics nomirror out\n";
-  gp << "set multiplot layout 1," << figure.panels.size() << " title " << enhanced(figure.title)
+  const std::size_t rows = static_cast<std::size_t>(std::max(figure.rows, 1));
+  const std::size_t columns = (figure.panels.size() + rows - 1) / rows;
+  gp << "set multiplot layout " << rows << "," << columns << " rowsfirst title " << enhanced(figure.title)
      << " font ',15'\n";
   for (std::size_t i = 0; i < figure.panels.size(); ++i) {
     const PlotPanel& panel = figure.panels[i];
+    if (panel.series.empty()) {  // gnuplot cannot plot nothing: the place is left blank
+      gp << "set multiplot next\n";
+      continue;
+    }
     gp << "set title " << enhanced(panel.title) << "\n";
     gp << "set xlabel " << enhanced(panel.x_label) << "\n";
     gp << "set ylabel " << enhanced(panel.y_label) << "\n";

@@ -111,6 +111,7 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.mass = scene.mass();
   result.offset = resolved.offset;
   result.grip_force = grip_force;
+  result.wrist_angle_deg = options.wrist_angle_deg;
   result.solver_iterations = options.solver_iterations;
   result.time_step = options.time_step;
   result.warm_starting = options.warm_starting;
@@ -223,6 +224,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"links", r.object_links},
                    {"grasped_width", json_number(r.grasped_width)}};
   out["grip_force"] = json_number(r.grip_force);
+  if (r.wrist_angle_deg) out["wrist_angle_deg"] = json_number(*r.wrist_angle_deg);
   out["iterations"] = r.solver_iterations;
   out["dt"] = json_number(r.time_step);
   out["friction"] = r.friction == plugin::ContactFriction::native ? "native" : "soft";
@@ -238,6 +240,10 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"joint_coupling", r.joint_coupling}};
   out["weight_direction_in_patch"] = {{"along_axis", json_number(r.weight_direction.along_axis)},
                                       {"across_axis", json_number(r.weight_direction.across_axis)}};
+  // wrist-rotate: the weight's direction with the bar level, the other end of its prediction's turn.
+  if (r.scenario == Scenario::wrist_rotate)
+    out["weight_direction_in_patch_level"] = {{"along_axis", json_number(r.weight_direction_level.along_axis)},
+                                              {"across_axis", json_number(r.weight_direction_level.across_axis)}};
   std::visit(
       [&](const auto& outcome) {
         out["predicted"] = values_json(outcome.predicted);
@@ -266,6 +272,7 @@ std::string scenario_text(const ScenarioResult& r) {
   line("grasped", "link " + r.grasped_link + " (of " + std::to_string(r.object_links) + "), width " +
                       exact_number(r.grasped_width) + " m across the grip");
   line("grip force (N)", exact_number(r.grip_force));
+  if (r.wrist_angle_deg) line("wrist angle held (deg)", exact_number(*r.wrist_angle_deg));
   line("friction", r.friction == plugin::ContactFriction::native
                        ? "native (Bullet's own; spinning friction " +
                              exact_number(r.native_spinning_friction) + " m, rolling " +

@@ -202,6 +202,14 @@ ResolvedScenario resolve(const ScenarioOptions& options, ObjectGeometries* measu
       throw std::invalid_argument("--native-rolling-friction: only with --friction native");
     models::require_positive(*options.native_rolling_friction, "--native-rolling-friction");
   }
+  if (options.wrist_angle_deg) {
+    if (s != Scenario::wrist_rotate)
+      throw std::invalid_argument("--wrist-angle: only wrist-rotate turns the wrist (the scenario is " +
+                                  std::string(to_string(s)) + ")");
+    if (!(*options.wrist_angle_deg >= 0.0 && *options.wrist_angle_deg <= 90.0))
+      throw std::invalid_argument("--wrist-angle: must be from 0 to 90 degrees from hanging (got " +
+                                  exact_number(*options.wrist_angle_deg) + ")");
+  }
   models::require_positive(options.time_step, "dt");
   if (options.solver_iterations < 1)
     throw std::invalid_argument("solver_iterations: must be >= 1 (got " +

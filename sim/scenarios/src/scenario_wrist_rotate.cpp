@@ -13,9 +13,17 @@
 // omega and is decelerated by a moment excess that starts at zero, which carries it
 // omega / sqrt(W e cos(theta*) / I) beyond theta* (I about the grip axis): 0.02 rad at 0.1 rad/s
 // (measured 1.5 % for the hemisphere at 10 N), hence the slow final rate below.
+//
+// Held at a wrist angle (ScenarioOptions::wrist_angle_deg): the same turn, braked at
+// kWristAcceleration so that the wrist comes to rest at that angle, then held there for
+// kWristHoldS. Slipped iff the onset is detected by the end; predicted to slip iff the angle is
+// above theta*. Past theta* the bar slips back towards hanging and sticks again about as far below
+// theta* as the wrist is above it (the pendulum above), so a wrist within kGrossTurn / 2 of
+// theta* may turn the bar in the grasp by less than kGrossTurn and count as held.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "scenario_scene.hpp"
 
@@ -35,6 +43,9 @@ constexpr double kFastWristRate = 0.1;       // rad/s
 constexpr double kSlowWristRate = 0.02;      // rad/s
 constexpr double kWristAcceleration = 0.1;   // rad/s^2, largest change of the rate
 constexpr double kWristSlowingWidth = 0.35;  // of the utilisation, below 1
+constexpr double kWristHoldS = 1.0;          // s at a held wrist angle
+// After a slip the wrist goes on turning for this many steps, so that the trace shows the slip.
+constexpr int kStepsAfterSlip = 500;
 
 // The bar's angle from hanging: its axis against the vertical, in the world.
 double bar_angle(const ScenarioScene& scene) {
@@ -61,6 +72,9 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
       scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? on_ellipse : on_integrated;
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  const std::optional<double> hold_angle =
+      result.wrist_angle_deg ? std::optional<double>(*result.wrist_angle_deg * std::numbers::pi / 180.0)
+                             : std::nullopt;
   WristRotateOutcome outcome;
   outcome.predicted = {.onset_angle_rad = predicted,
                        .half_width_m = capacity.half_width,
@@ -69,7 +83,10 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
                        .moment_capacity_pair_N_m = 2.0 * capacity.moment_limit,
                        .onset_angle_ellipse_rad = on_ellipse,
                        .onset_angle_integrated_rad = on_integrated,
-                       .load_angle_from_axis_hanging_rad = load_angle_from_axis(hanging)};
+                       .load_angle_from_axis_hanging_rad = load_angle_from_axis(hanging),
+                       .slips = hold_angle ? std::optional<bool>(predicted && (*predicted == 0.0 || *hold_angle > *predicted))
+                                           : std::nullopt};
+  const double last_angle = hold_angle.value_or(0.5 * std::numbers::pi);
   scene.grasp(grip_force);
 
   const double start_pitch = scene.wrist_pitch();  // pi/2: hanging
@@ -78,13 +95,20 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   OnsetDetector detector;
   double theta = 0.0, rate = 0.0;
   bool found = false;
-  while (!found && theta < 0.5 * std::numbers::pi) {
+  while (!found && theta < last_angle) {
     const double margin =
         std::clamp((1.0 - snapshot(scene).mean_utilisation) / kWristSlowingWidth, 0.0, 1.0);
     const double target = kSlowWristRate + (kFastWristRate - kSlowWristRate) * margin;
     rate = std::clamp(target, rate - kWristAcceleration * dt, rate + kWristAcceleration * dt);
-    theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
+    // At rest on arrival: no faster than a stop at kWristAcceleration allows.
+    if (hold_angle) rate = std::min(rate, std::sqrt(2.0 * kWristAcceleration * (last_angle - theta)));
+    theta = std::min(theta + rate * dt, last_angle);
     scene.set_wrist_pitch(start_pitch - theta);
+    scene.step();
+    found = detector.update(scene, theta);
+  }
+  const long hold_steps = hold_angle ? std::lround(kWristHoldS / dt) : 0;
+  for (long i = 0; !found && i < hold_steps; ++i) {
     scene.step();
     found = detector.update(scene, theta);
   }
@@ -97,8 +121,9 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
                                               .onset_time_s = detector.onset_time()};
     if (predicted && *predicted > 0.0) result.ratio = bar_angle_now / *predicted;
   }
-  // The wrist turns on for a while so that the trace shows the slip.
-  for (int i = 0; found && i < 500 && theta < 0.5 * std::numbers::pi; ++i) {
+  // The wrist turns on for a while so that the trace shows the slip (a held angle stays held).
+  if (hold_angle) rate = 0.0;
+  for (int i = 0; found && i < kStepsAfterSlip && (hold_angle || theta < 0.5 * std::numbers::pi); ++i) {
     theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
     scene.set_wrist_pitch(start_pitch - theta);
     scene.step();

@@ -27,6 +27,7 @@ namespace {
 
 constexpr const char* kCsvColumns[] = {"trial",      "scenario", "fingertip", "object",   "friction",   "limit_surface",
                                        "iterations", "dt",       "mu",        "k",        "mass",       "offset",
+                                       "wrist_angle",
                                        "grip_force", "quantity", "unit",      "predicted", "measured",  "ratio",
                                        "slipped",    "sim_time_s", "steps",   "wall_s"};
 
@@ -235,6 +236,7 @@ SweepRow sweep_row(const SweepTrial& trial, const ScenarioResult& r) {
   row.mass_kg = r.mass;
   row.offset_m = r.offset;
   row.grip_force_N = r.grip_force;
+  row.wrist_angle_deg = r.wrist_angle_deg;
   const MainQuantity q = main_quantity(r.outcome);
   row.quantity = std::string(q.key);
   row.unit = std::string(q.unit);
@@ -263,6 +265,7 @@ nlohmann::json sweep_row_json(const SweepRow& row) {
           {"k", json_number(row.k)},
           {"mass", json_number(row.mass_kg)},
           {"offset", json_number(row.offset_m)},
+          {"wrist_angle", optional_json(row.wrist_angle_deg)},
           {"grip_force", json_number(row.grip_force_N)},
           {"quantity", row.quantity},
           {"unit", row.unit},
@@ -293,6 +296,7 @@ SweepRow sweep_row_from_json(const nlohmann::json& j) {
     row.mass_kg = number_from_json(j.at("mass"));
     row.offset_m = number_from_json(j.at("offset"));
     row.grip_force_N = number_from_json(j.at("grip_force"));
+    if (j.contains("wrist_angle")) row.wrist_angle_deg = optional_from_json(j.at("wrist_angle"));  // older rows have none
     row.quantity = j.at("quantity").get<std::string>();
     row.unit = j.at("unit").get<std::string>();
     row.predicted = optional_from_json(j.at("predicted"));
@@ -308,6 +312,8 @@ SweepRow sweep_row_from_json(const nlohmann::json& j) {
     throw std::invalid_argument(std::string("not a sweep row: ") + e.what());
   }
 }
+
+std::vector<SweepRow> read_sweep_rows(const std::filesystem::path& jsonl) { return read_rows(jsonl); }
 
 namespace {
 // The cells separated by commas, with a newline.
@@ -338,6 +344,7 @@ std::string sweep_csv_line(const SweepRow& row) {
                                exact_number(row.k),
                                exact_number(row.mass_kg),
                                exact_number(row.offset_m),
+                               optional_csv(row.wrist_angle_deg),
                                exact_number(row.grip_force_N),
                                row.quantity,
                                row.unit,

@@ -27,7 +27,7 @@ struct Axis {
   std::string_view key;
   bool numeric;
 };
-constexpr std::array<Axis, 12> kAxes{{{"scenario", false},
+constexpr std::array<Axis, 13> kAxes{{{"scenario", false},
                                       {"fingertip", false},
                                       {"object", false},
                                       {"friction", false},
@@ -38,6 +38,7 @@ constexpr std::array<Axis, 12> kAxes{{{"scenario", false},
                                       {"k", true},
                                       {"mass", true},
                                       {"offset", true},
+                                      {"wrist_angle", true},
                                       {"grip_force", true}}};
 constexpr std::array<std::string_view, 3> kFreeText{"name", "description", "trials"};
 // A spec that expands to more trials than this is refused (a typo in a count would otherwise
@@ -267,6 +268,7 @@ class SpecReader {
       if (inputs.contains("k")) o.k = number("k");
       if (inputs.contains("mass")) o.mass = number("mass");
       if (inputs.contains("offset")) o.offset = number("offset");
+      if (inputs.contains("wrist_angle")) o.wrist_angle_deg = number("wrist_angle");
       if (inputs.contains("grip_force")) o.grip_force = number("grip_force");
       detail::resolve(o, &objects_);  // the ranges of the rest, named as simulate's options
     } catch (const std::invalid_argument& e) {

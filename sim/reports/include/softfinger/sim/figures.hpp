@@ -28,6 +28,8 @@ enum class SeriesStyle {
   ellipse,     // elliptical approximation: dashed line
   profile,     // a plain solid line
   reference,   // a thin grey dashed reference line
+  dots,        // filled circles, no line (measured points: a trial that held)
+  crosses,     // crosses, no line (a trial that slipped)
 };
 
 struct PlotSeries {
@@ -52,6 +54,8 @@ struct FigureSpec {
   int width = 900;    // pixels (PNG) / points (SVG)
   int height = 650;
   std::vector<PlotPanel> panels;  // laid out side by side
+  // In this many rows instead, filled row by row; a panel without series is left blank.
+  int rows = 1;
 };
 
 enum class ImageFormat { svg, png };

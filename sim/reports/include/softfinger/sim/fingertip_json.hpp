@@ -14,5 +14,9 @@ namespace softfinger::sim {
 
 // Validates the description (std::invalid_argument naming the field).
 nlohmann::json fingertip_json(const plugin::FingertipDescription& fingertip);
+// Back from that object: a description whose contact size is the fit (c, gamma) it reports (the
+// same law a = c N^gamma as the original's, Hertz or not), its axis the default; "limit_surface"
+// ellipse if absent. Throws std::invalid_argument on an object that is not one, or not valid.
+plugin::FingertipDescription fingertip_from_json(const nlohmann::json& fingertip);
 
 }  // namespace softfinger::sim

@@ -155,6 +155,9 @@ struct WristRotatePrediction {
   std::optional<double> onset_angle_ellipse_rad;
   std::optional<double> onset_angle_integrated_rad;
   double load_angle_from_axis_hanging_rad = 0.0;
+  // Held at a wrist angle (ScenarioOptions::wrist_angle_deg): whether it is above theta* (a
+  // theta* of 0, no grip on the weight at all, slips at any angle).
+  std::optional<bool> slips;
 
   template <class Visitor>
   void for_each_field(Visitor&& visit) const {
@@ -166,6 +169,7 @@ struct WristRotatePrediction {
     visit_optional(visit, "onset_angle_rad_ellipse", onset_angle_ellipse_rad);
     visit_optional(visit, "onset_angle_rad_integrated", onset_angle_integrated_rad);
     visit("load_angle_from_axis_hanging_rad", load_angle_from_axis_hanging_rad);
+    if (slips) visit("slips", *slips ? 1.0 : 0.0);  // reported as 1 or 0
   }
 };
 

@@ -20,6 +20,10 @@
 //                 which the ellipse above is reached at the set grip force. Measured: the bar's
 //                 own angle from hanging when it has slipped in the grasp
 //                 (scenario_wrist_rotate.cpp explains why not the start of the motion).
+//                 With a wrist angle (ScenarioOptions::wrist_angle_deg, `simulate --wrist-angle`)
+//                 the wrist turns as before but stops at that angle and holds it for 1 s: slipped
+//                 iff the onset is detected before the end; prediction: slips iff the angle is
+//                 above theta* at the set grip force (a stability map's trial, sweep.hpp).
 //   lift          the box resting on a table (Bullet's own friction, coefficient 0.5) is
 //                 gripped, lifted 50 mm and held; prediction as for hold with the lift's
 //                 largest upward acceleration added to g.
@@ -132,6 +136,9 @@ struct ScenarioOptions {
   std::optional<double> mass;          // kg, overrides the object's URDF mass (inertia scaled)
   // m, the bar and URDF object files (hold, pivot, wrist-rotate): centre of mass from the grip point
   std::optional<double> offset;
+  // wrist-rotate only: the wrist angle from hanging to turn to and hold (degrees, 0 to 90, as
+  // given on the command line); empty: turn on to horizontal.
+  std::optional<double> wrist_angle_deg;
   // Overrides the URDF fingertips' limit surface (ellipse or integrated, docs/model.md sections 6
   // and 10); the predictions are on the surface the fingertips have, and on the other one too.
   std::optional<models::LimitSurfaceKind> limit_surface;
@@ -200,6 +207,7 @@ struct ScenarioResult {
   double mass = 0.0;                       // kg, of every link of the object
   double offset = 0.0;                     // m, of the centre of mass from the grip point along x
   double grip_force = 0.0;                 // N, the set or starting grip force
+  std::optional<double> wrist_angle_deg;   // the held wrist angle (ScenarioOptions), if any
   // The simulation settings it ran with (ScenarioOptions).
   int solver_iterations = 100;
   double time_step = 1e-3;  // s

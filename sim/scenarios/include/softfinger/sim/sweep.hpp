@@ -17,12 +17,18 @@
 //   iterations     Bullet solver iterations, 1 to 10000
 //   dt             time step (s), 1e-5 to 0.02
 //   mu, k, mass (kg), offset (m), grip_force (N): as `softfinger simulate`'s options
+//   wrist_angle    wrist-rotate: the wrist angle to hold (deg, 0 to 90), as simulate --wrist-angle
 // An axis left out takes the scenario's default. "trials": a list of such objects, each a grid
 // of its own merged over the top-level axes (a list of grids instead of one). "name" and
 // "description" are free text. Anything else is refused. At most 100,000 trials in all.
 //
 // Trials are numbered 0, 1, ... in expansion order: the grids in order, and in each the product of
 // its axes in the order above with grip_force varying fastest.
+//
+// Stability maps (`sweep --map DIR`, stability_map.hpp): the rows of hold trials over grip force
+// x offset, and of wrist-rotate trials held at a wrist_angle over grip force x wrist angle, held
+// or slipped, with the model's predicted boundary; a panel per fingertip shape, a row of panels
+// per friction. Drawn from the rows (a whole run's, resumed or not, or a merge's), never a shard's.
 //
 // On a cluster the trials are split into shards (SweepShard), each read (read_sweep_spec with the
 // shard) and run on its own into its own outputs, and merge_sweep joins those into the outputs a
@@ -82,6 +88,7 @@ struct SweepRow {
   std::string scenario, fingertip, object, friction, limit_surface;
   int iterations = 0;
   double dt_s = 0.0, mu = 0.0, k = 0.0, mass_kg = 0.0, offset_m = 0.0, grip_force_N = 0.0;
+  std::optional<double> wrist_angle_deg;  // a held wrist angle (wrist-rotate), else empty
   std::string quantity, unit;  // the scenario's main quantity (MainQuantity)
   std::optional<double> predicted, measured, ratio;
   bool slipped = false;
@@ -95,6 +102,9 @@ SweepRow sweep_row(const SweepTrial& trial, const ScenarioResult& result);
 // The JSON line of a row, and back (throws std::invalid_argument on a line that is not one).
 nlohmann::json sweep_row_json(const SweepRow& row);
 SweepRow sweep_row_from_json(const nlohmann::json& line);
+// The whole rows of a JSON lines output in file order (a partly written last line is not one;
+// std::invalid_argument naming the file for a line that is JSON but not a row).
+std::vector<SweepRow> read_sweep_rows(const std::filesystem::path& jsonl);
 // CSV: a header and one line per row, numbers in shortest round-trip form, absent values empty.
 std::string sweep_csv_header();
 std::string sweep_csv_line(const SweepRow& row);
