@@ -21,7 +21,7 @@ struct SimulateCommandOptions {
   std::string fingertip;
   std::string urdf;
   std::string object;
-  std::optional<double> grip_force, mu, k, mass, offset;
+  std::optional<double> grip_force, mu, k, mass, offset, wrist_angle;
   softfinger::sim::GraspPerturbation grasp;  // --grasp-shift-x, --grasp-shift-z, --grasp-angle
   std::string format = "text";
   std::string trace;
@@ -48,6 +48,7 @@ softfinger::sim::ScenarioOptions scenario_options(const SimulateCommandOptions& 
   s.mass = o.mass;
   s.offset = o.offset;
   s.grasp = o.grasp;
+  s.wrist_angle_deg = o.wrist_angle;
   s.record_trace = !o.trace.empty();
   s.solver_iterations = o.solver.iterations;
   s.time_step = o.dt;
@@ -106,6 +107,10 @@ void setup_simulate(CLI::App& parent) {
                       "Perturbed grasp: the object then turned about the grip axis (deg, -45 to 45, right-handed "
                       "about the palm's y: + turns its +x down with the wrist level; not the cylinder, not lift)")
       ->capture_default_str();
+  command->add_option("--wrist-angle", options->wrist_angle,
+                      "wrist-rotate: turn the wrist to this angle from hanging (deg, 0 to 90) and hold it "
+                      "there for 1 s; slipped iff the bar slips in the grasp by then (default: turn on to "
+                      "horizontal)");
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});
   command->add_option("--trace", options->trace, "Write the time series to this CSV file");
   softfinger::app::add_solver_options(*command, options->solver);

@@ -114,6 +114,7 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
   result.centre_of_mass_x = resolved.centre_of_mass_x;
   result.centre_of_mass_z = resolved.centre_of_mass_z;
   result.grip_force = grip_force;
+  result.wrist_angle_deg = options.wrist_angle_deg;
   result.solver_iterations = options.solver_iterations;
   result.time_step = options.time_step;
   result.warm_starting = options.warm_starting;
@@ -231,6 +232,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                   {"centre_of_mass_x", json_number(r.centre_of_mass_x)},
                   {"centre_of_mass_z", json_number(r.centre_of_mass_z)}};
   out["grip_force"] = json_number(r.grip_force);
+  if (r.wrist_angle_deg) out["wrist_angle_deg"] = json_number(*r.wrist_angle_deg);
   out["iterations"] = r.solver_iterations;
   out["dt"] = json_number(r.time_step);
   out["friction"] = r.friction == plugin::ContactFriction::native ? "native" : "soft";
@@ -246,6 +248,10 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                    {"joint_coupling", r.joint_coupling}};
   out["weight_direction_in_patch"] = {{"along_axis", json_number(r.weight_direction.along_axis)},
                                       {"across_axis", json_number(r.weight_direction.across_axis)}};
+  // wrist-rotate: the weight's direction with the bar level, the other end of its prediction's turn.
+  if (r.scenario == Scenario::wrist_rotate)
+    out["weight_direction_in_patch_level"] = {{"along_axis", json_number(r.weight_direction_level.along_axis)},
+                                              {"across_axis", json_number(r.weight_direction_level.across_axis)}};
   std::visit(
       [&](const auto& outcome) {
         out["predicted"] = values_json(outcome.predicted);
@@ -279,6 +285,7 @@ std::string scenario_text(const ScenarioResult& r) {
                       " deg; centre of mass at x = " + exact_number(r.centre_of_mass_x) +
                       ", z = " + exact_number(r.centre_of_mass_z) + " m from the grip point");
   line("grip force (N)", exact_number(r.grip_force));
+  if (r.wrist_angle_deg) line("wrist angle held (deg)", exact_number(*r.wrist_angle_deg));
   line("friction", r.friction == plugin::ContactFriction::native
                        ? "native (Bullet's own; spinning friction " +
                              exact_number(r.native_spinning_friction) + " m, rolling " +

@@ -23,9 +23,17 @@
 // A shift along x or a turn alone leaves delta + phi = 0 and the bar's slip angle is that of
 // the arm |c|; a shift dz along the bar's z puts the centre of mass atan(dz / (e + dx)) ahead of
 // the bar's axis, and the bar slips that much earlier in its own angle.
+
+// Held at a wrist angle (ScenarioOptions::wrist_angle_deg): the same turn, braked at
+// kWristAcceleration so that the wrist comes to rest at that angle, then held there for
+// kWristHoldS. Slipped iff the onset is detected by the end; predicted to slip iff the angle is
+// above theta*. Past theta* the bar slips back towards hanging and sticks again about as far below
+// theta* as the wrist is above it (the pendulum above), so a wrist within kGrossTurn / 2 of
+// theta* may turn the bar in the grasp by less than kGrossTurn and count as held.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "scenario_scene.hpp"
 
@@ -45,6 +53,9 @@ constexpr double kFastWristRate = 0.1;       // rad/s
 constexpr double kSlowWristRate = 0.02;      // rad/s
 constexpr double kWristAcceleration = 0.1;   // rad/s^2, largest change of the rate
 constexpr double kWristSlowingWidth = 0.35;  // of the utilisation, below 1
+constexpr double kWristHoldS = 1.0;          // s at a held wrist angle
+// After a slip the wrist goes on turning for this many steps, so that the trace shows the slip.
+constexpr int kStepsAfterSlip = 500;
 
 // The bar's angle from hanging: its axis against the vertical, in the world.
 double bar_angle(const ScenarioScene& scene) {
@@ -74,19 +85,26 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   const TurnArm arm = result.grasp.perturbed() ? wrist_rotate_arm(result.centre_of_mass_x, result.centre_of_mass_z)
                                                : TurnArm{result.offset, 0.0};
   const double grasp_turn = result.grasp.angle_deg * std::numbers::pi / 180.0;
-  const auto onset_on = [&](models::LimitSurfaceKind surface) -> std::optional<double> {
-    const std::optional<double> wrist = wrist_rotate_onset_angle(with_limit_surface(scene.fingertip(), surface),
-                                                                 scene.contact_length(), scene.weight(), arm.distance,
-                                                                 grip_force, hanging, level, arm.phase);
-    if (!wrist) return std::nullopt;
-    return *wrist - grasp_turn;
+  // The wrist's theta* on a surface, and the bar's own angle there.
+  const auto wrist_onset_on = [&](models::LimitSurfaceKind surface) {
+    return wrist_rotate_onset_angle(with_limit_surface(scene.fingertip(), surface), scene.contact_length(),
+                                    scene.weight(), arm.distance, grip_force, hanging, level, arm.phase);
   };
-  const std::optional<double> on_ellipse = onset_on(models::LimitSurfaceKind::ellipse);
-  const std::optional<double> on_integrated = onset_on(models::LimitSurfaceKind::integrated);
-  const std::optional<double> predicted =
-      scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? on_ellipse : on_integrated;
+  const auto bar_angle_of = [grasp_turn](std::optional<double> wrist) {
+    return wrist ? std::optional<double>(*wrist - grasp_turn) : std::nullopt;
+  };
+  const std::optional<double> wrist_on_ellipse = wrist_onset_on(models::LimitSurfaceKind::ellipse);
+  const std::optional<double> wrist_on_integrated = wrist_onset_on(models::LimitSurfaceKind::integrated);
+  const std::optional<double> wrist_predicted =
+      scene.fingertip().limit_surface == models::LimitSurfaceKind::ellipse ? wrist_on_ellipse : wrist_on_integrated;
+  const std::optional<double> on_ellipse = bar_angle_of(wrist_on_ellipse);
+  const std::optional<double> on_integrated = bar_angle_of(wrist_on_integrated);
+  const std::optional<double> predicted = bar_angle_of(wrist_predicted);
   const PatchCapacity capacity =
       patch_capacity(scene.fingertip(), scene.contact_length(), grip_force);
+  const std::optional<double> hold_angle =
+      result.wrist_angle_deg ? std::optional<double>(*result.wrist_angle_deg * std::numbers::pi / 180.0)
+                             : std::nullopt;
   WristRotateOutcome outcome;
   outcome.predicted = {.onset_angle_rad = predicted,
                        .half_width_m = capacity.half_width,
@@ -95,7 +113,13 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
                        .moment_capacity_pair_N_m = 2.0 * capacity.moment_limit,
                        .onset_angle_ellipse_rad = on_ellipse,
                        .onset_angle_integrated_rad = on_integrated,
-                       .load_angle_from_axis_hanging_rad = load_angle_from_axis(hanging)};
+                       .load_angle_from_axis_hanging_rad = load_angle_from_axis(hanging),
+                       // A held wrist angle against the wrist's theta* (0: the grasp cannot carry the
+                       // weight at all).
+                       .slips = hold_angle ? std::optional<bool>(wrist_predicted && (*wrist_predicted == 0.0 ||
+                                                                                     *hold_angle > *wrist_predicted))
+                                           : std::nullopt};
+  const double last_angle = hold_angle.value_or(0.5 * std::numbers::pi);
   scene.grasp(grip_force);
 
   const double start_pitch = scene.wrist_pitch();  // pi/2: hanging
@@ -104,13 +128,20 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   OnsetDetector detector;
   double theta = 0.0, rate = 0.0;
   bool found = false;
-  while (!found && theta < 0.5 * std::numbers::pi) {
+  while (!found && theta < last_angle) {
     const double margin =
         std::clamp((1.0 - snapshot(scene).mean_utilisation) / kWristSlowingWidth, 0.0, 1.0);
     const double target = kSlowWristRate + (kFastWristRate - kSlowWristRate) * margin;
     rate = std::clamp(target, rate - kWristAcceleration * dt, rate + kWristAcceleration * dt);
-    theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
+    // At rest on arrival: no faster than a stop at kWristAcceleration allows.
+    if (hold_angle) rate = std::min(rate, std::sqrt(2.0 * kWristAcceleration * (last_angle - theta)));
+    theta = std::min(theta + rate * dt, last_angle);
     scene.set_wrist_pitch(start_pitch - theta);
+    scene.step();
+    found = detector.update(scene, theta);
+  }
+  const long hold_steps = hold_angle ? std::lround(kWristHoldS / dt) : 0;
+  for (long i = 0; !found && i < hold_steps; ++i) {
     scene.step();
     found = detector.update(scene, theta);
   }
@@ -123,8 +154,9 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
                                               .onset_time_s = detector.onset_time()};
     if (predicted && *predicted != 0.0) result.ratio = bar_angle_now / *predicted;
   }
-  // The wrist turns on for a while so that the trace shows the slip.
-  for (int i = 0; found && i < 500 && theta < 0.5 * std::numbers::pi; ++i) {
+  // The wrist turns on for a while so that the trace shows the slip (a held angle stays held).
+  if (hold_angle) rate = 0.0;
+  for (int i = 0; found && i < kStepsAfterSlip && (hold_angle || theta < 0.5 * std::numbers::pi); ++i) {
     theta = std::min(theta + rate * dt, 0.5 * std::numbers::pi);
     scene.set_wrist_pitch(start_pitch - theta);
     scene.step();

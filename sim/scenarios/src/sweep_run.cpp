@@ -29,10 +29,10 @@ namespace {
 // wall_s stays the last.
 constexpr const char* kCsvColumns[] = {"trial",         "scenario",      "fingertip",       "object",   "friction",
                                        "limit_surface", "iterations",    "dt",              "mu",       "k",
-                                       "mass",          "offset",        "grip_force",      "grasp_shift_x",
-                                       "grasp_shift_z", "grasp_angle_deg", "quantity",      "unit",     "predicted",
-                                       "measured",      "ratio",         "slipped",         "sim_time_s", "steps",
-                                       "wall_s"};
+                                       "mass",          "offset",        "wrist_angle",     "grip_force",
+                                       "grasp_shift_x", "grasp_shift_z", "grasp_angle_deg", "quantity", "unit",
+                                       "predicted",     "measured",      "ratio",           "slipped",  "sim_time_s",
+                                       "steps",         "wall_s"};
 
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? json_number(*v) : nlohmann::json(nullptr); }
 std::optional<double> optional_from_json(const nlohmann::json& v) {
@@ -245,6 +245,7 @@ SweepRow sweep_row(const SweepTrial& trial, const ScenarioResult& r) {
   row.grasp_shift_x_m = r.grasp.shift_x;
   row.grasp_shift_z_m = r.grasp.shift_z;
   row.grasp_angle_deg = r.grasp.angle_deg;
+  row.wrist_angle_deg = r.wrist_angle_deg;
   const MainQuantity q = main_quantity(r.outcome);
   row.quantity = std::string(q.key);
   row.unit = std::string(q.unit);
@@ -273,6 +274,7 @@ nlohmann::json sweep_row_json(const SweepRow& row) {
           {"k", json_number(row.k)},
           {"mass", json_number(row.mass_kg)},
           {"offset", json_number(row.offset_m)},
+          {"wrist_angle", optional_json(row.wrist_angle_deg)},
           {"grip_force", json_number(row.grip_force_N)},
           {"grasp_shift_x", json_number(row.grasp_shift_x_m)},
           {"grasp_shift_z", json_number(row.grasp_shift_z_m)},
@@ -311,6 +313,7 @@ SweepRow sweep_row_from_json(const nlohmann::json& j) {
     row.grasp_shift_x_m = grasp("grasp_shift_x");
     row.grasp_shift_z_m = grasp("grasp_shift_z");
     row.grasp_angle_deg = grasp("grasp_angle_deg");
+    if (j.contains("wrist_angle")) row.wrist_angle_deg = optional_from_json(j.at("wrist_angle"));  // older rows have none
     row.quantity = j.at("quantity").get<std::string>();
     row.unit = j.at("unit").get<std::string>();
     row.predicted = optional_from_json(j.at("predicted"));
@@ -326,6 +329,8 @@ SweepRow sweep_row_from_json(const nlohmann::json& j) {
     throw std::invalid_argument(std::string("not a sweep row: ") + e.what());
   }
 }
+
+std::vector<SweepRow> read_sweep_rows(const std::filesystem::path& jsonl) { return read_rows(jsonl); }
 
 namespace {
 // The cells separated by commas, with a newline.
@@ -356,6 +361,7 @@ std::string sweep_csv_line(const SweepRow& row) {
                                exact_number(row.k),
                                exact_number(row.mass_kg),
                                exact_number(row.offset_m),
+                               optional_csv(row.wrist_angle_deg),
                                exact_number(row.grip_force_N),
                                exact_number(row.grasp_shift_x_m),
                                exact_number(row.grasp_shift_z_m),
