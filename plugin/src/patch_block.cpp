@@ -20,13 +20,34 @@ Eigen::Matrix<double, 3, 6> patch_jacobian(const PatchFrame& f, const Eigen::Vec
 }
 
 
+namespace {
+
+// The linear (3 x 3) and angular (3 x 3) halves of the patch Jacobian (patch_jacobian).
+struct JacobianHalves {
+  Eigen::Matrix3d linear, angular;
+};
+JacobianHalves jacobian_halves(const PatchFrame& f, const Eigen::Vector3d& arm) {
+  JacobianHalves h;
+  h.linear.row(0) = f.tangent1.transpose();
+  h.linear.row(1) = f.tangent2.transpose();
+  h.linear.row(2).setZero();
+  h.angular.row(0) = arm.cross(f.tangent1).transpose();
+  h.angular.row(1) = arm.cross(f.tangent2).transpose();
+  h.angular.row(2) = f.normal.transpose();
+  return h;
+}
+
+}  // namespace
+
+// J_i W J_j^T with W = diag(inverse mass) (+) inverse inertia, by its two 3x3 halves: the 6x6
+// product would multiply W's zero blocks too.
 Eigen::Matrix3d patch_coupling_mass(const PatchFrame& frame_i, const Eigen::Vector3d& arm_i,
                                     const PatchFrame& frame_j, const Eigen::Vector3d& arm_j,
                                     const BodyAtPatch& body) {
-  Eigen::Matrix<double, 6, 6> W = Eigen::Matrix<double, 6, 6>::Zero();
-  W.block<3, 3>(0, 0) = body.inverse_mass.asDiagonal();
-  W.block<3, 3>(3, 3) = body.inverse_inertia;
-  return patch_jacobian(frame_i, arm_i) * W * patch_jacobian(frame_j, arm_j).transpose();
+  const JacobianHalves i = jacobian_halves(frame_i, arm_i), j = jacobian_halves(frame_j, arm_j);
+  const Eigen::Matrix3d linear = i.linear * body.inverse_mass.asDiagonal() * j.linear.transpose();
+  const Eigen::Matrix3d angular = i.angular * body.inverse_inertia * j.angular.transpose();
+  return linear + angular;
 }
 
 Eigen::Matrix3d patch_effective_mass(const PatchFrame& f, const BodyAtPatch& object,

@@ -10,10 +10,12 @@
 
 namespace softfinger::plugin::detail {
 
+inline constexpr int kMaxPivotedLdltSize = 64;
+
 // a(i, j), i >= j, is a reference to the matrix's lower triangle; it is overwritten with L's
 // strict lower triangle (unit diagonal, zero in the columns at and past the rank) and D on the
 // diagonal. permutation[k] is the original row at position k; pivot_inverse[k] is 1 / D_k, or 0
-// past the rank. Returns the rank.
+// past the rank. Returns the rank. n <= kMaxPivotedLdltSize.
 template <class Lower>
 int pivoted_ldlt(int n, Lower&& a, int* permutation, double* pivot_inverse, double cutoff) {
   for (int i = 0; i < n; ++i) permutation[i] = i;
@@ -38,12 +40,19 @@ int pivoted_ldlt(int n, Lower&& a, int* permutation, double* pivot_inverse, doub
     }
     const double inverse = 1.0 / pivot;
     pivot_inverse[k] = inverse;
-    // Trailing update A_ij -= A_ik A_jk / pivot, column by column, then column k becomes L's.
-    for (int j = k + 1; j < n; ++j) {
+    // Trailing update A_ij -= A_ik A_jk / pivot, then column k becomes L's. Only the nonzero
+    // A_ik take part: a joint block couples only the rows that share a body, and a zero A_ik
+    // changes nothing, so this is the dense update to the bit at the cost of the sparse one.
+    int nonzero[kMaxPivotedLdltSize];
+    int count = 0;
+    for (int i = k + 1; i < n; ++i)
+      if (a(i, k) != 0.0) nonzero[count++] = i;
+    for (int e = 0; e < count; ++e) {
+      const int j = nonzero[e];
       const double scale = a(j, k) * inverse;
-      for (int i = j; i < n; ++i) a(i, j) -= a(i, k) * scale;
+      for (int f = e; f < count; ++f) a(nonzero[f], j) -= a(nonzero[f], k) * scale;
     }
-    for (int i = k + 1; i < n; ++i) a(i, k) *= inverse;
+    for (int e = 0; e < count; ++e) a(nonzero[e], k) *= inverse;
   }
   for (int j = rank; j < n; ++j) {
     pivot_inverse[j] = 0.0;

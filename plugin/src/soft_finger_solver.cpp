@@ -247,6 +247,7 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
   drop_patch_friction_rows(info);
   gather_grasps();
   for (Patch& patch : patches_) prepare_patch(patch, info);
+  carry_warm_starts();
   prepare_grasps(info);
   take_over_chains();
 }
@@ -377,17 +378,13 @@ void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
         H.block<3, 3>(3 * i, 3 * j) = block;
       }
     }
-    if (grasp.chain.count > 0) {
-      // Each patch's G and G A^-1 were formed with the grasp's chain by prepare_patch.
-      grasp.coupling.resize(3 * k, grasp.chain.count);
-      grasp.response.resize(3 * k, grasp.chain.count);
-      for (int i = 0; i < k; ++i) {
-        const PatchSupport& support = patches_[grasp.patches[i]].support;
-        grasp.coupling.middleRows<3>(3 * i) = support.coupling;
-        grasp.response.middleRows<3>(3 * i) = support.response;
-      }
-      H.noalias() -= grasp.response * grasp.coupling.transpose();
-    }
+    // Each patch's G and G A^-1 were formed with the grasp's chain by prepare_patch: the Schur
+    // term of the pair (i, j) is (G A^-1)_i G_j^T.
+    if (grasp.chain.count > 0)
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j)
+          subtract_outer_product(patches_[grasp.patches[i]].support.response, patches_[grasp.patches[j]].support.coupling,
+                                 &H(3 * i, 3 * j), int(H.rows()));
     // The even share is weighted by the limits at the step's start (warm-started normal impulse);
     // without a normal impulse yet, any positive weights do: no patch can stick then.
     for (int i = 0; i < k; ++i) {
@@ -413,7 +410,9 @@ bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
     twists.segment<3>(3 * i) = twist(p);
     impulses.segment<3>(3 * i) = p.block.impulse;
   }
-  if (error != nullptr) twists.noalias() -= grasp.response * *error;
+  if (error != nullptr)  // the patches' rows of G A^-1 r_c
+    for (int i = 0; i < k; ++i)
+      subtract_product(patches_[grasp.patches[i]].support.response, *error, twists.data() + 3 * i);
   const GraspBlock::Vector next = grasp.block.stick(impulses, twists);
   for (int i = 0; i < k; ++i) {
     Patch& p = patches_[grasp.patches[i]];
@@ -428,7 +427,9 @@ bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
     p.block.impulse = next.segment<3>(3 * i);
     p.block.clamped = false;
   }
-  if (error != nullptr) error->noalias() += grasp.coupling.transpose() * change;
+  if (error != nullptr)
+    for (int i = 0; i < k; ++i)
+      add_transpose_product(patches_[grasp.patches[i]].support.coupling, change.data() + 3 * i, *error);
   return true;
 }
 
@@ -559,11 +560,10 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     if (impulse > 0.0) {
       const Eigen::Vector3d start = patch.block.warm_start(previous, limit_at(patch, impulse, info.m_timeStep));
       apply(patch, start);
-      // The joints take the warm start over at once (they have none of their own).
-      if (patch.support.chain().count > 0) {
-        const SupportChain::Vector load = patch.support.coupling.transpose() * start;
-        patch.support.chain().carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, load);
-      }
+      // The joints take the warm start over at once (they have none of their own), in one carry
+      // for the patches that share the chain (carry_warm_starts).
+      if (patch.support.chain().count > 0)
+        add_transpose_product(patch.support.coupling, start.data(), warm_start_load(patch.support.chain()));
     }
     break;
   }
@@ -628,6 +628,23 @@ SupportChain::Vector& SoftFingerSolver::chain_error(const SupportChain& chain) {
       if (taken.chain == &chain) taken.carried_in = iteration_;
   }
   return pending_.error;
+}
+
+// Nothing between two patches' warm starts reads a velocity, so their joint impulses can wait
+// for one carry: -A^-1 (G_1^T p_1 + G_2^T p_2) is the two carries' sum.
+SupportChain::Vector& SoftFingerSolver::warm_start_load(const SupportChain& chain) {
+  if (warm_pending_.chain != &chain) {
+    carry_warm_starts();
+    warm_pending_.chain = &chain;
+    warm_pending_.error = SupportChain::Vector::Zero(chain.count);
+  }
+  return warm_pending_.error;
+}
+
+void SoftFingerSolver::carry_warm_starts() {
+  if (warm_pending_.chain == nullptr) return;
+  warm_pending_.chain->carry(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, warm_pending_.error);
+  warm_pending_.chain = nullptr;
 }
 
 void SoftFingerSolver::carry_pending() {
@@ -796,14 +813,14 @@ btScalar SoftFingerSolver::solveSingleIteration(int iteration, btCollisionObject
     const SupportChain& chain = patch.support.chain();
     SupportChain::Vector* error = chain.count > 0 ? &chain_error(chain) : nullptr;
     Eigen::Vector3d twist_seen = twist(patch);
-    if (error != nullptr) twist_seen -= patch.support.response * *error;
+    if (error != nullptr) subtract_product(patch.support.response, *error, twist_seen.data());
     const Eigen::Vector3d delta = patch.block.solve(twist_seen, limit);
     // A change below 1e-9 of the limits does nothing a float (or double) body would notice,
     // and applying it would push denormal numbers through Bullet's float arithmetic (slow).
     if (std::abs(delta.x()) + std::abs(delta.y()) <= 1e-9 * force_limit && std::abs(delta.z()) <= 1e-9 * moment_limit)
       continue;
     apply(patch, delta);
-    if (error != nullptr) error->noalias() += patch.support.coupling.transpose() * delta;
+    if (error != nullptr) add_transpose_product(patch.support.coupling, delta.data(), *error);
     // Bullet's residual is the squared velocity change a row makes; the block's is |K dp|^2.
     residual = std::max(residual, (patch.block.effective_mass * delta).squaredNorm());
   }

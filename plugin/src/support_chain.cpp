@@ -136,8 +136,8 @@ void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_
 // they share, so the sides are bucketed by body and only the pairs within a bucket are formed (a
 // body's own rows: at most a few joints' worth). Bullet's fixed point of a row, rhs = lambda cfm
 // + (J dv) jacDiagABInv, is J dv + (cfm / jacDiagABInv) lambda = rhs / jacDiagABInv: the CFM
-// term c. Each pair's coupling is the mean of J_i M^-1 J_j^T and J_j M^-1 J_i^T (the two differ
-// by rounding only), so A is symmetric as stored.
+// term c. Each pair's coupling is formed once, as J_i M^-1 J_j^T (J_j M^-1 J_i^T differs from it
+// by float rounding in Bullet's responses only), and held once, in the lower triangle.
 void SupportChain::build_delassus(const btAlignedObjectArray<btSolverConstraint>& joint_rows) {
   constexpr int kMaxSides = 2 * kMaxSupportRows;
   int bucket_body[kMaxSides], head[kMaxSides], next[kMaxSides];
@@ -163,7 +163,7 @@ void SupportChain::build_delassus(const btAlignedObjectArray<btSolverConstraint>
       lower(e / 2, e / 2) += se.jacobian.dot(se.response);
       for (int f = next[e]; f >= 0; f = next[f]) {
         const RowSide& sf = sides[f / 2][f % 2];
-        const double c = 0.5 * (se.jacobian.dot(sf.response) + sf.jacobian.dot(se.response));
+        const double c = se.jacobian.dot(sf.response);
         const int i = e / 2, j = f / 2;
         if (i == j)
           lower(i, i) += 2.0 * c;  // a row with both sides on one body
@@ -186,34 +186,71 @@ void SupportChain::factorise() {
   const int n = count;
   detail::pivoted_ldlt(
       n, [this](int i, int j) -> double& { return lower_[j][i]; }, permutation_, pivot_inverse_, 1e-10);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < i; ++k) by_row_[i][k] = lower(i, k);
+  // L's entries by column in elimination order, each named by its row of A (the permutation
+  // applied once here rather than to every vector solved).
+  int entries = 0;
+  for (int k = 0; k < n; ++k) {
+    column_start_[k] = entries;
+    const double* column = lower_[k];
+    for (int i = k + 1; i < n; ++i)
+      if (column[i] != 0.0) {
+        entry_row_[entries] = permutation_[i];
+        entry_value_[entries++] = column[i];
+      }
+  }
+  column_start_[n] = entries;
+}
+
+// x = P^T L^-T D^+ L^-1 P b over L's nonzero entries (factorise), in A's own row order: position k
+// of the factor is row permutation_[k]. The operations are those of the dense triangular solves
+// in the same order, less the ones with a zero entry.
+void SupportChain::solve_into(const double* b, double* x) const {
+  const int n = count;
+  if (x != b)
+    for (int i = 0; i < n; ++i) x[i] = b[i];
+  for (int k = 0; k < n; ++k) {  // L z = P b, column by column; z_k is final at its column: D^+ z
+    const int row = permutation_[k];
+    const double z_k = x[row];
+    x[row] = z_k * pivot_inverse_[k];
+    if (z_k == 0.0) continue;  // adds nothing
+    for (int e = column_start_[k]; e < column_start_[k + 1]; ++e) x[entry_row_[e]] -= entry_value_[e] * z_k;
+  }
+  for (int k = n - 2; k >= 0; --k) {  // L^T x' = D^+ z: row k of L^T is column k of L, from its far end
+    const int first = column_start_[k], last = column_start_[k + 1];
+    if (first == last) continue;
+    double x_k = x[permutation_[k]];
+    for (int e = last - 1; e >= first; --e) x_k -= entry_value_[e] * x[entry_row_[e]];
+    x[permutation_[k]] = x_k;
+  }
 }
 
 SupportChain::Vector SupportChain::solve(const Vector& b) const {
-  const int n = count;
-  double y[kMaxSupportRows];
-  for (int k = 0; k < n; ++k) y[k] = b(permutation_[k]);
-  for (int k = 0; k < n; ++k) {  // L z = P b, column by column
-    const double* column = lower_[k];
-    const double y_k = y[k];
-    for (int i = k + 1; i < n; ++i) y[i] -= column[i] * y_k;
-  }
-  for (int k = 0; k < n; ++k) y[k] *= pivot_inverse_[k];
-  for (int i = n - 1; i > 0; --i) {  // L^T x' = D^+ z, by the rows of L
-    const double* row = by_row_[i];
-    const double x_i = y[i];
-    for (int k = 0; k < i; ++k) y[k] -= row[k] * x_i;
-  }
-  Vector x(n);
-  for (int k = 0; k < n; ++k) x(permutation_[k]) = y[k];
+  Vector x(count);
+  solve_into(b.data(), x.data());
   return x;
 }
 
+// The three solves of solve_into at once, column by column of the Coupling (a column holds
+// the three right-hand sides' values for one row of A): each entry of L is loaded once for all
+// three, and each right-hand side sees the operations of its own solve.
 SupportChain::Coupling SupportChain::solve_rows(const Coupling& m) const {
-  Coupling out(3, count);
-  for (int r = 0; r < 3; ++r) out.row(r) = solve(m.row(r).transpose()).transpose();
-  return out;
+  const int n = count;
+  Coupling x = m;
+  for (int k = 0; k < n; ++k) {
+    const int row = permutation_[k];
+    const Eigen::Vector3d z_k = x.col(row);
+    x.col(row) = z_k * pivot_inverse_[k];
+    if (z_k.isZero(0.0)) continue;  // adds nothing
+    for (int e = column_start_[k]; e < column_start_[k + 1]; ++e) x.col(entry_row_[e]) -= entry_value_[e] * z_k;
+  }
+  for (int k = n - 2; k >= 0; --k) {
+    const int first = column_start_[k], last = column_start_[k + 1];
+    if (first == last) continue;
+    Eigen::Vector3d x_k = x.col(permutation_[k]);
+    for (int e = last - 1; e >= first; --e) x_k -= entry_value_[e] * x.col(entry_row_[e]);
+    x.col(permutation_[k]) = x_k;
+  }
+  return x;
 }
 
 SupportChain::Coupling SupportChain::coupling(int fingertip_body,
@@ -236,7 +273,9 @@ Eigen::Matrix3d PatchSupport::prepare(const btAlignedObjectArray<btSolverConstra
   if (c.count == 0) return Eigen::Matrix3d::Zero();
   coupling = c.coupling(fingertip_body, fingertip_jacobian);
   response = c.solve_rows(coupling);
-  return response * coupling.transpose();
+  Eigen::Matrix3d schur = Eigen::Matrix3d::Zero();
+  subtract_outer_product(response, coupling, schur.data(), 3);
+  return -schur;
 }
 
 SupportChain::Vector SupportChain::residual(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
@@ -249,8 +288,9 @@ SupportChain::Vector SupportChain::residual(const btAlignedObjectArray<btSolverC
 void SupportChain::carry(btAlignedObjectArray<btSolverConstraint>& joint_rows,
                          btAlignedObjectArray<btSolverBody>& bodies, const Vector& load) const {
   if (count == 0) return;
-  const Vector change = -solve(load);
-  for (int i = 0; i < count; ++i) apply_row_impulse(joint_rows[rows[i]], bodies, btScalar(change(i)));
+  double change[kMaxSupportRows];
+  solve_into(load.data(), change);
+  for (int i = 0; i < count; ++i) apply_row_impulse(joint_rows[rows[i]], bodies, btScalar(-change[i]));
 }
 
 }  // namespace softfinger::plugin

@@ -235,13 +235,10 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   // The patches on one object and the joint rows behind their fingertips (grasp_block.hpp).
   struct Grasp {
     Grasp() {}  // as Patch(): no zeroing of the fixed-capacity storage
-    using Coupling = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, GraspBlock::kMaxRows, kMaxSupportRows>;
     int solver_body_object = -1;
     int patch_count = 0;
     int patches[kMaxGraspPatches];  // indices into patches_
-    SupportChain chain;
-    Coupling coupling;  // G, stacked for the patches
-    Coupling response;  // G A^-1
+    SupportChain chain;  // each patch's G and G A^-1 with it are in its PatchSupport
     GraspBlock block;
   };
 
@@ -295,6 +292,10 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   };
   SupportChain::Vector& chain_error(const SupportChain& chain);
   void carry_pending();
+  // The warm starts' joint impulses: the patches of one chain add their loads G^T p here, and
+  // one carry -A^-1 (sum of the loads) applies them (the joints take a warm start over at once).
+  SupportChain::Vector& warm_start_load(const SupportChain& chain);
+  void carry_warm_starts();
   void take_over_chains();
   void drop_patch_friction_rows(const btContactSolverInfo& info);
   struct TakenChain {
@@ -312,6 +313,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   std::vector<PatchReport> reports_;       // this step
   std::vector<WarmStart> warm_previous_, warm_next_;
   PendingCarry pending_;
+  PendingCarry warm_pending_;  // loads only, no residual: see warm_start_load
   std::vector<TakenChain> taken_chains_;  // the chains of this solveGroup call, whose rows Bullet skips
   int iteration_ = -1;                     // the iteration being solved
   std::vector<int> friction_row_index_;    // drop_patch_friction_rows' scratch, capacity kept

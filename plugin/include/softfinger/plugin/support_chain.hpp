@@ -27,6 +27,8 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
+
 namespace softfinger::plugin {
 
 // Largest number of joint rows in one chain; beyond it the nearest rows (breadth first from the
@@ -54,6 +56,42 @@ void row_sides(const btSolverConstraint& row, const btAlignedObjectArray<btSolve
 // J_i M^-1 J_j^T of two of Bullet's rows, from their sides (through the bodies they share).
 double row_pair_coupling(const RowSide (&i)[2], const RowSide (&j)[2]);
 
+// Products of a few rows M (r x n, Eigen column-major, stored packed: r values a column) with the
+// chain's vectors, as plain loops over the columns: the sizes are known only at run time, and
+// Eigen's general kernels for that case cost more than these small products themselves.
+// out[0..r) -= M v.
+template <class Rows, class Chain>
+void subtract_product(const Rows& m, const Chain& v, double* out) {
+  const int r = int(m.rows()), n = int(m.cols());
+  for (int j = 0; j < n; ++j) {
+    const double v_j = v(j);
+    const double* column = m.data() + std::ptrdiff_t(j) * r;
+    for (int i = 0; i < r; ++i) out[i] -= column[i] * v_j;
+  }
+}
+// v += M^T d, d of r values.
+template <class Rows, class Chain>
+void add_transpose_product(const Rows& m, const double* d, Chain& v) {
+  const int r = int(m.rows()), n = int(m.cols());
+  for (int j = 0; j < n; ++j) {
+    const double* column = m.data() + std::ptrdiff_t(j) * r;
+    double sum = 0.0;
+    for (int i = 0; i < r; ++i) sum += column[i] * d[i];
+    v(j) += sum;
+  }
+}
+// out (r x r, column-major with leading dimension ld) -= A B^T for two r x n row blocks.
+template <class Rows>
+void subtract_outer_product(const Rows& a, const Rows& b, double* out, int ld) {
+  const int r = int(a.rows()), n = int(a.cols());
+  for (int j = 0; j < n; ++j) {
+    const double* a_j = a.data() + std::ptrdiff_t(j) * r;
+    const double* b_j = b.data() + std::ptrdiff_t(j) * r;
+    for (int q = 0; q < r; ++q)
+      for (int p = 0; p < r; ++p) out[p + q * ld] -= a_j[p] * b_j[q];
+  }
+}
+
 struct SupportChain {
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSupportRows, 1>;
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSupportRows, kMaxSupportRows>;
@@ -71,6 +109,8 @@ struct SupportChain {
 
   // A^+ b: A^-1 b, with the redundant rows' pivots taken as zero (see gather).
   Vector solve(const Vector& b) const;
+  // The same on count values at b, into x (b and x may be the same).
+  void solve_into(const double* b, double* x) const;
   // (A^+ M^T)^T = M A^+ for a patch's three rows M (A is symmetric).
   Coupling solve_rows(const Coupling& m) const;
 
@@ -98,13 +138,19 @@ struct SupportChain {
 
   // A's lower triangle (column j from its diagonal down: lower_[j][i] = A_ij, i >= j), then its
   // factor P A P^T = L D L^T in place: L's strict lower triangle (unit diagonal) in the permuted
-  // order; by_row_ holds L by rows (by_row_[i][k] = L_ik, k < i), so that both triangular solves
-  // run along contiguous memory; D^+ in pivot_inverse_, P as the row each position took.
+  // order; D^+ in pivot_inverse_, P as the row each position took.
   double& lower(int i, int j) { return lower_[j][i]; }  // i >= j
   double lower_[kMaxSupportRows][kMaxSupportRows];
-  double by_row_[kMaxSupportRows][kMaxSupportRows];
   double pivot_inverse_[kMaxSupportRows];
   int permutation_[kMaxSupportRows];
+  // L's nonzero entries, column by column (rows ascending): A couples only the rows that share a
+  // body, and the pivots go from the light links inwards, so most of L is zero. The solves run
+  // over these entries only, in the order the dense loops would take them (the skipped terms are
+  // exact zeros: the same result to the bit).
+  static constexpr int kMaxFactorEntries = kMaxSupportRows * (kMaxSupportRows - 1) / 2;
+  int column_start_[kMaxSupportRows + 1];
+  int entry_row_[kMaxFactorEntries];
+  double entry_value_[kMaxFactorEntries];
 };
 
 // One patch with its chain: G, G A^-1 and the Schur term G A^-1 G^T. The chain is its own, or
