@@ -13,10 +13,12 @@ namespace softfinger::plugin {
 // eigendecomposition, and gives the same matrix wherever the dropped pivots are the ones an
 // eigenvalue cut-off would drop: the grasp's internal twist is null to rounding (1e-12 of the
 // largest eigenvalue in grasp_block_test.cpp), the softest real mode is far above the cut-off.
-void GraspBlock::prepare(const Matrix& H, const Vector& scale) {
-  rows = int(H.rows());
-  effective_mass = H;
-  const int n = rows;
+namespace {
+
+template <int kN>
+void share_evenly(const GraspBlock::Matrix& H, const GraspBlock::Vector& scale, GraspBlock::Matrix& sharing) {
+  constexpr int kMaxRows = GraspBlock::kMaxRows;
+  const int n = kN > 0 ? kN : int(H.rows());
   double s[kMaxRows];
   for (int i = 0; i < n; ++i) s[i] = std::sqrt(scale(i));
   // H_s's lower triangle, then its factor in place (the sizes are small: plain loops, no
@@ -70,6 +72,18 @@ void GraspBlock::prepare(const Matrix& H, const Vector& scale) {
       sharing(row, column) = value;
       sharing(column, row) = value;
     }
+}
+
+}  // namespace
+
+void GraspBlock::prepare(const Matrix& H, const Vector& scale) {
+  rows = int(H.rows());
+  effective_mass = H;
+  // Two patches, the common grasp, with the size known at compile time (the loops unrolled).
+  if (rows == 6)
+    share_evenly<6>(H, scale, sharing);
+  else
+    share_evenly<0>(H, scale, sharing);
 }
 
 GraspBlock::Vector GraspBlock::stick(const Vector& impulse, const Vector& twist) const {

@@ -36,7 +36,8 @@ RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSol
   RowSide s;
   s.body = a ? row.m_solverBodyIdA : row.m_solverBodyIdB;
   const btSolverBody& b = bodies[s.body];
-  if (b.m_originalBody == nullptr) {  // the fixed body: no velocity, no response
+  if (!movable(b)) {  // the fixed body, a static or kinematic one: no velocity change, no response
+    s.body = -1;
     s.jacobian.setZero();
     s.response.setZero();
     return s;
@@ -49,6 +50,45 @@ RowSide row_side(const btSolverConstraint& row, const btAlignedObjectArray<btSol
   s.jacobian = stack(normal, arm_cross_normal);
   s.response = stack(normal * b.m_invMass * b.m_linearFactor, angular * b.m_angularFactor);
   return s;
+}
+
+}  // namespace
+
+namespace {
+
+// The row's velocity error as row_velocity_error gives it, reading only the sides that can move
+// (side.body >= 0): a static or kinematic body's velocity change stays zero, so the terms left
+// out are exact zeros and the sum is the same to the bit.
+double chain_row_error(const btSolverConstraint& row, const RowSide (&sides)[2],
+                       const btAlignedObjectArray<btSolverBody>& bodies) {
+  btScalar velocity = 0;
+  if (sides[0].body >= 0) {
+    const btSolverBody& a = bodies[row.m_solverBodyIdA];
+    velocity += row.m_contactNormal1.dot(a.m_deltaLinearVelocity);
+    velocity += row.m_relpos1CrossNormal.dot(a.m_deltaAngularVelocity);
+  }
+  if (sides[1].body >= 0) {
+    const btSolverBody& b = bodies[row.m_solverBodyIdB];
+    velocity += row.m_contactNormal2.dot(b.m_deltaLinearVelocity);
+    velocity += row.m_relpos2CrossNormal.dot(b.m_deltaAngularVelocity);
+  }
+  return double(velocity) +
+         (double(row.m_cfm) * double(row.m_appliedImpulse) - double(row.m_rhs)) / double(row.m_jacDiagABInv);
+}
+
+// Adds impulse to a chain row as apply_row_impulse does, to the sides that can move only (the
+// others' response is zero: they would add exact zeros).
+void apply_chain_row_impulse(btSolverConstraint& row, const RowSide (&sides)[2],
+                             btAlignedObjectArray<btSolverBody>& bodies, btScalar impulse) {
+  row.m_appliedImpulse += impulse;
+  if (sides[0].body >= 0) {
+    btSolverBody& a = bodies[row.m_solverBodyIdA];
+    a.internalApplyImpulse(row.m_contactNormal1 * a.internalGetInvMass(), row.m_angularComponentA, impulse);
+  }
+  if (sides[1].body >= 0) {
+    btSolverBody& b = bodies[row.m_solverBodyIdB];
+    b.internalApplyImpulse(row.m_contactNormal2 * b.internalGetInvMass(), row.m_angularComponentB, impulse);
+  }
 }
 
 }  // namespace
@@ -281,7 +321,7 @@ Eigen::Matrix3d PatchSupport::prepare(const btAlignedObjectArray<btSolverConstra
 SupportChain::Vector SupportChain::residual(const btAlignedObjectArray<btSolverConstraint>& joint_rows,
                                             const btAlignedObjectArray<btSolverBody>& bodies) const {
   Vector r(count);
-  for (int i = 0; i < count; ++i) r(i) = row_velocity_error(joint_rows[rows[i]], bodies);
+  for (int i = 0; i < count; ++i) r(i) = chain_row_error(joint_rows[rows[i]], sides[i], bodies);
   return r;
 }
 
@@ -290,7 +330,7 @@ void SupportChain::carry(btAlignedObjectArray<btSolverConstraint>& joint_rows,
   if (count == 0) return;
   double change[kMaxSupportRows];
   solve_into(load.data(), change);
-  for (int i = 0; i < count; ++i) apply_row_impulse(joint_rows[rows[i]], bodies, btScalar(-change[i]));
+  for (int i = 0; i < count; ++i) apply_chain_row_impulse(joint_rows[rows[i]], sides[i], bodies, btScalar(-change[i]));
 }
 
 }  // namespace softfinger::plugin
