@@ -176,8 +176,8 @@ void SupportChain::gather(const btAlignedObjectArray<btSolverConstraint>& joint_
 // they share, so the sides are bucketed by body and only the pairs within a bucket are formed (a
 // body's own rows: at most a few joints' worth). Bullet's fixed point of a row, rhs = lambda cfm
 // + (J dv) jacDiagABInv, is J dv + (cfm / jacDiagABInv) lambda = rhs / jacDiagABInv: the CFM
-// term c. Each pair's coupling is formed once, as J_i M^-1 J_j^T (J_j M^-1 J_i^T differs from it
-// by float rounding in Bullet's responses only), and held once, in the lower triangle.
+// term c. Each pair's coupling is the mean of J_i M^-1 J_j^T and J_j M^-1 J_i^T (the two differ
+// by rounding only), so A is symmetric as stored.
 void SupportChain::build_delassus(const btAlignedObjectArray<btSolverConstraint>& joint_rows) {
   constexpr int kMaxSides = 2 * kMaxSupportRows;
   int bucket_body[kMaxSides], head[kMaxSides], next[kMaxSides];
@@ -203,7 +203,7 @@ void SupportChain::build_delassus(const btAlignedObjectArray<btSolverConstraint>
       lower(e / 2, e / 2) += se.jacobian.dot(se.response);
       for (int f = next[e]; f >= 0; f = next[f]) {
         const RowSide& sf = sides[f / 2][f % 2];
-        const double c = se.jacobian.dot(sf.response);
+        const double c = 0.5 * (se.jacobian.dot(sf.response) + sf.jacobian.dot(se.response));
         const int i = e / 2, j = f / 2;
         if (i == j)
           lower(i, i) += 2.0 * c;  // a row with both sides on one body
