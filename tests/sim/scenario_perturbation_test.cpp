@@ -50,12 +50,13 @@ TEST_P(PerturbedPivot, AShiftAlongTheBarIsAnOffset) {
     const double difference = onset_force(shifted) / onset_force(moved) - 1.0;
     std::printf("pivot %s shift %g: shifted / offset e + dx - 1 = %+.2e\n", models::to_string(shape).data(), shift,
                 difference);
-    // Measured: hemicylinder +3.0e-5 (10 mm) and -6.0e-5 (-5 mm), two steps of the slow ramp at
-    // most; hemisphere 0 at both. Bounded at 2e-4, about three times the largest. (At +5 mm the
+    // Measured: hemicylinder 0 (10 mm) and -2.3e-4 (-5 mm), eight steps of the slow ramp (with the
+    // ramp's intermediate band: before it +3.0e-5 and -6.0e-5); hemisphere 0 at both. Bounded at
+    // 7e-4, about three times the largest. (At +5 mm the
     // hemicylinder's two differ by 2.0e-3: the unshifted bar at 25 mm stick-slips just before its
     // onset, -0.16 % from the oracle against the shifted bar's +0.04 %, both inside pivot's own
     // bound of 0.55 %.)
-    EXPECT_NEAR(difference, 0.0, 2e-4);
+    EXPECT_NEAR(difference, 0.0, 7e-4);
   }
 }
 
@@ -71,7 +72,7 @@ TEST_P(PerturbedPivot, ATurnShortensTheArmToECosPhi) {
     const double error = onset_force(r) / onset - 1.0;
     std::printf("pivot %s turned %g deg: measured / oracle - 1 = %+.4f %%\n", models::to_string(shape).data(), degrees,
                 100.0 * error);
-    // Measured: hemicylinder -0.149 % (+25 deg), -0.131 % (-25 deg); hemisphere -0.010 %, +0.026 %:
+    // Measured: hemicylinder -0.160 % (+25 deg), -0.131 % (-25 deg); hemisphere -0.012 %, +0.028 %:
     // as the unturned bar (PivotOnset), and bounded as it is, at 0.55 % and 0.17 %.
     const double bound = shape == models::FingertipShape::hemicylinder ? 0.0055 : 0.0017;
     EXPECT_NEAR(error, 0.0, bound) << "measured " << onset_force(r) << " N, oracle " << onset << " N";
@@ -99,7 +100,7 @@ TEST(PerturbedWristRotate, TheBarSlipsAtItsOwnAngleForTheShiftedCentreOfMass) {
   const double error = onset_angle(r) / onset - 1.0;
   std::printf("wrist-rotate hemicylinder %g N, dz %g, turned %g deg: measured / oracle - 1 = %+.4f %%\n", kGrip,
               kShiftZ, kTurn, 100.0 * error);
-  // Measured: +0.40 %, the bar's overshoot past theta* as unperturbed (+0.31 % at 4 N); bounded
+  // Measured: +0.43 %, the bar's overshoot past theta* as unperturbed (+0.31 % at 4 N); bounded
   // as wrist-rotate's own for the hemicylinder (WristRotateOnset), at 1.0 %.
   EXPECT_NEAR(error, 0.0, 0.010) << "measured " << onset_angle(r) << " rad, oracle " << onset << " rad";
 }
