@@ -30,19 +30,13 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "sweep_output.hpp"
 
 namespace softfinger::test {
 
 using Clock = std::chrono::steady_clock;
 
 inline double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-inline std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 inline std::string last_lines(const std::string& text, std::size_t count) {
   const std::vector<std::string> lines = lines_of(text);

@@ -23,18 +23,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The bytes of an output with each wall time replaced by "W": the CSV's last cell, every "wall_s"
-// of the JSON lines.
-std::string bytes_without_wall_times(const std::string& text, bool csv) {
-  if (csv) {
-    std::string out;
-    for (const std::string& line : lines_of(text)) out += line.substr(0, line.rfind(',')) + ",W\n";
-    return out;
-  }
-  static const std::regex wall_time(R"("wall_s":[^,}]*)");
-  return std::regex_replace(text, wall_time, "\"wall_s\":W");
-}
-
 constexpr const char* kSpec = R"(scenario: hold
 fingertip: [hemicylinder, hemisphere]
 grip_force: [2, 3, 4, 5]

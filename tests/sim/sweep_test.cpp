@@ -12,12 +12,12 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "sweep_output.hpp"
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/sweep.hpp"
 
@@ -39,11 +39,10 @@ std::filesystem::path write(const TemporaryDirectory& dir, const std::string& na
   return path;
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
+// A simulation's JSON report without its wall time, the one value two runs of it differ in.
+nlohmann::json without_wall_time(nlohmann::json report) {
+  report.erase("wall_s");
+  return report;
 }
 
 // A CSV with its last column (wall_s) and a JSON lines file with its wall times removed: what
@@ -63,19 +62,6 @@ std::string jsonl_without_wall_times(const std::string& jsonl) {
   }
   return out;
 }
-// The bytes of an output with each wall time replaced by "W": the CSV's last cell, every
-// "wall_s" of the JSON lines. Unlike the two above, which compare what the rows say, this
-// compares the files as written.
-std::string bytes_without_wall_times(const std::string& text, bool csv) {
-  if (csv) {
-    std::string out;
-    for (const std::string& line : lines_of(text)) out += line.substr(0, line.rfind(',')) + ",W\n";
-    return out;
-  }
-  static const std::regex wall_time(R"("wall_s":[^,}]*)");
-  return std::regex_replace(text, wall_time, "\"wall_s\":W");
-}
-
 TEST(SweepSpec, ExpandsTheGridInAxisOrderWithGripForceFastest) {
   TemporaryDirectory dir;
   const auto spec = write(dir, "grid.yaml", R"(name: a grid
@@ -238,10 +224,7 @@ TEST(Sweep, AnObjectFileIsRelativeToTheSpecsFolder) {
   const CliResult simulate = run_softfinger(
       {"simulate", "--scenario", "release", "--fingertip", "hemisphere", "--object", path, "--format", "json"});
   ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
-  nlohmann::json alone = nlohmann::json::parse(simulate.out), in_sweep = file["result"];
-  alone.erase("wall_s");
-  in_sweep.erase("wall_s");
-  EXPECT_EQ(in_sweep, alone);
+  EXPECT_EQ(without_wall_time(file["result"]), without_wall_time(nlohmann::json::parse(simulate.out)));
 }
 
 TEST(Sweep, MissingSpecIsNamed) {
@@ -284,10 +267,8 @@ TEST(Sweep, RowsDoNotDependOnTheNumberOfThreadsAndMatchSimulate) {
   const CliResult simulate = run_softfinger(
       {"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--grip-force", "3.5", "--format", "json"});
   ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
-  nlohmann::json alone = nlohmann::json::parse(simulate.out), in_sweep = row["result"];
-  alone.erase("wall_s");
-  in_sweep.erase("wall_s");
-  EXPECT_EQ(in_sweep, alone);
+  const nlohmann::json alone = without_wall_time(nlohmann::json::parse(simulate.out));
+  EXPECT_EQ(without_wall_time(row["result"]), alone);
   EXPECT_EQ(row["predicted"], alone["predicted"]["utilisation"]);
   EXPECT_EQ(row["measured"], alone["measured"]["utilisation"]);
   EXPECT_EQ(row["ratio"], alone["ratio"]);
@@ -464,10 +445,7 @@ TEST(SweepPerturbation, RowsAreTheSameWhateverTheThreadsOrShards) {
        "--grasp-shift-z=" + sim::exact_number(row["grasp_shift_z"].get<double>()),
        "--grasp-angle=" + sim::exact_number(row["grasp_angle_deg"].get<double>()), "--format", "json"});
   ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
-  nlohmann::json alone = nlohmann::json::parse(simulate.out), in_sweep = row["result"];
-  alone.erase("wall_s");
-  in_sweep.erase("wall_s");
-  EXPECT_EQ(in_sweep, alone);
+  EXPECT_EQ(without_wall_time(row["result"]), without_wall_time(nlohmann::json::parse(simulate.out)));
 }
 
 // A row whose draw is not the spec's (another generator wrote it) is not resumed as the trial's.
