@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  libbullet-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev
+  libbullet-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev libtinyxml-dev
   libassimp-dev libbullet-extras-dev libyaml-cpp-dev
   gnuplot-nox
   slurm-wlm munge   # the Slurm test starts its own munged, slurmctld and slurmd

@@ -1,9 +1,11 @@
-# urdfdom (the URDF model), TinyXML2 (the softfinger extension elements in the same file), assimp
+# urdfdom (the URDF model), TinyXML2 (the softfinger extension elements in the same file, and the
+# checks of the standard ones), TinyXML 1 (urdfdom's own parser: the loader compares its reading of
+# the file with the checks', urdfdom_reading.hpp), assimp
 # (collision meshes: STL, OBJ, DAE) and Bullet's HACD (convex decomposition of concave meshes) as
 # the INTERFACE target softfinger_urdf_deps, included by sim/CMakeLists.txt. The first three come
-# from pkg-config (Debian: liburdfdom-dev, libtinyxml2-dev, libassimp-dev). urdfdom itself uses
-# TinyXML 1 on Debian 12 and brings console_bridge, whose output handler the loader uses to capture
-# urdfdom's messages.
+# from pkg-config (Debian: liburdfdom-dev, libtinyxml2-dev, libtinyxml-dev, libassimp-dev). urdfdom
+# uses TinyXML 1 on Debian 12 and brings console_bridge, whose output handler the loader uses to
+# capture urdfdom's messages.
 #
 # HACD (Debian: libbullet-extras-dev) has neither a pkg-config file nor a CMake config (Bullet's
 # BulletConfig.cmake does not list it): its header is found as <HACD/hacdHACD.h> under Bullet's
@@ -20,6 +22,9 @@ if(NOT TARGET PkgConfig::SOFTFINGER_URDFDOM)
 endif()
 if(NOT TARGET PkgConfig::SOFTFINGER_TINYXML2)
   pkg_check_modules(SOFTFINGER_TINYXML2 REQUIRED IMPORTED_TARGET GLOBAL tinyxml2)
+endif()
+if(NOT TARGET PkgConfig::SOFTFINGER_TINYXML)
+  pkg_check_modules(SOFTFINGER_TINYXML REQUIRED IMPORTED_TARGET GLOBAL tinyxml)
 endif()
 
 if(NOT TARGET PkgConfig::SOFTFINGER_ASSIMP)
@@ -42,9 +47,10 @@ if(NOT TARGET softfinger_urdf_deps)
   target_link_libraries(softfinger_urdf_deps INTERFACE
     $<BUILD_INTERFACE:PkgConfig::SOFTFINGER_URDFDOM>
     $<BUILD_INTERFACE:PkgConfig::SOFTFINGER_TINYXML2>
+    $<BUILD_INTERFACE:PkgConfig::SOFTFINGER_TINYXML>
     $<BUILD_INTERFACE:PkgConfig::SOFTFINGER_ASSIMP>
     $<BUILD_INTERFACE:${SOFTFINGER_HACD_LIBRARY}>
-    $<INSTALL_INTERFACE:urdfdom_model$<SEMICOLON>console_bridge$<SEMICOLON>tinyxml2$<SEMICOLON>assimp$<SEMICOLON>${SOFTFINGER_HACD_NAME}>)
+    $<INSTALL_INTERFACE:urdfdom_model$<SEMICOLON>console_bridge$<SEMICOLON>tinyxml2$<SEMICOLON>tinyxml$<SEMICOLON>assimp$<SEMICOLON>${SOFTFINGER_HACD_NAME}>)
   target_include_directories(softfinger_urdf_deps SYSTEM INTERFACE
     $<BUILD_INTERFACE:${SOFTFINGER_HACD_INCLUDE_DIR}>)
   install(TARGETS softfinger_urdf_deps EXPORT softfingerTargets)

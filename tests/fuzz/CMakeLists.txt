@@ -142,10 +142,10 @@ function(softfinger_add_fuzzer name)
 endfunction()
 
 softfinger_add_fuzzer(urdf_loader_fuzz urdf_loader_fuzz.cpp)
-# TinyXML 1, urdfdom's XML parser (Debian: libtinyxml-dev), to compare its reading of each accepted
-# file with the loader's checks' (TinyXML2, which the loader's libraries bring).
-pkg_check_modules(SOFTFINGER_FUZZ_TINYXML REQUIRED IMPORTED_TARGET tinyxml)
-target_link_libraries(urdf_loader_fuzz PRIVATE PkgConfig::SOFTFINGER_FUZZ_TINYXML)
+# TinyXML 1 (urdfdom's XML parser) and TinyXML2 (the loader's checks'), to compare their readings of
+# each accepted file in a canonical form of the target's own: both come with the loader's
+# dependencies (sim/urdf/urdf_deps.cmake).
+target_link_libraries(urdf_loader_fuzz PRIVATE PkgConfig::SOFTFINGER_TINYXML PkgConfig::SOFTFINGER_TINYXML2)
 
 # The command's own sources and settings: main.cpp (the `softfinger` target's one source), whose
 # main() becomes softfinger_command_main, which cli_fuzz.cpp calls, and the subcommands (the

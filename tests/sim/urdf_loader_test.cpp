@@ -590,6 +590,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"not_utf8.urdf", {"not_utf8.urdf:9:", "not UTF-8 text (byte 0xDA)"}},
         BadFile{"unknown_entity.urdf", {"unknown_entity.urdf:7:", "'&' that starts no XML entity reference"}},
         BadFile{"space_after_lt.urdf", {"space_after_lt.urdf:8:", "'<' followed by white space"}},
+        BadFile{"colon_element_name.urdf",
+                {"colon_element_name.urdf:9:", "urdfdom's XML parser (TinyXML 1) reads this differently",
+                 "where the checks read an element <:origin>, it reads <inertia>"}},
         BadFile{"joint_unknown_link.urdf", {"joint 'hinge'", "no_such_link", "is not a link"}},
         // What urdfdom would drop with an "Error:" line and go on without, or misread, or leak on:
         // refused before it reads the file, naming the file's line and the link or joint.

@@ -25,6 +25,7 @@
 #include "mesh_geometry.hpp"
 #include "prismatic_coupling.hpp"
 #include "urdf_check.hpp"
+#include "urdfdom_reading.hpp"
 #include "urdf_extension.hpp"
 
 namespace softfinger::sim {
@@ -1000,6 +1001,7 @@ UrdfModel UrdfModel::load(const std::string& path, btDiscreteDynamicsWorld& worl
   const detail::UrdfExtension extension = detail::read_urdf_extension(text, path);
   // Before urdfdom: what it would drop or misread is refused here, with the line (urdf_check.hpp).
   detail::check_urdf_structure(text, path);
+  detail::require_urdfdom_reads_what_was_checked(text, path);
   const urdf::ModelInterfaceSharedPtr model = parse_urdf(text, path);
   auto impl = std::make_unique<Impl>();
   impl->source = path;
