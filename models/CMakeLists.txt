@@ -4,6 +4,7 @@ add_library(softfinger_models
   src/fingertip_shape.cpp
   src/pressure_profile.cpp
   src/contact_size.cpp
+  src/hertz_contact.cpp
   src/tanh_sinh.cpp
   src/limit_surface.cpp
   src/fingertip.cpp
