@@ -9,7 +9,9 @@ add_library(softfinger_models
   src/fingertip.cpp
   src/pitch_table.cpp
   src/soft_finger_law.cpp
-  src/integrated_limit_surface.cpp)
+  src/integrated_limit_surface.cpp
+  src/elliptical_patch.cpp
+  src/ellipse_pitch_table.cpp)
 add_library(softfinger::models ALIAS softfinger_models)
 set_target_properties(softfinger_models PROPERTIES EXPORT_NAME models OUTPUT_NAME softfinger_models)
 target_include_directories(softfinger_models PUBLIC

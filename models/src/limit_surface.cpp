@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "boundary_curve.hpp"
 #include "elliptic.hpp"
 #include "softfinger/models/pressure_profile.hpp"
 #include "tanh_sinh.hpp"
@@ -19,7 +20,6 @@ namespace {
 
 using detail::integrate_tanh_sinh;
 constexpr double kPi = std::numbers::pi;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Beyond this distance of the COR (in units of the patch's larger half-extent) the closed-form
 // inner integrals cancel badly (their terms grow as d^2 while m_z falls as 1/d), and the 2-D
@@ -365,19 +365,8 @@ Wrench LimitSurface::wrench(const Twist& twist) const {
   return twist.omega > 0.0 ? w : negated(w);
 }
 
-namespace {
-// The twist whose COR is at distance d along the axis, turning with omega >= 0; d = inf is pure
-// translation. x axis: COR (d, 0), centre moving along -y; y axis: COR (0, d), centre along +x.
-Twist axis_twist(CorAxis axis, double d) {
-  if (std::isinf(d)) {
-    const double sign = d > 0 ? 1.0 : -1.0;
-    return axis == CorAxis::x ? Twist{0.0, -sign, 0.0} : Twist{sign, 0.0, 0.0};
-  }
-  return axis == CorAxis::x ? Twist{0.0, -d, 1.0} : Twist{d, 0.0, 1.0};
-}
-
-double axis_force(CorAxis axis, const Wrench& w) { return axis == CorAxis::x ? -w.fy : w.fx; }
-}  // namespace
+using detail::axis_force;
+using detail::axis_twist;
 
 CurvePoint LimitSurface::point(CorAxis axis, double d) const {
   if (std::isnan(d)) throw std::invalid_argument("cor: COR distance must not be NaN");
@@ -504,129 +493,23 @@ double LimitSurface::pitch() const {
   return 2.0 * coefficient_ * value[0];
 }
 
-namespace {
-// A point of the curve for twist direction theta in the ellipse-normalised plane
-// (f_t / (mu N), m_z / m_z,max): the twist (v, lambda omega) = (cos theta, sin theta), so that
-// the COR is at d = lambda cot(theta). theta = pi/2: pure rotation; theta = 0: translation.
-struct AnglePoint {
-  double d;
-  double ft;
-  double mz;
-};
-
-AnglePoint point_at_angle(const LimitSurface& surface, CorAxis axis, double lambda,
-                          double theta) {
-  const double c = std::cos(theta);
-  const double s = std::sin(theta);
-  const double speed = lambda * c;
-  const Twist twist = axis == CorAxis::x ? Twist{0.0, -speed, s} : Twist{speed, 0.0, s};
-  const Wrench w = surface.wrench(twist);
-  const double d = s > 0.0 ? speed / s : kInf;
-  return {d, axis_force(axis, w), w.mz};
-}
-}  // namespace
-
 std::vector<CurvePoint> LimitSurface::curve(CorAxis axis, int points) const {
   if (points < 2) throw std::invalid_argument("points: must be at least 2 (got " +
                                               std::to_string(points) + ")");
   if (shape_ == FingertipShape::hemisphere) axis = CorAxis::x;
-  const double lambda = pitch();
-  std::vector<CurvePoint> curve;
-  curve.reserve(points);
-  for (int i = 0; i < points; ++i) {
-    if (i == 0) {
-      curve.push_back({0.0, 0.0, lambda});  // the COR at the centre, by definition of lambda
-      continue;
-    }
-    if (i == points - 1) {
-      const CurvePoint end = point(axis, kInf);
-      curve.push_back(end);
-      continue;
-    }
-    const double theta = 0.5 * kPi * (1.0 - static_cast<double>(i) / (points - 1));
-    const AnglePoint p = point_at_angle(*this, axis, lambda, theta);
-    curve.push_back({p.d, p.ft, p.mz});
-  }
-  return curve;
+  const auto wrench_of = [this](const Twist& twist) { return wrench(twist); };
+  return detail::boundary_curve(wrench_of, axis, pitch(), points);
 }
 
 CurveSummary LimitSurface::summary(CorAxis axis) const {
   if (shape_ == FingertipShape::hemisphere) axis = CorAxis::x;
-  const double lambda = pitch();
   // Points are computed a decade tighter than the integrals over them.
   QuadratureOptions inner = options_;
   inner.tolerance = options_.tolerance * 0.1;
   const LimitSurface fine(shape_, k_, beta_, inner);
-
-  // Area from the support function h(theta) = p . n and h' = p . t (p the point whose normal
-  // is n = (cos, sin) in the normalised plane): A = lambda / 2 int_0^{pi/2} (h^2 - h'^2) dtheta,
-  // exact for a convex curve whose end points (1, 0) and (0, 1) have h' = 0. No derivative of
-  // the curve is needed.
-  auto area_integrand = [&](double theta, double, double, double (&out)[1]) {
-    const AnglePoint p = point_at_angle(fine, axis, lambda, theta);
-    const double ft = p.ft;
-    const double mz = p.mz / lambda;
-    const double h = ft * std::cos(theta) + mz * std::sin(theta);
-    const double h_prime = -ft * std::sin(theta) + mz * std::cos(theta);
-    out[0] = h * h - h_prime * h_prime;
-  };
-  // The curve is not smooth where the COR crosses the patch edge: split there.
+  const auto wrench_of = [&fine](const Twist& twist) { return fine.wrench(twist); };
   const double edge = (shape_ == FingertipShape::hemicylinder && axis == CorAxis::x) ? beta_ : 1.0;
-  const double theta_edge = std::atan2(lambda, edge);
-  double area = 0.0;
-  for (auto [lo, hi] : {std::pair{0.0, theta_edge}, std::pair{theta_edge, 0.5 * kPi}}) {
-    double part[1];
-    double magnitude;
-    integrate_tanh_sinh<1>(area_integrand, lo, hi, options_.tolerance, options_.max_level, part,
-                           magnitude);
-    area += part[0];
-  }
-  area *= 0.5 * lambda;
-
-  // Largest radial gap |p| - 1 in the normalised plane: sample, then golden-section search on
-  // the sample's neighbours.
-  auto gap = [&](double theta) {
-    const AnglePoint p = point_at_angle(fine, axis, lambda, theta);
-    return std::hypot(p.ft, p.mz / lambda) - 1.0;
-  };
-  constexpr int kSamples = 64;
-  int best = 1;
-  double best_gap = 0.0;
-  for (int i = 1; i < kSamples; ++i) {
-    const double g = gap(0.5 * kPi * i / kSamples);
-    if (std::abs(g) > std::abs(best_gap)) {
-      best_gap = g;
-      best = i;
-    }
-  }
-  const double sign = best_gap < 0.0 ? -1.0 : 1.0;
-  double lo = 0.5 * kPi * (best - 1) / kSamples;
-  double hi = 0.5 * kPi * (best + 1) / kSamples;
-  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = hi - golden * (hi - lo);
-  double x2 = lo + golden * (hi - lo);
-  double g1 = sign * gap(x1);
-  double g2 = sign * gap(x2);
-  while (hi - lo > 1e-9) {
-    if (g1 > g2) {
-      hi = x2;
-      x2 = x1;
-      g2 = g1;
-      x1 = hi - golden * (hi - lo);
-      g1 = sign * gap(x1);
-    } else {
-      lo = x1;
-      x1 = x2;
-      g1 = g2;
-      x2 = lo + golden * (hi - lo);
-      g2 = sign * gap(x2);
-    }
-  }
-  const double theta_gap = g1 > g2 ? x1 : x2;
-  const double max_gap = sign * std::max(g1, g2);
-  const double d_gap = lambda / std::tan(theta_gap);
-
-  return {lambda, area, 0.25 * kPi * lambda, 100.0 * max_gap, d_gap};
+  return detail::curve_summary(wrench_of, axis, pitch(), edge, options_);
 }
 
 double ellipse_moment(double lambda, double ft) {

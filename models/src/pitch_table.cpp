@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 
+#include "lagrange.hpp"
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/models/limit_surface.hpp"
 
@@ -45,24 +46,11 @@ double PitchTable::log_pitch(double log_beta, double* slope) const {
   }
   if (log_beta <= u0_ && slope) *slope = 0.0;  // clamped: constant below the range
   const double x = (std::max(log_beta, u0_) - u0_) / h_;  // position in node units
-  // The four nodes around x, shifted inwards at the ends of the table.
-  const int first = std::clamp(static_cast<int>(x) - 1, 0, kNodes - 4);
-  const double t = x - first;  // in [0, 3]
-  const double* v = &log_pitch_[first];
-  // Lagrange basis on nodes 0, 1, 2, 3.
-  const double l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
-  const double l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
-  const double l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
-  const double l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
-  if (slope && log_beta > u0_) {
-    // Derivatives of the basis in t, divided by h for d/d ln(beta).
-    const double d0 = -((t - 2.0) * (t - 3.0) + (t - 1.0) * (t - 3.0) + (t - 1.0) * (t - 2.0)) / 6.0;
-    const double d1 = ((t - 2.0) * (t - 3.0) + t * (t - 3.0) + t * (t - 2.0)) / 2.0;
-    const double d2 = -((t - 1.0) * (t - 3.0) + t * (t - 3.0) + t * (t - 1.0)) / 2.0;
-    const double d3 = ((t - 1.0) * (t - 2.0) + t * (t - 2.0) + t * (t - 1.0)) / 6.0;
-    *slope = (d0 * v[0] + d1 * v[1] + d2 * v[2] + d3 * v[3]) / h_;
-  }
-  return l0 * v[0] + l1 * v[1] + l2 * v[2] + l3 * v[3];
+  if (!slope || log_beta <= u0_) return detail::cubic_lagrange(log_pitch_.data(), kNodes, x);
+  double slope_in_nodes;
+  const double value = detail::cubic_lagrange(log_pitch_.data(), kNodes, x, &slope_in_nodes);
+  *slope = slope_in_nodes / h_;  // d/d ln(beta)
+  return value;
 }
 
 }  // namespace softfinger::models
