@@ -1,4 +1,4 @@
-// `softfinger limit-surface --shape S --k K [--beta B] [--axis x|y] [--cor D ...]
+// `softfinger limit-surface --shape S --k K [--beta B | --aspect B_OVER_A] [--axis x|y] [--cor D ...]
 //  [--points N] [--format csv|json]`: points of the friction limit surface by numerical
 // integration next to the elliptical approximation (docs/model.md sections 4 and 5).
 #include <CLI/CLI.hpp>
@@ -25,6 +25,7 @@ struct LimitSurfaceOptions {
   std::string shape;
   double k = 0.0;
   std::optional<double> beta;
+  std::optional<double> aspect;  // --shape ellipse only
   std::string axis = "x";
   std::vector<double> cor;
   int points = kDefaultCurvePoints;
@@ -33,8 +34,8 @@ struct LimitSurfaceOptions {
 
 void run_limit_surface(const LimitSurfaceOptions& options, bool points_given) {
   using namespace softfinger;
-  const auto patch = sim::PatchSpec::from_options(sim::parse_shape_option(options.shape, "--shape"),
-                                                  options.k, options.beta);
+  const auto patch = sim::PatchSpec::from_options(options.shape, "--shape", options.k,
+                                                  options.beta, options.aspect);
   const models::CorAxis axis = sim::parse_axis_option(options.axis, "--axis");
   if (!options.cor.empty() && points_given) {
     throw std::invalid_argument("--points: not with --cor (the points are the given CORs)");
@@ -55,11 +56,13 @@ void setup_limit_surface(CLI::App& parent) {
       "limit-surface",
       "Friction limit surface (f_t/(mu N), m_z/(a mu N)) against COR distance d/a");
   auto options = std::make_shared<LimitSurfaceOptions>();
-  command->add_option("--shape", options->shape, "hemicylinder or hemisphere")->required();
+  command->add_option("--shape", options->shape, "hemicylinder, hemisphere or ellipse")->required();
   command->add_option("--k", options->k, "Pressure shape factor, 0.1 <= k <= inf")->required();
   command->add_option("--beta", options->beta,
                       "Aspect ratio l / a of the rectangular patch (hemicylinder; default 1)");
-  command->add_option("--axis", options->axis, "COR along x (the cylinder axis) or y (across it)")
+  command->add_option("--aspect", options->aspect,
+                      "Aspect ratio b / a of the elliptical patch, 0 < b/a <= 1 (ellipse; required)");
+  command->add_option("--axis", options->axis, "COR along x (the cylinder axis, the ellipse's major axis) or y (across it)")
       ->capture_default_str();
   command->add_option("--cor", options->cor,
                       "COR distances d/a (>= 0, inf for translation); one point each");

@@ -128,6 +128,25 @@ const std::vector<BadInput> kBadInputs{
     // an aspect ratio outside the integrated range, named as the option
     {"pitch_huge_beta", {"pitch", "--shape", "hemicylinder", "--k", "2", "--beta", "1e4"}, "--beta"},
     {"limit_surface_tiny_beta", {"limit-surface", "--shape", "hemicylinder", "--k", "2", "--beta", "1e-4"}, "--beta"},
+    // the elliptical patch's aspect b/a: required, in (0, 1], and for the ellipse only
+    {"pitch_ellipse_aspect_missing", {"pitch", "--shape", "ellipse", "--k", "2"}, "--aspect"},
+    {"pitch_ellipse_aspect_zero", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect", "0"}, "--aspect"},
+    {"pitch_ellipse_aspect_negative", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect=-0.5"}, "--aspect"},
+    {"pitch_ellipse_aspect_above_one", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect", "1.5"}, "--aspect"},
+    {"pitch_ellipse_aspect_nan", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect", "nan"}, "--aspect"},
+    {"pitch_ellipse_aspect_not_a_number", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect", "half"}, "--aspect"},
+    {"pitch_ellipse_aspect_value_missing", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect"}, "--aspect"},
+    {"pitch_ellipse_k_zero", {"pitch", "--shape", "ellipse", "--k", "0", "--aspect", "0.5"}, "--k"},
+    {"pitch_ellipse_with_beta", {"pitch", "--shape", "ellipse", "--k", "2", "--aspect", "0.5", "--beta", "2"}, "--beta"},
+    {"pitch_aspect_for_hemicylinder", {"pitch", "--shape", "hemicylinder", "--k", "2", "--aspect", "0.5"}, "--aspect"},
+    {"pitch_aspect_for_hemisphere", {"pitch", "--shape", "hemisphere", "--k", "2", "--aspect", "0.5"}, "--aspect"},
+    {"limit_surface_ellipse_aspect_missing", {"limit-surface", "--shape", "ellipse", "--k", "2"}, "--aspect"},
+    {"limit_surface_ellipse_aspect_above_one",
+     {"limit-surface", "--shape", "ellipse", "--k", "2", "--aspect", "2"},
+     "--aspect"},
+    {"limit_surface_aspect_for_hemisphere",
+     {"limit-surface", "--shape", "hemisphere", "--k", "2", "--aspect", "0.5"},
+     "--aspect"},
     // a friction coefficient beyond any material (0 <= mu <= 10)
     {"pinch_huge_mu", {"pinch", "--fingertip", "hemisphere", "--mu", "1e9"}, "--mu"},
     {"simulate_huge_mu", {"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--mu", "11"}, "--mu"},
@@ -171,7 +190,7 @@ TEST(Help, SubcommandHelpListsItsOptions) {
   const auto result = run_softfinger({"limit-surface", "--help"});
   EXPECT_EQ(result.exit_code, 0);
   for (const char* option :
-       {"--shape", "--k", "--beta", "--axis", "--cor", "--points", "--format"}) {
+       {"--shape", "--k", "--beta", "--aspect", "--axis", "--cor", "--points", "--format"}) {
     EXPECT_NE(result.out.find(option), std::string::npos) << option << " missing from help";
   }
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/cli_runner.hpp"
+#include "softfinger/models/elliptical_patch.hpp"
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/sim/cli_format.hpp"
 
@@ -137,6 +138,42 @@ TEST(CliLimitSurface, CsvAndJsonCarryTheSameNumbers) {
     EXPECT_EQ(std::stod(rows[i + 1][1]), j["points"][i]["ft"].get<double>());
     EXPECT_EQ(std::stod(rows[i + 1][2]), j["points"][i]["mz"].get<double>());
   }
+}
+
+TEST(CliLimitSurface, EllipsePointsEqualTheLibrarysAlongBothAxes) {
+  const models::EllipticalLimitSurface surface(2.0, 0.5);
+  for (const char* axis_name : {"x", "y"}) {
+    const json j = limit_surface_json({"--shape", "ellipse", "--k", "2", "--aspect", "0.5",
+                                       "--axis", axis_name, "--cor", "0", "0.3", "inf"});
+    EXPECT_EQ(j.at("shape"), "ellipse");
+    EXPECT_EQ(j.at("aspect").get<double>(), 0.5);
+    EXPECT_TRUE(j.at("beta").is_null());
+    const models::CorAxis axis = axis_name[0] == 'x' ? models::CorAxis::x : models::CorAxis::y;
+    const std::vector<double> distances{0, 0.3, INFINITY};
+    ASSERT_EQ(j.at("points").size(), distances.size());
+    for (std::size_t i = 0; i < distances.size(); ++i) {
+      const auto expected = surface.point(axis, distances[i]);
+      EXPECT_NEAR(j["points"][i].at("ft").get<double>(), expected.ft, kSameValue) << axis_name;
+      EXPECT_NEAR(j["points"][i].at("mz").get<double>(), expected.mz, kSameValue) << axis_name;
+    }
+    EXPECT_NEAR(j.at("lambda").get<double>(), surface.pitch(), kSameValue);
+    // Pure translation: the whole friction force, no moment (1e-9: the ends, not the rounding).
+    EXPECT_NEAR(j["points"][2].at("ft").get<double>(), 1.0, 1e-9);
+    EXPECT_NEAR(j["points"][2].at("mz").get<double>(), 0.0, 1e-9);
+  }
+}
+
+TEST(CliLimitSurface, EllipseCsvCurveRunsFromThePitchToTranslation) {
+  const auto result = run_softfinger(
+      {"limit-surface", "--shape", "ellipse", "--k", "2", "--aspect", "0.3", "--points", "5"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto rows = csv_rows(result.out);
+  ASSERT_EQ(rows.size(), 1u + 5u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"d", "ft", "mz", "mz_ellipse"}));
+  EXPECT_EQ(rows[1][0], "0");
+  EXPECT_NEAR(std::stod(rows[1][2]), models::ellipse_pitch(2.0, 0.3), kSameValue);
+  EXPECT_EQ(rows.back()[0], "inf");
+  EXPECT_NEAR(std::stod(rows.back()[1]), 1.0, 1e-9);
 }
 
 TEST(CliLimitSurface, JsonIsDeterministic) {

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "sim/cli_runner.hpp"
+#include "softfinger/models/elliptical_patch.hpp"
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/models/pressure_profile.hpp"
 #include "softfinger/sim/cli_format.hpp"
@@ -88,6 +89,39 @@ TEST(CliPitch, TextOutputNamesLambda) {
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("lambda"), std::string::npos) << result.out;
   EXPECT_NE(result.out.find(softfinger::sim::exact_number(models::rectangle_pitch(2.0, 1.0))),
+            std::string::npos)
+      << result.out;
+}
+
+TEST(CliPitch, EllipseJsonAddsTheAspectAndHasBetaNull) {
+  const json j = pitch_json({"--shape", "ellipse", "--k", "2", "--aspect", "0.63"});
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.size(), 6u) << j.dump();
+  EXPECT_EQ(j.at("shape"), "ellipse");
+  EXPECT_TRUE(j.at("beta").is_null());
+  EXPECT_EQ(j.at("aspect").get<double>(), 0.63);
+  EXPECT_NEAR(j.at("lambda").get<double>(), models::ellipse_pitch(2.0, 0.63), kSameValue);
+  EXPECT_NEAR(j.at("Ck").get<double>(), models::ellipse_pressure_coefficient(2.0), kSameValue);
+  // The closed form of docs/model.md section 8, (3 pi / 16) (2/pi) E(m = 1 - 0.63^2); the
+  // library converges to 1e-10 relative.
+  const double closed = 3.0 * std::numbers::pi / 16.0 * 2.0 / std::numbers::pi *
+                        std::comp_ellint_2(std::sqrt(1.0 - 0.63 * 0.63));
+  EXPECT_NEAR(j.at("lambda").get<double>(), closed, 1e-9);
+}
+
+TEST(CliPitch, EllipseOfAspectOneIsTheDisc) {
+  const json ellipse = pitch_json({"--shape", "ellipse", "--k", "4", "--aspect", "1"});
+  const json disc = pitch_json({"--shape", "hemisphere", "--k", "4"});
+  EXPECT_NEAR(ellipse.at("lambda").get<double>(), disc.at("lambda").get<double>(), 1e-14);
+  EXPECT_FALSE(disc.contains("aspect")) << "the disc's JSON is unchanged";
+}
+
+TEST(CliPitch, EllipseTextNamesTheAspect) {
+  const auto result = run_softfinger({"pitch", "--shape", "ellipse", "--k", "2", "--aspect", "0.5"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("shape   ellipse"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("aspect  0.5"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find(softfinger::sim::exact_number(models::ellipse_pitch(2.0, 0.5))),
             std::string::npos)
       << result.out;
 }

@@ -36,9 +36,10 @@ struct EllipticalPressure {
 
 // The limit surface of an elliptical patch by converged numerical integration over the ellipse
 // (docs/model.md sections 4 and 5). In the coordinates (rho, phi) above, the inner integral over
-// phi is split at the angles where the sliding speed is least (where the COR's near-singularity
-// is) and the outer one over rho at the COR's own rho; both by tanh-sinh quadrature, so the
-// COR may be anywhere in the plane, inside the patch or out.
+// phi is split at the angles where the sliding speed is stationary (its minima are where the
+// COR's near-singularity is) and the outer one over rho at the COR's own rho and where the
+// rho-ellipse touches the line x = c_x; both by tanh-sinh quadrature, so the COR may be anywhere
+// in the plane, inside the patch or out.
 class EllipticalLimitSurface {
  public:
   // Throws std::invalid_argument naming k or the aspect when out of range (k in [0.1, inf],
