@@ -18,6 +18,7 @@ add_library(softfinger_plugin
   src/patch_block.cpp
   src/support_chain.cpp
   src/grasp_block.cpp
+  src/object_surface.cpp
   src/soft_finger_solver.cpp)
 add_library(softfinger::plugin ALIAS softfinger_plugin)
 set_target_properties(softfinger_plugin PROPERTIES EXPORT_NAME plugin OUTPUT_NAME softfinger_plugin)

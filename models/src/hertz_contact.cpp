@@ -21,14 +21,17 @@ constexpr double kPi = std::numbers::pi;
   throw std::invalid_argument(message.str());
 }
 
-// A principal radius: > 0, or infinite for a straight direction (NaN compares false).
-void require_radius(double radius, std::string_view what) {
-  if (!(radius > 0.0)) refuse(what, "must be > 0 (infinity for a straight direction)", radius);
+// A principal radius: > 0, or infinite for a straight direction (NaN compares false). The name
+// is built only for the message: the solver calls this every step it solves a curved contact.
+void require_radius(double radius, std::string_view surface, std::string_view direction) {
+  if (!(radius > 0.0))
+    refuse(std::string(surface) + "." + std::string(direction), "must be > 0 (infinity for a straight direction)",
+           radius);
 }
 
-void require_radii(const PrincipalRadii& radii, const std::string& surface) {
-  require_radius(radii.along, surface + ".along");
-  require_radius(radii.across, surface + ".across");
+void require_radii(const PrincipalRadii& radii, std::string_view surface) {
+  require_radius(radii.along, surface, "along");
+  require_radius(radii.across, surface, "across");
 }
 
 // Curvature 1/R; a straight direction (R = infinity) gives exactly 0.
@@ -190,9 +193,28 @@ double hertz_axis_ratio(double curvature_ratio) {
     hi = std::min(1.0, 4.0 * hi);
   }
   // ratio(lo) >= target >= ratio(hi); hi = 1 is never evaluated (ratio 1 there by the limit).
+  // The root of g(k) = ln(ratio(k) / target), falling through 0 in [lo, hi], by the Illinois
+  // variant of regula falsi: the bracket is kept, and halving the weight of an end that stays
+  // put keeps the convergence superlinear (about 10 evaluations instead of bisection's 50; the
+  // solver solves this every step a curved contact moves).
+  const double log_target = std::log(curvature_ratio);
+  const auto g = [&](double k) { return std::log(curvature_ratio_of(k)) - log_target; };
+  double g_lo = g(lo), g_hi = hi < 1.0 ? g(hi) : -log_target;
+  int kept = 0;  // +1: lo moved last, -1: hi moved last
   for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (curvature_ratio_of(mid) > curvature_ratio ? lo : hi) = mid;
+    double k = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+    if (!(k > lo && k < hi)) k = 0.5 * (lo + hi);
+    const double g_k = g(k);
+    if (g_k == 0.0) return k;
+    if (g_k > 0.0) {
+      lo = k, g_lo = g_k;
+      if (kept == 1) g_hi *= 0.5;
+      kept = 1;
+    } else {
+      hi = k, g_hi = g_k;
+      if (kept == -1) g_lo *= 0.5;
+      kept = -1;
+    }
   }
   return 0.5 * (lo + hi);
 }

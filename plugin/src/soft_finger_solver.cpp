@@ -1,5 +1,7 @@
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
+#include "object_surface.hpp"
+
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 
@@ -21,6 +23,15 @@ namespace {
 // L tilt > delta; delta ~ a^2 / R is of order 0.1 mm here, over L = 20 mm: about 0.3 degrees,
 // and 1 degree leaves room for the solver's own jitter.
 constexpr double kFlatTilt = 1.0 * 3.14159265358979323846 / 180.0;
+// cos(10 deg): how far Bullet's normal may be from a curved object's own for the latter to be the
+// patch's (further, the contact is not where the shape's geometry says, and Bullet's is kept).
+constexpr double kCurvedNormalCos = 0.98480775301220806;
+
+// The report's reading is the internal one (object_surface.hpp), value for value.
+static_assert(int(ObjectSurfaceReading::flat) == int(detail::SurfaceReading::flat) &&
+              int(ObjectSurfaceReading::curved) == int(detail::SurfaceReading::curved) &&
+              int(ObjectSurfaceReading::edge) == int(detail::SurfaceReading::edge) &&
+              int(ObjectSurfaceReading::unread) == int(detail::SurfaceReading::unread));
 
 // The broadphase's id of a body in the world (-1 without a proxy). With Bullet's default
 // btDbvtBroadphase ids are never reused, so a body deleted and another built at the same address
@@ -237,6 +248,7 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
       Patch& patch = patch_for(tip_is_body0 ? tip0 : tip1, tip, object, sb_tip, sb_object);
       const auto* cp =
           static_cast<const btManifoldPoint*>(m_tmpSolverContactConstraintPool[row].m_originalContactPoint);
+      if (patch.row_count == 0) patch.object_child = tip_is_body0 ? cp->m_index1 : cp->m_index0;
       patch.rows[patch.row_count] = row;
       patch.points[patch.row_count] = (cp->getPositionWorldOnA() + cp->getPositionWorldOnB()) * btScalar(0.5);
       patch.distances[patch.row_count] = double(cp->getDistance());
@@ -453,6 +465,13 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   btVector3 n = patch.normal_sum;
   if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
   n.normalize();
+  // The object's surface there; a curved one's own normal, where Bullet's is within 10 degrees
+  // of it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side).
+  const detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
+                                              ? detail::read_object_surface(*patch.object, patch.object_child, centroid)
+                                              : detail::ObjectSurfaceAt{};
+  if (surface.reading == detail::SurfaceReading::curved && double(surface.normal.dot(n)) > kCurvedNormalCos)
+    n = surface.normal;
   btVector3 t1, t2;
   bool have_axis = false;
   if (tip.cylinder) {
@@ -473,7 +492,9 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     hi2 = std::max(hi2, double(d.dot(t2)));
   }
   btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
-  const bool flat_cylinder = tip.cylinder && have_axis &&
+  prepare_patch_size(patch, surface, t1, t2, info.m_timeStep);
+  // A hemicylinder crossing a curved object touches it at the crossing, not along its length.
+  const bool flat_cylinder = patch.size.shape == models::PatchShape::rectangle && tip.cylinder && have_axis &&
                              std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
                                  std::sin(kFlatTilt);
   if (flat_cylinder) {
@@ -547,7 +568,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
     // The torsion limit's linearisation stays valid across steps for the same l while N moves
     // by less than 1e-3 (the rule in torsion_per_impulse).
-    if (w.log_half_length == patch.log_half_length) {
+    if (w.log_half_length == patch.log_half_length && w.size == patch.size) {
       patch.cached_impulse = w.cached_impulse;
       patch.cached_torsion = w.cached_torsion;
       patch.cached_exponent = w.cached_exponent;
@@ -709,6 +730,66 @@ void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3
   if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, warm);
 }
 
+// The previous step's size law of the same pair, if it was computed for the same surface within
+// 1e-5 rad of crossing angle and 1 % of load (the law itself holds at any load; only a
+// hemicylinder's switch between ellipse and line contact moves with it): Hertz's ellipse costs
+// about a microsecond a patch, a fifth of a pinch step, and a held object's geometry does not move.
+bool SoftFingerSolver::reuse_patch_size(Patch& patch, const models::ObjectSurface& object, double load) const {
+  for (const WarmStart& w : warm_previous_) {
+    if (w.fingertip != patch.fingertip_object || w.object != patch.object || !(w.size_load > 0.0)) continue;
+    const bool same = w.size_surface.radii.along == object.radii.along &&
+                      w.size_surface.radii.across == object.radii.across &&
+                      std::abs(w.size_surface.crossing_angle - object.crossing_angle) <= 1e-5 &&
+                      std::abs(load / w.size_load - 1.0) <= 0.01;
+    if (!same) return false;
+    patch.size = w.size;
+    patch.size_surface = w.size_surface;
+    patch.size_load = w.size_load;
+    return true;
+  }
+  return false;
+}
+
+// The object's surface under the patch and, from it, the patch's shape and size law
+// (docs/model.md section 8): the fingertip's own on a flat face, else the Hertz contact of both
+// curvatures. The Hertz shape does not depend on N but for a hemicylinder's switch between an
+// ellipse and a line contact; it is read at the normal impulse the rows were warm started with
+// (1 N without one), and its size law a = c N^gamma holds for any N of the step.
+void SoftFingerSolver::prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
+                                          const btVector3& t2, double dt) {
+  patch.object_surface = static_cast<ObjectSurfaceReading>(surface.reading);
+  patch.size = patch.law->flat_patch();
+  patch.size_load = 0.0;
+  patch.major_axis = btVector3(0, 0, 0);
+  patch.surface = patch.law->integrated_surface();
+  if (surface.reading != detail::SurfaceReading::curved) return;
+  models::ObjectSurface object;
+  object.radii = surface.radii;
+  // alpha, from the fingertip's reference direction t1 (a hemicylinder's axis) to the object's.
+  if (surface.axis.length2() > btScalar(0))
+    object.crossing_angle = std::atan2(double(surface.axis.dot(t2)), double(surface.axis.dot(t1)));
+  const double impulse = normal_impulse(patch);
+  const double load = impulse > 0.0 ? impulse / dt : 1.0;
+  if (!reuse_patch_size(patch, object, load)) {
+    try {
+      patch.size = patch.law->patch_on(object, load);
+    } catch (const std::invalid_argument&) {  // a radius Bullet gave that Hertz cannot take
+      patch.object_surface = ObjectSurfaceReading::unread;
+      patch.size = patch.law->flat_patch();
+      return;
+    }
+    patch.size_surface = object;
+    patch.size_load = load;
+  }
+  if (patch.size.shape == models::PatchShape::ellipse) {
+    const double angle = patch.size.major_axis_angle;
+    patch.major_axis = t1 * btScalar(std::cos(angle)) + t2 * btScalar(std::sin(angle));
+  }
+  // The integrated surfaces are the rectangle's and the disc's; an ellipse, or a hemicylinder's
+  // disc, is held by the ellipse of Eq. 19.
+  if (patch.size.shape != patch.law->flat_patch().shape) patch.surface = nullptr;
+}
+
 double SoftFingerSolver::normal_impulse(const Patch& patch) const {
   double sum = 0.0;
   for (int i = 0; i < patch.row_count; ++i)
@@ -729,7 +810,7 @@ double SoftFingerSolver::torsion_per_impulse(Patch& patch, double impulse, doubl
   // ln(beta) is kept with it: within |dN / N| <= 1e-3 it moves by at most gamma 1e-3, and the
   // integrated surface's shape by far less than its table's error.
   const double log_pitch_a = patch.law->log_pitch_times_half_width(
-      std::log(impulse / dt), patch.log_half_length, &patch.cached_exponent, &patch.cached_log_beta);
+      std::log(impulse / dt), patch.log_half_length, patch.size, &patch.cached_exponent, &patch.cached_log_beta);
   patch.cached_impulse = impulse;
   patch.cached_torsion = std::exp(log_pitch_a) * patch.mu;
   return patch.cached_torsion;
@@ -745,8 +826,9 @@ SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt)
   Limits l{};
   const double impulse = normal_impulse(patch);
   l.normal_impulse = impulse > 0.0 ? impulse : 0.0;
-  const models::PatchLimits p = patch.law->patch(l.normal_impulse / dt, patch.half_length);
+  const models::PatchLimits p = patch.law->patch(l.normal_impulse / dt, patch.half_length, patch.size);
   l.half_width = p.half_width;
+  l.semi_minor = p.semi_minor;
   l.beta = p.beta;
   l.log_beta = p.log_beta;
   l.pitch = p.pitch;
@@ -889,9 +971,14 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     r.tangent1 = to_bullet(f.tangent1);
     r.normal_force = l.normal_impulse / dt;
     r.half_width = l.half_width;
-    r.half_length = patch.half_length;
+    const bool rectangle = patch.size.shape == models::PatchShape::rectangle;
+    r.half_length = rectangle ? patch.half_length : 0.0;
     r.beta = l.beta;
     r.pitch = l.pitch;
+    r.shape = patch.size.shape;
+    r.semi_minor = l.semi_minor;
+    r.major_axis = patch.major_axis;
+    r.object_surface = patch.object_surface;
     r.force_limit = l.force_limit / dt;
     r.moment_limit = l.moment_limit / dt;
     r.friction_force = to_bullet((p.x() * f.tangent1 + p.y() * f.tangent2) / dt);
@@ -905,13 +992,18 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     const double radius = fingertips_[patch.fingertip].description.radius;
     double deepest = 0.0;
     for (int i = 0; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
-    r.outside_model = l.half_width > radius / 2.0 || -deepest > radius / 5.0;
+    // An ellipse's extent against R is its minor semi-axis: across the fingertip's curvature
+    // (its major one runs along the weaker relative curvature, a hemicylinder's axis).
+    const double width = patch.size.shape == models::PatchShape::ellipse ? l.semi_minor : l.half_width;
+    r.outside_model = width > radius / 2.0 || -deepest > radius / 5.0 ||
+                      patch.object_surface == ObjectSurfaceReading::edge ||
+                      patch.object_surface == ObjectSurfaceReading::unread;
     reports_.push_back(r);
     if (native) continue;
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
                           patch.cached_impulse, patch.cached_torsion, patch.cached_exponent, patch.cached_log_beta,
-                          patch.log_half_length});
+                          patch.log_half_length, patch.size, patch.size_surface, patch.size_load});
   }
   patches_.clear();
   grasps_.clear();

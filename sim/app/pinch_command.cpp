@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -32,7 +33,27 @@ struct PinchCommandOptions {
   std::string friction = "soft";
   std::string limit_surface = "ellipse";
   std::string format = "text";
+  std::string object = "box";
+  double object_radius = 0.02;
+  double object_axis = 90.0;
+  bool object_radius_given = false, object_axis_given = false;
 };
+
+softfinger::sim::PinchObject parse_object(const std::string& name) {
+  if (name == "box") return softfinger::sim::PinchObject::box;
+  if (name == "sphere") return softfinger::sim::PinchObject::sphere;
+  if (name == "cylinder") return softfinger::sim::PinchObject::cylinder;
+  throw std::invalid_argument("--object: unknown object '" + name + "' (expected box, sphere or cylinder)");
+}
+
+std::string_view object_name(softfinger::sim::PinchObject object) {
+  switch (object) {
+    case softfinger::sim::PinchObject::box: return "box";
+    case softfinger::sim::PinchObject::sphere: return "sphere";
+    case softfinger::sim::PinchObject::cylinder: return "cylinder";
+  }
+  return "?";
+}
 
 softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
   using namespace softfinger;
@@ -48,6 +69,17 @@ softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
   if (!std::isfinite(o.load_azimuth))
     throw std::invalid_argument("--load-azimuth: must be a finite number of degrees (got " +
                                 sim::exact_number(o.load_azimuth) + ")");
+  scene.object = parse_object(o.object);
+  if (o.object_radius_given && scene.object == sim::PinchObject::box)
+    throw std::invalid_argument("--object-radius: only with --object sphere or cylinder (got box)");
+  if (o.object_axis_given && scene.object != sim::PinchObject::cylinder)
+    throw std::invalid_argument("--object-axis: only with --object cylinder (got " + o.object + ")");
+  models::require_positive(o.object_radius, "--object-radius");
+  if (!std::isfinite(o.object_axis))
+    throw std::invalid_argument("--object-axis: must be a finite number of degrees (got " +
+                                sim::exact_number(o.object_axis) + ")");
+  scene.object_radius = o.object_radius;
+  scene.object_axis_deg = o.object_axis;
   scene.fingertip.mu = o.mu;
   scene.fingertip.k = o.k;
   scene.fingertip.limit_surface = models::parse_limit_surface(o.limit_surface);
@@ -88,6 +120,12 @@ nlohmann::json to_json(const softfinger::sim::PinchResult& r) {
   out["a"] = json_number(r.capacity.half_width);
   out["beta"] = json_number(r.capacity.beta);
   out["lambda"] = json_number(r.capacity.pitch);
+  out["object"] = std::string(object_name(r.scene.object));
+  if (r.scene.object != softfinger::sim::PinchObject::box) out["object_radius"] = json_number(r.scene.object_radius);
+  if (r.scene.object == softfinger::sim::PinchObject::cylinder)
+    out["object_axis_deg"] = json_number(r.scene.object_axis_deg);
+  out["patch_shape"] = std::string(softfinger::models::to_string(r.capacity.shape));
+  out["b"] = json_number(r.capacity.semi_minor);
   out["force_capacity"] = json_number(r.capacity.force);
   out["torque_capacity"] = json_number(r.capacity.torque);
   out["load_angle_deg"] = json_number(r.scene.load_angle_deg);
@@ -114,7 +152,15 @@ std::string to_text(const softfinger::sim::PinchResult& r) {
   line("fingertip", std::string(softfinger::models::to_string(r.scene.fingertip.shape)));
   line("friction", r.scene.friction == softfinger::sim::PinchFriction::native ? "native" : "soft");
   line("grip force (N)", exact_number(r.scene.grip_force));
+  line("object", std::string(object_name(r.scene.object)) +
+                     (r.scene.object == softfinger::sim::PinchObject::box ? ""
+                                                                          : ", radius " + exact_number(r.scene.object_radius) + " m") +
+                     (r.scene.object == softfinger::sim::PinchObject::cylinder
+                          ? ", axis " + exact_number(r.scene.object_axis_deg) + " deg from the hemicylinder's"
+                          : ""));
+  line("patch", std::string(softfinger::models::to_string(r.capacity.shape)));
   line("a (m)", exact_number(r.capacity.half_width));
+  if (r.capacity.shape == softfinger::models::PatchShape::ellipse) line("b (m)", exact_number(r.capacity.semi_minor));
   line("beta", exact_number(r.capacity.beta));
   line("lambda", exact_number(r.capacity.pitch));
   line("force capacity (N)", exact_number(r.capacity.force));
@@ -140,7 +186,7 @@ void run(const PinchCommandOptions& options) {
 
 void setup_pinch(CLI::App& parent) {
   auto* command = parent.add_subcommand(
-      "pinch", "Box pinched between two fingertips: slip onset, creep and sliding direction");
+      "pinch", "Box (or sphere, cylinder) pinched between two fingertips: slip onset, creep and sliding direction");
   auto options = std::make_shared<PinchCommandOptions>();
   command->add_option("--fingertip", options->fingertip, "hemicylinder or hemisphere")->required();
   command->add_option("--grip-force", options->grip_force, "Grip force N per fingertip (N, > 0, up to the force at which a reaches R/2)")
@@ -155,10 +201,24 @@ void setup_pinch(CLI::App& parent) {
                       "Direction alpha of the tangential load in the contact plane, from across the "
                       "hemicylinder's axis towards along it (deg)")
       ->capture_default_str();
+  command->add_option("--object", options->object,
+                      "What is pinched: box (flat faces), sphere or cylinder (the patch from both curvatures)")
+      ->capture_default_str();
+  CLI::Option* radius = command->add_option("--object-radius", options->object_radius,
+                                            "The sphere's or the cylinder's radius (m, > 0)");
+  radius->capture_default_str();
+  CLI::Option* axis = command->add_option("--object-axis", options->object_axis,
+                      "The cylinder's axis in the contact plane, from the hemicylinder's axis (deg): 0 along, 90 "
+                      "crossed");
+  axis->capture_default_str();
   softfinger::app::add_friction_option(*command, options->friction, "Bullet's");
   softfinger::app::add_limit_surface_option(*command, options->limit_surface);
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});
-  softfinger::app::on_run(*command, [options] { run(*options); });
+  softfinger::app::on_run(*command, [options, radius, axis] {
+    options->object_radius_given = radius->count() > 0;
+    options->object_axis_given = axis->count() > 0;
+    run(*options);
+  });
 }
 
 const softfinger::app::CommandRegistration registration{"pinch", setup_pinch};

@@ -7,6 +7,11 @@
 // coupling's path (support chain and grasp block), as in a gripper.
 // pinch_step/soft_integrated*: the fingertips on the integrated limit surface; *_sliding: the box
 // kept sliding (spinning), so that every friction block is projected every iteration.
+// pinch_step/crossed_*: a capsule of 20 mm radius (its side a cylinder) crossing the fingertips
+// at 90 degrees instead of the box, its patches elliptical Hertz contacts (from_contact) or, in
+// the same run, the fingertip's flat-face patches (flat_face): what reading the object's
+// curvature and solving Hertz costs a step. *_sliding spins the capsule about the grip axis, so
+// that the crossing angle changes and the contact is solved again every step.
 //
 // The scene is the one of sim/pinch_scene.hpp rebuilt here with Bullet and the plugin only (the
 // benchmark links softfinger::plugin, not softfinger::sim): a 40 mm, 0.1 kg box squeezed with 5 N
@@ -58,6 +63,7 @@ struct BenchScene {
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   btBoxShape box_shape{btVector3(0.02f, 0.02f, 0.02f)};
+  btCapsuleShapeZ capsule_shape{0.02f, 0.06f};  // along z, across the fingertips' axis y
   btCapsuleShape tip_shape{0.01f, 0.02f};
   btDefaultMotionState states[5];
   std::unique_ptr<btRigidBody> box, tips[2], fingers[2];
@@ -67,7 +73,8 @@ struct BenchScene {
   double force = 0, torque = 0;
   double sliding_spin = 0;  // rad/s about the grip axis, set on the box before every step (sliding)
 
-  BenchScene(bool soft, int iterations, bool jointed = false, bool integrated = false) {
+  BenchScene(bool soft, int iterations, bool jointed = false, bool integrated = false,
+             const plugin::PatchGeometry* crossed = nullptr) {
     plugin::FingertipDescription tip;
     tip.axis = {0, 1, 0};
     if (integrated) tip.limit_surface = models::LimitSurfaceKind::integrated;
@@ -77,6 +84,7 @@ struct BenchScene {
     plugin::SoftFingerSolver* soft_solver = nullptr;
     if (soft) {
       auto s = std::make_unique<plugin::SoftFingerSolver>();
+      if (crossed != nullptr) s->set_patch_geometry(*crossed);
       soft_solver = s.get();
       solver = std::move(s);
     } else {
@@ -87,9 +95,10 @@ struct BenchScene {
     world->setGravity(btVector3(0, 0, 0));
     world->getSolverInfo().m_numIterations = iterations;
     box_shape.setMargin(0.0005f);
+    btCollisionShape& object_shape = crossed != nullptr ? static_cast<btCollisionShape&>(capsule_shape) : box_shape;
     btVector3 inertia;
-    box_shape.calculateLocalInertia(0.1f, inertia);
-    box = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.1f, &states[0], &box_shape, inertia));
+    object_shape.calculateLocalInertia(0.1f, inertia);
+    box = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.1f, &states[0], &object_shape, inertia));
     box->setActivationState(DISABLE_DEACTIVATION);
     box->setFriction(1);
     world->addRigidBody(box.get());
@@ -196,6 +205,13 @@ void pinch_sliding(benchmark::State& state, bool integrated) {
   state.counters["box_spin_rad_s"] = double(scene.box->getAngularVelocity().x());  // still sliding
 }
 
+// The capsule crossing the fingertips, its patches from the contact or flat-face (see the top).
+void crossed(benchmark::State& state, plugin::PatchGeometry geometry, double spin) {
+  BenchScene scene(true, int(state.range(0)), false, false, &geometry);
+  scene.sliding_spin = spin;
+  run_steps(state, scene);
+}
+
 void soft(benchmark::State& state) { pinch_step(state, true); }
 void native(benchmark::State& state) { pinch_step(state, false); }
 
@@ -214,5 +230,12 @@ BENCHMARK(soft_integrated)->Name("pinch_step/soft_integrated")->Arg(10);
 BENCHMARK(jointed_native)->Name("pinch_step/jointed_native")->Arg(10);
 BENCHMARK(soft_sliding)->Name("pinch_step/soft_sliding")->Arg(10);
 BENCHMARK(soft_integrated_sliding)->Name("pinch_step/soft_integrated_sliding")->Arg(10);
+BENCHMARK_CAPTURE(crossed, from_contact, plugin::PatchGeometry::from_contact, 0.0)
+    ->Name("pinch_step/crossed_from_contact")->Arg(10);
+BENCHMARK_CAPTURE(crossed, flat_face, plugin::PatchGeometry::flat_face, 0.0)->Name("pinch_step/crossed_flat_face")->Arg(10);
+BENCHMARK_CAPTURE(crossed, from_contact_sliding, plugin::PatchGeometry::from_contact, 5.0)
+    ->Name("pinch_step/crossed_from_contact_sliding")->Arg(10);
+BENCHMARK_CAPTURE(crossed, flat_face_sliding, plugin::PatchGeometry::flat_face, 5.0)
+    ->Name("pinch_step/crossed_flat_face_sliding")->Arg(10);
 
 }  // namespace

@@ -67,6 +67,23 @@ TEST(PinchCommand, IntegratedSurfaceIsAnOptionWithItsOwnPrediction) {
   EXPECT_EQ(e["predicted_load_fraction"], 1.0);
 }
 
+// A curved object: the patch from both curvatures, named in the report, and the onset at it.
+TEST(PinchCommand, CylinderCrossingAHemicylinderIsAnEllipse) {
+  const CommandRun r =
+      run("--fingertip hemicylinder --object cylinder --object-radius 0.02 --object-axis 90 --load-angle 90 --format json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["object"], "cylinder");
+  EXPECT_EQ(j["object_radius"], 0.02);
+  EXPECT_EQ(j["object_axis_deg"], 90.0);
+  EXPECT_EQ(j["patch_shape"], "ellipse");
+  EXPECT_LT(j["b"].get<double>(), j["a"].get<double>());
+  EXPECT_NEAR(j["slip_load_fraction"].get<double>(), 1.0, 0.005);
+  const CommandRun box = run("--fingertip hemicylinder --format json");
+  ASSERT_EQ(box.code, 0) << box.err;
+  EXPECT_EQ(nlohmann::json::parse(box.out)["patch_shape"], "rectangle");
+}
+
 TEST(PinchCommand, SameInputsGiveIdenticalJson) {
   const std::string args = "--fingertip hemicylinder --load-angle 60 --format json";
   const CommandRun a = run(args), b = run(args);
@@ -86,7 +103,12 @@ TEST(PinchCommand, BadInputExitsWithCodeTwoAndOneLine) {
                                    std::string("--fingertip hemisphere --friction sticky"),
                                    std::string("--fingertip hemisphere --limit-surface polygon"),
                                    std::string("--fingertip hemisphere --load-azimuth nan"),
-                                   std::string("--fingertip hemisphere --grip-force 1e9")}) {
+                                   std::string("--fingertip hemisphere --grip-force 1e9"),
+                                   std::string("--fingertip hemisphere --object cone"),
+                                   std::string("--fingertip hemisphere --object sphere --object-radius 0"),
+                                   std::string("--fingertip hemisphere --object-radius 0.02"),
+                                   std::string("--fingertip hemisphere --object sphere --object-axis 10"),
+                                   std::string("--fingertip hemicylinder --object cylinder --object-axis inf")}) {
     const CommandRun r = run(args);
     EXPECT_EQ(r.code, 2) << args;
     ASSERT_FALSE(r.err.empty()) << args;

@@ -23,6 +23,11 @@ void validate(const PinchSceneOptions& o) {
   models::require_positive(o.grip_force, "grip_force");
   models::require_positive(o.box_mass, "mass");
   models::require_positive(o.box_edge, "box_edge");
+  models::require_positive(o.object_radius, "object_radius");
+  models::require_positive(o.object_length, "object_length");
+  if (!std::isfinite(o.object_axis_deg))
+    throw std::invalid_argument("object_axis_deg: must be a finite number of degrees (got " +
+                                std::to_string(o.object_axis_deg) + ")");
   models::require_positive(o.fingertip_mass, "fingertip_mass");
   models::require_positive(o.time_step, "dt");
   if (!std::isfinite(o.load_azimuth_deg))
@@ -42,24 +47,49 @@ plugin::FingertipDescription scene_fingertip(const PinchSceneOptions& o) {
   return f;
 }
 
+// The object's half extent along the grip axis x: where the fingertips touch it.
+double object_half_extent(const PinchSceneOptions& o) {
+  return o.object == PinchObject::box ? 0.5 * o.box_edge : o.object_radius;
+}
+
+// The patch's shape and size law on the scene's object (rigid): the fingertip's own on the box.
+models::PatchSize object_patch(const models::SoftFingerLaw& law, const PinchSceneOptions& o) {
+  models::ObjectSurface surface;
+  switch (o.object) {
+    case PinchObject::box: return law.flat_patch();
+    case PinchObject::sphere: surface.radii = models::sphere_surface(o.object_radius); break;
+    case PinchObject::cylinder:
+      surface.radii = models::cylinder_surface(o.object_radius);
+      surface.crossing_angle = o.object_axis_deg * kDegree;
+      break;
+  }
+  return law.patch_on(surface, o.grip_force);
+}
+
 }  // namespace
 
 PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   const plugin::FingertipDescription f = scene_fingertip(o);
   // lambda by integration, not the solver's table: the pinch tests check the table too.
   const models::SoftFingerLaw law(f, models::PitchSource::integration);
-  const bool cylinder = law.rectangular();
-  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? 0.5 * f.length : 0.0);
+  const models::PatchSize size = object_patch(law, o);
+  const bool cylinder = size.shape == models::PatchShape::rectangle;
+  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? 0.5 * f.length : 0.0, size);
   PinchCapacity cap;
-  cap.c = law.contact_size().c;
-  cap.gamma = law.contact_size().gamma;
+  cap.c = std::exp(size.log_c);
+  cap.gamma = size.gamma;
+  if (size == law.flat_patch()) cap.c = law.contact_size().c;  // exactly, as before curved objects
+  cap.shape = size.shape;
   cap.half_width = patch.half_width;
+  cap.semi_minor = patch.semi_minor;
   cap.half_length = cylinder ? patch.half_length : 0.0;
   cap.beta = patch.beta;
   cap.pitch = patch.pitch;
   cap.force = 2.0 * patch.force_limit();
   cap.torque = 2.0 * patch.moment_limit();
-  if (f.limit_surface == models::LimitSurfaceKind::integrated) {
+  // The integrated surfaces are the rectangle's and the disc's, each for its own fingertip; other
+  // patches are held by the ellipse (as in the solver).
+  if (f.limit_surface == models::LimitSurfaceKind::integrated && size.shape == law.flat_patch().shape) {
     // Each patch carries half the load: in the surface's coordinates (x along the cylinder axis,
     // world y; y across it, world z; the moment over lambda) the direction below at s = 1.
     const double theta = o.load_angle_deg * kDegree, alpha = o.load_azimuth_deg * kDegree;
@@ -93,12 +123,26 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   world_->setGravity(btVector3(0, 0, 0));
   world_->getSolverInfo().m_numIterations = options_.solver_iterations;
 
-  const btScalar half = btScalar(0.5 * options_.box_edge);
-  auto box_shape = std::make_unique<btBoxShape>(btVector3(half, half, half));
-  box_shape->setMargin(kMargin);
+  const btScalar half = btScalar(object_half_extent(options_));
+  std::unique_ptr<btCollisionShape> box_shape;
+  btQuaternion object_orientation = btQuaternion::getIdentity();
+  switch (options_.object) {
+    case PinchObject::box: box_shape = std::make_unique<btBoxShape>(btVector3(half, half, half)); break;
+    case PinchObject::sphere: box_shape = std::make_unique<btSphereShape>(half); break;
+    case PinchObject::cylinder:
+      // A capsule, whose side is the cylinder (its caps are far from the fingertips): Bullet's
+      // contact with a btCylinderShape of this size is off by more than the patch (measured: a
+      // sphere 0.5 mm into its side reported 1.2 mm away, the normal tilted by 3 degrees), with a
+      // capsule it is exact. The axis is the capsule's local y, turned about x by the axis angle.
+      box_shape = std::make_unique<btCapsuleShape>(half, btScalar(options_.object_length));
+      object_orientation = btQuaternion(btVector3(1, 0, 0), btScalar(options_.object_axis_deg * kDegree));
+      break;
+  }
+  if (options_.object == PinchObject::box) box_shape->setMargin(kMargin);  // a sphere's and a capsule's is their radius
   btVector3 box_inertia;
   box_shape->calculateLocalInertia(btScalar(options_.box_mass), box_inertia);
-  motion_states_.push_back(std::make_unique<btDefaultMotionState>(btTransform::getIdentity()));
+  motion_states_.push_back(
+      std::make_unique<btDefaultMotionState>(btTransform(object_orientation, btVector3(0, 0, 0))));
   box_ = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
       btScalar(options_.box_mass), motion_states_.back().get(), box_shape.get(), box_inertia));
   box_->setActivationState(DISABLE_DEACTIVATION);

@@ -773,6 +773,10 @@ void ScenarioScene::record_trace() {
       p.utilisation = r->utilisation;
       p.slipping = r->regime == plugin::PatchRegime::slip;
       p.outside_model = r->outside_model;
+      p.shape = r->shape;
+      p.half_width = r->half_width;
+      p.semi_minor = r->semi_minor;
+      p.object_surface = r->object_surface;
       const btVector3 offset =
           r->centre - object_body_->getWorldTransform() * grip_centre_in_object_;
       for (int i = 0; i < 3; ++i) p.centre_offset[i] = double(offset[i]);

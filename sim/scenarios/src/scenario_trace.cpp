@@ -4,12 +4,26 @@
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 #include "softfinger/sim/cli_format.hpp"
 #include "softfinger/sim/scenarios.hpp"
 
 namespace softfinger::sim {
+namespace {
+
+std::string_view object_surface_name(plugin::ObjectSurfaceReading reading) {
+  switch (reading) {
+    case plugin::ObjectSurfaceReading::flat: return "flat";
+    case plugin::ObjectSurfaceReading::curved: return "curved";
+    case plugin::ObjectSurfaceReading::edge: return "edge";
+    case plugin::ObjectSurfaceReading::unread: return "unread";
+  }
+  return "?";
+}
+
+}  // namespace
 
 void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path) {
   ReplacingFile file(path, "--trace");
@@ -23,6 +37,8 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
           << "_dz_m";
     // Added after the first release of the format: new columns go at the end.
     for (const char* side : {"left", "right"}) out << ',' << side << "_outside_model";
+    for (const char* side : {"left", "right"})
+      out << ',' << side << "_patch_shape," << side << "_a_m," << side << "_b_m," << side << "_object_surface";
     out << '\n';
     for (const TraceSample& s : trace) {
       out << exact_number(s.time) << ',' << exact_number(s.grip_force) << ','
@@ -34,6 +50,9 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
             << (p.slipping ? "slip" : "stick") << ',' << exact_number(p.centre_offset[0]) << ','
             << exact_number(p.centre_offset[1]) << ',' << exact_number(p.centre_offset[2]);
       for (const TracePatch& p : s.patches) out << ',' << (p.outside_model ? 1 : 0);
+      for (const TracePatch& p : s.patches)
+        out << ',' << models::to_string(p.shape) << ',' << exact_number(p.half_width) << ','
+            << exact_number(p.semi_minor) << ',' << object_surface_name(p.object_surface);
       out << '\n';
     }
     out.flush();

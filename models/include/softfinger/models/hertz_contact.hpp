@@ -66,7 +66,7 @@ struct RelativeCurvatures {
 RelativeCurvatures relative_curvatures(const HertzGeometry& geometry);
 
 // b/a of the Hertz ellipse whose relative curvatures have the ratio B/A >= 1 (1 gives 1: the
-// disc; kStraight gives 0: the line). Bracketed bisection in b/a, converged to 1e-15 relative.
+// disc; kStraight gives 0: the line). Bracketed regula falsi (Illinois) in b/a, to 1e-15 relative.
 double hertz_axis_ratio(double curvature_ratio);
 
 enum class HertzShape { disc, ellipse, line };

@@ -19,8 +19,11 @@
 // Outside the rectangle's integrated range beta in [1e-3, 1e3] both sources continue the same way:
 // below, lambda(1e-3) (the strip limit); above, lambda(1e3) + (beta - 1e3) / 2 (the long patch,
 // m_z,max -> mu N l / 2).
+#include <string_view>
+
 #include "softfinger/models/contact_size.hpp"
 #include "softfinger/models/fingertip.hpp"
+#include "softfinger/models/hertz_contact.hpp"
 
 namespace softfinger::models {
 
@@ -41,12 +44,35 @@ struct EllipticLimitSurface {
   double moment_at(double tangential_force) const;
 };
 
+// The shape of a patch and its size law (docs/model.md section 8). On a flat face it is the
+// fingertip's own: the rectangle (hemicylinder) or the disc (hemisphere), a = c N^gamma of
+// section 3. On a curved object the Hertz contact decides: a disc, an ellipse, or a rectangle (a
+// line contact) with its own c, and for a hemicylinder crossing a cylinder its own gamma (an
+// ellipse grows as N^(1/3), a line contact as N^(1/2)).
+enum class PatchShape { rectangle, disc, ellipse };
+std::string_view to_string(PatchShape shape);  // "rectangle", "disc", "ellipse"
+
+struct PatchSize {
+  PatchShape shape = PatchShape::disc;
+  // a = exp(log_c) N^gamma (m): the rectangle's half-width, the disc's radius, the ellipse's
+  // major semi-axis.
+  double log_c = 0.0;
+  double gamma = 0.0;
+  double aspect = 1.0;      // b / a: the ellipse's (1 for the disc, 0 for the rectangle)
+  double log_pitch = 0.0;   // ln lambda of the disc or the ellipse (the rectangle's depends on beta)
+  // The ellipse's major axis from the fingertip's reference direction (rad, [0, pi)); 0 otherwise.
+  double major_axis_angle = 0.0;
+  bool operator==(const PatchSize&) const = default;
+};
+
 // One patch under the law.
 struct PatchLimits {
+  PatchShape shape = PatchShape::disc;
 
   double normal_force = 0.0;  // N, N
   double half_width = 0.0;    // a, m
-  double half_length = 0.0;   // l, m (the rectangle's, as given; a for the disc)
+  double half_length = 0.0;   // l, m (the rectangle's, as given; a for the disc and the ellipse)
+  double semi_minor = 0.0;    // b, m: the ellipse's minor semi-axis (a for the disc, 0 for the rectangle)
   double beta = 1.0;          // l / a (1 for the disc)
   double pitch = 0.0;         // lambda
   double log_beta = 0.0;      // ln(beta), for the integrated surface (0 for the disc)
@@ -74,12 +100,29 @@ class SoftFingerLaw {
   // The patch at normal force N >= 0 with half-length l >= 0 (m; the rectangle's, ignored for
   // the disc). Throws std::invalid_argument naming normal_force or half_length otherwise.
   PatchLimits patch(double normal_force, double half_length) const;
+  // The same for a patch of the given shape and size (flat_patch() or patch_on()).
+  PatchLimits patch(double normal_force, double half_length, const PatchSize& size) const;
+
+  // The fingertip's own patch on a flat face: section 3's c and gamma, the rectangle or the disc.
+  const PatchSize& flat_patch() const { return flat_; }
+  // The patch on a curved object (hertz_contact.hpp: the object's radii and crossing angle from
+  // the fingertip's axis, its material) near normal force N > 0: the Hertz contact's shape at N
+  // (a hemicylinder's ellipse becomes a line contact where it would be longer than the
+  // fingertip, at an N that depends on the crossing) and its size law a = c N^gamma through N.
+  // A rectangle's l stays the caller's (the length in contact). An ellipse's lambda(k, b/a) is
+  // that of docs/model.md section 5, "Elliptical patches" (from the table or the integration, as
+  // the rectangle's). Throws std::invalid_argument
+  // naming the bad value (curved_contact's messages, or normal_force).
+  PatchSize patch_on(const ObjectSurface& object, double normal_force) const;
   // The solver's form, without pow: ln(lambda a) at ln N, for ln l (rectangle; ignored for the
   // disc; -inf or very negative for l = 0). With exponent: also d ln(lambda a) / d ln N =
   // gamma (1 - d ln lambda / d ln beta) there. No allocation; with PitchSource::table one
   // interpolation and no transcendental call.
   // With log_beta: also ln(beta) = ln l - ln a (0 for the disc).
   double log_pitch_times_half_width(double log_normal_force, double log_half_length,
+                                    double* exponent = nullptr, double* log_beta = nullptr) const;
+  // The same for a patch of the given shape and size.
+  double log_pitch_times_half_width(double log_normal_force, double log_half_length, const PatchSize& size,
                                     double* exponent = nullptr, double* log_beta = nullptr) const;
 
  private:
@@ -90,8 +133,8 @@ class SoftFingerLaw {
   PitchSource source_;
   const PitchTable* table_ = nullptr;  // rectangle with PitchSource::table
   const IntegratedLimitSurface* integrated_ = nullptr;
-  double disc_pitch_ = 0.0;            // disc
-  double log_c_ = 0.0, log_disc_pitch_ = 0.0;
+  double disc_pitch_ = 0.0;            // the disc's lambda(k), for either shape (curved objects)
+  PatchSize flat_;
 };
 
 }  // namespace softfinger::models

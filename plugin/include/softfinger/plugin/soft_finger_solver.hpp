@@ -62,8 +62,24 @@
 
 namespace softfinger::plugin {
 
+namespace detail {
+struct ObjectSurfaceAt;
+}
 
 enum class PatchRegime { stick, slip };
+
+// What the solver read of the object's surface at a patch (docs/model.md section 8): flat (a box
+// face, a polyhedron's face, a cylinder's cap), curved (a sphere, a capsule, a cylinder's or a
+// cone's side: the patch's size from both curvatures), an edge (a cylinder's or a cone's rim, a
+// cone's apex: read as flat, outside the model) or not read (a shape whose curvature the solver
+// does not know: read as flat, outside the model).
+enum class ObjectSurfaceReading { flat, curved, edge, unread };
+
+// Where a patch's shape and size come from (docs/model.md section 8, "In the solver"):
+// from_contact (the default) reads the object's surface under the patch from its collision shape
+// and takes the Hertz contact of both curvatures on a curved one; flat_face gives every patch the
+// fingertip's own flat-face size (section 3), as if every object were a box face.
+enum class PatchGeometry { from_contact, flat_face };
 
 // The friction of fingertip contacts.
 enum class ContactFriction {
@@ -83,9 +99,17 @@ struct PatchReport {
   btVector3 tangent1{1, 0, 0};  // unit, along the cylinder axis for a hemicylinder
   double normal_force = 0.0;    // N (N)
   double half_width = 0.0;      // a (m)
-  double half_length = 0.0;     // l (m), hemicylinder; 0 for a hemisphere
+  double half_length = 0.0;     // l (m) of a rectangle (hemicylinder); 0 for a disc or an ellipse
   double beta = 1.0;            // l / a (hemicylinder); 1 for a hemisphere (disc)
   double pitch = 0.0;           // lambda (dimensionless)
+  // The patch's shape: the fingertip's own on a flat face (rectangle: hemicylinder, disc:
+  // hemisphere), or on a curved object the Hertz contact's (a disc, an ellipse, or a line
+  // contact's rectangle). For an ellipse half_width is its major semi-axis a (along
+  // major_axis, world), semi_minor its minor one b; half_length is a.
+  models::PatchShape shape = models::PatchShape::disc;
+  double semi_minor = 0.0;            // b (m): the ellipse's; a for a disc, 0 for a rectangle
+  btVector3 major_axis{0, 0, 0};      // unit, world, the ellipse's major axis (zero otherwise)
+  ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
   double force_limit = 0.0;     // mu N (N)
   double moment_limit = 0.0;    // m_z,max = lambda a mu N (N m)
   btVector3 friction_force{0, 0, 0};  // N, world, tangential
@@ -96,12 +120,13 @@ struct PatchReport {
   PatchRegime regime = PatchRegime::stick;
   btVector3 slip_velocity{0, 0, 0};  // m/s, world, tangential
   double slip_spin = 0.0;            // rad/s about the normal
-  // The contact is outside what the model covers: the half-width a above half the fingertip
-  // radius (Hertz's law and the fits assume a small against R; the grippers of urdf/ stay below
+  // The contact is outside what the model covers: the half-width a (an ellipse's minor
+  // semi-axis b) above half the fingertip radius (Hertz's law and the fits assume a small against R; the grippers of urdf/ stay below
   // R/2 up to their largest grip force, 21 N: a = 4.9 mm for R = 10 mm), or a point
   // deeper than a fifth of the radius (interpenetration, for example a static or kinematic
   // fingertip pushed into a body). The plugin still applies the law with that a; the flag says
-  // that the result is not the model's.
+  // that the result is not the model's. Also set where the object's surface is an edge or was
+  // not read (object_surface), so that the flat-face size the patch got is not the model's either.
   bool outside_model = false;
 };
 
@@ -155,6 +180,10 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   // comparing the engine's friction with the soft finger on the same scene.
   void set_contact_friction(ContactFriction friction) { friction_ = friction; }
   ContactFriction contact_friction() const { return friction_; }
+
+  // from_contact by default (PatchGeometry above).
+  void set_patch_geometry(PatchGeometry geometry) { geometry_ = geometry; }
+  PatchGeometry patch_geometry() const { return geometry_; }
 
   // One report per fingertip patch solved in the last step (see the conventions above).
   const std::vector<PatchReport>& patch_reports() const { return reports_; }
@@ -215,6 +244,14 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double mu = 0.0;
     double log_half_length = 0.0;             // ln(l), for the law's logarithmic form
     const models::SoftFingerLaw* law = nullptr;  // the fingertip's
+    int object_child = -1;                    // the object's compound child at the contact (-1: none)
+    models::PatchSize size;                   // shape and size law: the law's flat_patch() on a face
+    // On a curved object: what the size law was computed from (the surface relative to the
+    // fingertip, and the load), so that the next step can reuse it (prepare_patch_size).
+    models::ObjectSurface size_surface;
+    double size_load = 0.0;
+    ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
+    btVector3 major_axis{0, 0, 0};            // the ellipse's, world
     const models::IntegratedLimitSurface* surface = nullptr;  // null: the ellipse
     PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block
@@ -243,7 +280,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   };
 
   struct Limits {
-    double normal_impulse, half_width, beta, log_beta, pitch, force_limit, moment_limit;
+    double normal_impulse, half_width, semi_minor, beta, log_beta, pitch, force_limit, moment_limit;
   };
   struct WarmStart {
     const btCollisionObject* fingertip;
@@ -252,6 +289,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     btVector3 angular; // N m s, world (spin about the old normal)
     double cached_impulse, cached_torsion, cached_exponent, cached_log_beta;  // Patch's, carried over
     double log_half_length;                                   // the l they were computed for
+    models::PatchSize size;                                   // and the size law,
+    models::ObjectSurface size_surface;                       // on a curved object from this surface
+    double size_load;                                         // at this load (0: a flat face)
   };
 
   int fingertip_index(const btCollisionObject* body) const;
@@ -262,6 +302,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
+  bool reuse_patch_size(Patch& patch, const models::ObjectSurface& object, double load) const;
+  void prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
+                          const btVector3& t2, double time_step);
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
   static Eigen::Matrix<double, 3, 6> fingertip_jacobian(const Patch& patch);
   Limits limits(const Patch& patch, double time_step) const;
@@ -306,6 +349,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   btDiscreteDynamicsWorld* world_ = nullptr;
   bool joint_coupling_ = true;
   ContactFriction friction_ = ContactFriction::soft;
+  PatchGeometry geometry_ = PatchGeometry::from_contact;
   std::vector<Fingertip> fingertips_;
   std::unordered_map<const btCollisionObject*, int> index_of_;
   std::vector<Patch> patches_;             // this solveGroup call; capacity kept across steps

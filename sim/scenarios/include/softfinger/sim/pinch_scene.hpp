@@ -20,6 +20,10 @@
 // clipping two to four points but normals tilted by ~0.5 degrees and a line that friction locks
 // unevenly loaded (1 to 2 % of capacity lost); btCylinderShape touches at a rim point with a
 // tilted normal (2 to 9 % lost at 5 and 20 N, immediate slip at 1 N). So the capsule it is.
+// Curved objects (PinchSceneOptions::object): a sphere, or a cylinder (a capsule's side) whose
+// axis lies in the contact plane, of radius object_radius, centred where the box is, the
+// fingertips touching it at x = +-(object_radius + R); the patches are then the Hertz contacts of
+// both curvatures (docs/model.md section 8) and the capacity below is theirs.
 // While the grip builds up (settle), the box's rotation is locked: the pinch is statically
 // indeterminate and a tilt caught at first contact would be held by friction.
 //
@@ -45,11 +49,21 @@ namespace softfinger::sim {
 
 enum class PinchFriction { soft, native };
 
+// What the fingertips pinch. The box's faces are flat; the sphere and the cylinder (its side)
+// give the patch its size from both curvatures (docs/model.md section 8).
+enum class PinchObject { box, sphere, cylinder };
+
 struct PinchSceneOptions {
   plugin::FingertipDescription fingertip;  // both fingertips; axis is set by the scene
   double grip_force = 5.0;      // N, per fingertip, > 0
   double box_mass = 0.1;        // kg, > 0
   double box_edge = 0.04;       // m
+  PinchObject object = PinchObject::box;
+  double object_radius = 0.02;  // m: the sphere's or the cylinder's (> 0)
+  double object_length = 0.06;  // m: the cylinder's (> 0; a capsule's side, see pinch_scene.cpp)
+  // The cylinder's axis in the contact plane (y-z), degrees from the hemicylinder's axis (world
+  // y) towards world z: 0 parallel (a line contact), 90 crossed. Finite.
+  double object_axis_deg = 90.0;
   double fingertip_mass = 0.05; // kg
   double load_angle_deg = 45.0; // theta, [0, 90]
   // alpha: direction of the tangential load in the contact plane, degrees from across the
@@ -62,9 +76,11 @@ struct PinchSceneOptions {
 
 // The model's prediction for the scene (what s = 1 means).
 struct PinchCapacity {
-  double c = 0.0, gamma = 0.0;  // a = c N^gamma
-  double half_width = 0.0;      // a at the grip force (m)
-  double half_length = 0.0;     // l = L/2 (hemicylinder), 0 for a hemisphere
+  double c = 0.0, gamma = 0.0;  // a = c N^gamma (on a curved object, its patch's size law)
+  models::PatchShape shape = models::PatchShape::disc;  // rectangle, disc or ellipse
+  double half_width = 0.0;      // a at the grip force (m): the ellipse's major semi-axis
+  double semi_minor = 0.0;      // b (m): the ellipse's; a for a disc, 0 for a rectangle
+  double half_length = 0.0;     // l = L/2 (a rectangle), 0 for a disc or an ellipse
   double beta = 1.0;            // l / a, 1 for a hemisphere
   double pitch = 0.0;           // lambda
   double force = 0.0;           // 2 mu N (N), the pair

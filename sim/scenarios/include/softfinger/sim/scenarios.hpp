@@ -228,6 +228,11 @@ struct TracePatch {
   bool slipping = false;
   bool outside_model = false;  // PatchReport::outside_model
   double centre_offset[3] = {0, 0, 0};  // patch centre minus the grip centre, world (m)
+  // What the solver took the patch to be (PatchReport): its shape, a and b (m), and what it read
+  // of the object's surface there.
+  models::PatchShape shape = models::PatchShape::disc;
+  double half_width = 0.0, semi_minor = 0.0;
+  plugin::ObjectSurfaceReading object_surface = plugin::ObjectSurfaceReading::flat;
 };
 struct TraceSample {
   double time = 0.0;         // s

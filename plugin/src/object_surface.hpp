@@ -1,0 +1,42 @@
+#pragma once
+// What the object's surface is where a fingertip touches it, read from its Bullet collision
+// shape (internal to the plugin; docs/model.md section 8, "In the solver").
+//
+//   sphere                       curved: R, R
+//   capsule                      its side: a cylinder of R (axis the capsule's); its caps: R, R
+//   cylinder                     its side: R across, straight along the axis; its caps: flat;
+//                                its rim: an edge (read as flat)
+// Which part of a cylinder or a cone is touched is decided by the contact point (the nearer of
+// side and cap; within 5 % of the radius of both: the rim), not by Bullet's normal, which can be
+// tilted by degrees there.
+//   cone                         its side: straight along the generator, r / cos(phi) across
+//                                (r the section's radius there, phi the half-angle); its base:
+//                                flat; its rim and its apex: an edge (read as flat)
+//   box, convex hull, triangle   flat (their faces are; an edge or a corner of a polyhedron is
+//   mesh, plane                  read as the face Bullet's normal gives)
+//   anything else                not read: flat, and the report says so
+//
+// A compound shape is read at the child the contact point belongs to.
+#include <btBulletDynamicsCommon.h>
+
+#include "softfinger/models/hertz_contact.hpp"
+
+namespace softfinger::plugin::detail {
+
+enum class SurfaceReading { flat, curved, edge, unread };
+
+struct ObjectSurfaceAt {
+  SurfaceReading reading = SurfaceReading::flat;
+  models::PrincipalRadii radii;   // the object's (flat: straight both ways)
+  btVector3 axis{0, 0, 0};        // world direction of radii.along (zero where it does not matter)
+  // The curved surface's own outward unit normal at the point (world; zero unless curved).
+  // Bullet's normal on a btCylinderShape's side comes out of GJK tilted by up to 3 degrees; the
+  // shape's geometry gives it exactly.
+  btVector3 normal{0, 0, 0};
+};
+
+// `child` is the compound child index Bullet gave the contact point on the object's side (-1 if
+// none); `point` the contact point (world).
+ObjectSurfaceAt read_object_surface(const btCollisionObject& object, int child, const btVector3& point);
+
+}  // namespace softfinger::plugin::detail
