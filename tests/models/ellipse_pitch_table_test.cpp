@@ -77,8 +77,8 @@ TEST(EllipsePitchTable, SlopeIsTheDerivativeOfTheLogPitch) {
 }
 
 TEST(EllipsePitchTable, RefusesBadInputNamingTheValue) {
-  EXPECT_THROW(EllipsePitchTable(0.0), std::invalid_argument);
-  EXPECT_THROW(EllipsePitchTable(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  EXPECT_THROW(EllipsePitchTable{0.0}, std::invalid_argument);
+  EXPECT_THROW(EllipsePitchTable{std::numeric_limits<double>::quiet_NaN()}, std::invalid_argument);
   const EllipsePitchTable& table = EllipsePitchTable::shared(2.0);
   for (double aspect : {0.0, -1.0, 1.01, std::numeric_limits<double>::quiet_NaN()}) {
     EXPECT_THROW(table(aspect), std::invalid_argument) << aspect;

@@ -184,7 +184,8 @@ TEST(EllipticalLimitSurface, OffAxisCorsAgreeWithBruteForce) {
   const double k = 2.0, e = 0.5;
   const EllipticalLimitSurface surface(k, e);
   const double scale = ellipse_pressure_coefficient(k) / (kPi * e);
-  for (auto [cx, cy] : {std::pair{0.35, 0.2}, {-0.8, 0.4}, {1.5, -0.3}}) {
+  for (const std::pair<double, double>& cor : {std::pair{0.35, 0.2}, {-0.8, 0.4}, {1.5, -0.3}}) {
+    const double cx = cor.first, cy = cor.second;  // plain names: clang 14 cannot capture bindings
     const Wrench w = surface.wrench_at_cor(cx, cy);
     auto component = [&](int i) {
       auto f = [&](double x, double y, double p) {
