@@ -105,6 +105,16 @@ PatchLimits SoftFingerLaw::patch(double normal_force, double half_length, const 
   return p;
 }
 
+PatchSize SoftFingerLaw::flat_patch_over(double contact_length) const {
+  if (!(contact_length > 0.0) || !std::isfinite(contact_length))
+    throw std::invalid_argument("contact_length: must be positive and finite (got " + std::to_string(contact_length) +
+                                ")");
+  if (!rectangular() || contact_length >= fingertip_.length) return flat_;
+  PatchSize size = flat_;
+  size.log_c += size.gamma * std::log(fingertip_.length / contact_length);
+  return size;
+}
+
 PatchSize SoftFingerLaw::patch_on(const ObjectSurface& object, double normal_force) const {
   if (!(normal_force > 0.0) || !std::isfinite(normal_force))
     throw std::invalid_argument("normal_force: must be positive and finite for a patch on a curved object (got " +

@@ -1,6 +1,8 @@
 #include "object_surface.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace softfinger::plugin::detail {
 namespace {
@@ -120,9 +122,8 @@ ObjectSurfaceAt read_shape(const btCollisionShape& shape, const btTransform& fra
   }
 }
 
-}  // namespace
-
-ObjectSurfaceAt read_object_surface(const btCollisionObject& object, int child, const btVector3& point) {
+// The shape at the contact and its world frame: a compound's child at `child`.
+std::pair<const btCollisionShape*, btTransform> shape_at(const btCollisionObject& object, int child) {
   const btCollisionShape* shape = object.getCollisionShape();
   btTransform frame = object.getWorldTransform();
   if (shape->getShapeType() == COMPOUND_SHAPE_PROXYTYPE) {
@@ -132,7 +133,37 @@ ObjectSurfaceAt read_object_surface(const btCollisionObject& object, int child, 
       shape = compound->getChildShape(child);
     }
   }
+  return {shape, frame};
+}
+
+}  // namespace
+
+ObjectSurfaceAt read_object_surface(const btCollisionObject& object, int child, const btVector3& point) {
+  const auto [shape, frame] = shape_at(object, child);
   return read_shape(*shape, frame, point);
+}
+
+LineSpan line_over_object(const btCollisionObject& object, int child, const btVector3& centre,
+                          const btVector3& direction, double half_length, const btVector3& normal) {
+  LineSpan span{-half_length, half_length};
+  const auto [shape, frame] = shape_at(object, child);
+  if (shape->getShapeType() != BOX_SHAPE_PROXYTYPE) return span;
+  const btVector3 extent = static_cast<const btBoxShape*>(shape)->getHalfExtentsWithMargin();
+  const btVector3 at = frame.invXform(centre);
+  const btVector3 along = frame.getBasis().transpose() * direction;
+  const btVector3 across = frame.getBasis().transpose() * normal;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(double(across[i])) >= 0.5) continue;  // the face's own axis: the line lies on the face
+    const double h = double(extent[i]), p = double(at[i]), d = double(along[i]);
+    if (std::abs(d) < 1e-9) {  // along the face's edges: over it or not
+      if (std::abs(p) > h) return {0.0, 0.0};
+      continue;
+    }
+    const double a = (-h - p) / d, b = (h - p) / d;
+    span.from = std::max(span.from, std::min(a, b));
+    span.to = std::min(span.to, std::max(a, b));
+  }
+  return span;
 }
 
 }  // namespace softfinger::plugin::detail

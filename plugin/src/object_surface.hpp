@@ -39,4 +39,15 @@ struct ObjectSurfaceAt {
 // none); `point` the contact point (world).
 ObjectSurfaceAt read_object_surface(const btCollisionObject& object, int child, const btVector3& point);
 
+// The part of a line on the object's face that lies over the face: the line through `centre`
+// (world) along the unit `direction`, from -half_length to +half_length, clipped to a box's
+// extent across the face's normal `normal` (the box's two axes in the face; a compound's child at
+// `child`). {from, to} along the line from `centre`; the whole line for any other shape (whose
+// extent is not read), empty (from >= to) if the line misses the face.
+struct LineSpan {
+  double from, to;
+};
+LineSpan line_over_object(const btCollisionObject& object, int child, const btVector3& centre,
+                          const btVector3& direction, double half_length, const btVector3& normal);
+
 }  // namespace softfinger::plugin::detail

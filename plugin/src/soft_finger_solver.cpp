@@ -494,6 +494,8 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
   prepare_patch_size(patch, surface, t1, t2, info.m_timeStep);
   // A hemicylinder crossing a curved object touches it at the crossing, not along its length.
+  double contact_length = tip.description.length;  // of a flat cylinder's line
+  patch.cut_by_edge = false;
   const bool flat_cylinder = patch.size.shape == models::PatchShape::rectangle && tip.cylinder && have_axis &&
                              std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
                                  std::sin(kFlatTilt);
@@ -502,6 +504,17 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     // fingertip body's origin (the cylinder is centred on it): Bullet's cylinder reports a rim
     // point at one end, which would put the patch centre L/2 off.
     centre += t1 * (tip.body->getWorldTransform().getOrigin() - centre).dot(t1);
+    // Over an edge, or across an object narrower than the fingertip, only part of the length
+    // touches (docs/model.md section 8, "Edges"): the patch is that part, centred on its middle,
+    // carrying the load over the shorter line.
+    const detail::LineSpan span = detail::line_over_object(*patch.object, patch.object_child, centre, t1,
+                                                           0.5 * tip.description.length, n);
+    if (span.to - span.from < tip.description.length * (1.0 - 1e-6)) {
+      contact_length = std::max(span.to - span.from, 1e-3 * tip.description.length);
+      centre += t1 * btScalar(0.5 * (span.from + span.to));
+      patch.size = patch.law->flat_patch_over(contact_length);
+      patch.cut_by_edge = true;
+    }
     // In a grasp the normal force of a flat cylinder acts at the patch centre, as the model's
     // pressure (symmetric along the length) says. Left at Bullet's points along the line, the
     // normal rows and the opposed patches' tangential forces could both hold the object's tilt
@@ -527,7 +540,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   // of it (0 for a single point: the strip limit of the pitch table).
   patch.half_length = 0.0;
   if (tip.cylinder)
-    patch.half_length = flat_cylinder ? 0.5 * tip.description.length
+    patch.half_length = flat_cylinder ? 0.5 * contact_length
                                       : std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
   // ln(l); a single point (l = 0) is the strip limit of the table (ln(beta) -> -inf, clamped).
   patch.log_half_length = patch.half_length > 0.0 ? std::log(patch.half_length) : -1e300;
@@ -979,6 +992,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     r.semi_minor = l.semi_minor;
     r.major_axis = patch.major_axis;
     r.object_surface = patch.object_surface;
+    r.cut_by_edge = patch.cut_by_edge;
     r.force_limit = l.force_limit / dt;
     r.moment_limit = l.moment_limit / dt;
     r.friction_force = to_bullet((p.x() * f.tangent1 + p.y() * f.tangent2) / dt);

@@ -111,14 +111,14 @@ TEST(SimulateCli, ReleaseJsonHasTheContractFields) {
   std::getline(in, header);
   EXPECT_NE(header.find("left_utilisation"), std::string::npos);
   EXPECT_NE(header.find("right_regime"), std::string::npos);
-  EXPECT_NE(header.find("left_patch_shape,left_a_m,left_b_m,left_object_surface"), std::string::npos);
+  EXPECT_NE(header.find("left_patch_shape,left_a_m,left_b_m,left_object_surface,left_cut_by_edge"), std::string::npos);
   long rows = 0;
   std::string last;
   for (std::string line; std::getline(in, line);) ++rows, last = line;
   EXPECT_EQ(rows, j.at("steps").get<long>());
   // A hemisphere on the box's face: a disc (b = a) on a flat surface, at the end of each row.
   EXPECT_NE(last.find(",disc,"), std::string::npos) << last;
-  EXPECT_EQ(last.substr(last.size() - 5), ",flat") << last;
+  EXPECT_EQ(last.substr(last.size() - 7), ",flat,0") << last;
   // Only the trace itself is in the directory (the temporary file was renamed).
   long files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))

@@ -23,6 +23,10 @@ void validate(const PinchSceneOptions& o) {
   models::require_positive(o.grip_force, "grip_force");
   models::require_positive(o.box_mass, "mass");
   models::require_positive(o.box_edge, "box_edge");
+  models::require_non_negative(o.box_length_along_axis, "box_length_along_axis");
+  if (!std::isfinite(o.box_shift_along_axis))
+    throw std::invalid_argument("box_shift_along_axis: must be finite (got " + std::to_string(o.box_shift_along_axis) +
+                                ")");
   models::require_positive(o.object_radius, "object_radius");
   models::require_positive(o.object_length, "object_length");
   if (!std::isfinite(o.object_axis_deg))
@@ -52,11 +56,27 @@ double object_half_extent(const PinchSceneOptions& o) {
   return o.object == PinchObject::box ? 0.5 * o.box_edge : o.object_radius;
 }
 
-// The patch's shape and size law on the scene's object (rigid): the fingertip's own on the box.
+double box_length_along_axis(const PinchSceneOptions& o) {
+  return o.box_length_along_axis > 0.0 ? o.box_length_along_axis : o.box_edge;
+}
+
+// The length of the hemicylinder (centred at y = 0, along y) over the box's face.
+double length_over_box(const PinchSceneOptions& o) {
+  const double half = 0.5 * box_length_along_axis(o), tip = 0.5 * o.fingertip.length;
+  return std::min(tip, o.box_shift_along_axis + half) - std::max(-tip, o.box_shift_along_axis - half);
+}
+
+// The patch's shape and size law on the scene's object (rigid): the fingertip's own on the box,
+// over the part of its length that lies on the face.
 models::PatchSize object_patch(const models::SoftFingerLaw& law, const PinchSceneOptions& o) {
   models::ObjectSurface surface;
   switch (o.object) {
-    case PinchObject::box: return law.flat_patch();
+    case PinchObject::box:
+      if (!law.rectangular()) return law.flat_patch();
+      if (!(length_over_box(o) > 0.0))
+        throw std::invalid_argument("box_shift_along_axis: the fingertips miss the box (shift " +
+                                    std::to_string(o.box_shift_along_axis) + " m)");
+      return law.flat_patch_over(length_over_box(o));
     case PinchObject::sphere: surface.radii = models::sphere_surface(o.object_radius); break;
     case PinchObject::cylinder:
       surface.radii = models::cylinder_surface(o.object_radius);
@@ -74,7 +94,8 @@ PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   const models::SoftFingerLaw law(f, models::PitchSource::integration);
   const models::PatchSize size = object_patch(law, o);
   const bool cylinder = size.shape == models::PatchShape::rectangle;
-  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? 0.5 * f.length : 0.0, size);
+  const double length = o.object == PinchObject::box ? std::min(f.length, length_over_box(o)) : f.length;
+  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? 0.5 * length : 0.0, size);
   PinchCapacity cap;
   cap.c = std::exp(size.log_c);
   cap.gamma = size.gamma;
@@ -127,7 +148,9 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   std::unique_ptr<btCollisionShape> box_shape;
   btQuaternion object_orientation = btQuaternion::getIdentity();
   switch (options_.object) {
-    case PinchObject::box: box_shape = std::make_unique<btBoxShape>(btVector3(half, half, half)); break;
+    case PinchObject::box:
+      box_shape = std::make_unique<btBoxShape>(btVector3(half, btScalar(0.5 * box_length_along_axis(options_)), half));
+      break;
     case PinchObject::sphere: box_shape = std::make_unique<btSphereShape>(half); break;
     case PinchObject::cylinder:
       // A capsule, whose side is the cylinder (its caps are far from the fingertips): Bullet's
@@ -141,8 +164,9 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   if (options_.object == PinchObject::box) box_shape->setMargin(kMargin);  // a sphere's and a capsule's is their radius
   btVector3 box_inertia;
   box_shape->calculateLocalInertia(btScalar(options_.box_mass), box_inertia);
+  const btScalar shift = options_.object == PinchObject::box ? btScalar(options_.box_shift_along_axis) : btScalar(0);
   motion_states_.push_back(
-      std::make_unique<btDefaultMotionState>(btTransform(object_orientation, btVector3(0, 0, 0))));
+      std::make_unique<btDefaultMotionState>(btTransform(object_orientation, btVector3(0, shift, 0))));
   box_ = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
       btScalar(options_.box_mass), motion_states_.back().get(), box_shape.get(), box_inertia));
   box_->setActivationState(DISABLE_DEACTIVATION);

@@ -57,7 +57,9 @@ PatchCapacity patch_capacity(const plugin::FingertipDescription& fingertip, doub
   // The ellipse's law: the integrated surface's own table is not needed for the limits.
   const models::SoftFingerLaw law(with_limit_surface(fingertip, models::LimitSurfaceKind::ellipse),
                                   models::PitchSource::integration);
-  const models::PatchLimits p = law.patch(normal_force, 0.5 * contact_length);
+  // A hemicylinder over part of its length carries the load over that part (flat_patch_over).
+  const models::PatchSize size = contact_length > 0.0 ? law.flat_patch_over(contact_length) : law.flat_patch();
+  const models::PatchLimits p = law.patch(normal_force, 0.5 * contact_length, size);
   PatchCapacity cap;
   cap.half_width = p.half_width;
   cap.beta = p.beta;

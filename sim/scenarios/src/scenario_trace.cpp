@@ -38,7 +38,8 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
     // Added after the first release of the format: new columns go at the end.
     for (const char* side : {"left", "right"}) out << ',' << side << "_outside_model";
     for (const char* side : {"left", "right"})
-      out << ',' << side << "_patch_shape," << side << "_a_m," << side << "_b_m," << side << "_object_surface";
+      out << ',' << side << "_patch_shape," << side << "_a_m," << side << "_b_m," << side << "_object_surface,"
+          << side << "_cut_by_edge";
     out << '\n';
     for (const TraceSample& s : trace) {
       out << exact_number(s.time) << ',' << exact_number(s.grip_force) << ','
@@ -52,7 +53,8 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
       for (const TracePatch& p : s.patches) out << ',' << (p.outside_model ? 1 : 0);
       for (const TracePatch& p : s.patches)
         out << ',' << models::to_string(p.shape) << ',' << exact_number(p.half_width) << ','
-            << exact_number(p.semi_minor) << ',' << object_surface_name(p.object_surface);
+            << exact_number(p.semi_minor) << ',' << object_surface_name(p.object_surface) << ','
+            << (p.cut_by_edge ? 1 : 0);
       out << '\n';
     }
     out.flush();

@@ -105,6 +105,11 @@ class SoftFingerLaw {
 
   // The fingertip's own patch on a flat face: section 3's c and gamma, the rectangle or the disc.
   const PatchSize& flat_patch() const { return flat_; }
+  // A hemicylinder on a flat face touching over L_c of its length L only (an edge, a narrow
+  // object: docs/model.md section 8, "Edges"): the same load over the shorter line, a = c (N L /
+  // L_c)^gamma (Hertz: sqrt(4 N R / (pi L_c E*))). The flat patch for L_c >= L or a hemisphere.
+  // Throws std::invalid_argument naming contact_length unless 0 < L_c (finite).
+  PatchSize flat_patch_over(double contact_length) const;
   // The patch on a curved object (hertz_contact.hpp: the object's radii and crossing angle from
   // the fingertip's axis, its material) near normal force N > 0: the Hertz contact's shape at N
   // (a hemicylinder's ellipse becomes a line contact where it would be longer than the

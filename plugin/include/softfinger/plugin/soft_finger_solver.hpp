@@ -110,6 +110,9 @@ struct PatchReport {
   double semi_minor = 0.0;            // b (m): the ellipse's; a for a disc, 0 for a rectangle
   btVector3 major_axis{0, 0, 0};      // unit, world, the ellipse's major axis (zero otherwise)
   ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
+  // A hemicylinder lying on a box face over only part of its length (the face's edge, a narrow
+  // object): l and the centre are that part's, a carries the load over it.
+  bool cut_by_edge = false;
   double force_limit = 0.0;     // mu N (N)
   double moment_limit = 0.0;    // m_z,max = lambda a mu N (N m)
   btVector3 friction_force{0, 0, 0};  // N, world, tangential
@@ -252,6 +255,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double size_load = 0.0;
     ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
     btVector3 major_axis{0, 0, 0};            // the ellipse's, world
+    bool cut_by_edge = false;                 // PatchReport's
     const models::IntegratedLimitSurface* surface = nullptr;  // null: the ellipse
     PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block

@@ -58,6 +58,11 @@ struct PinchSceneOptions {
   double grip_force = 5.0;      // N, per fingertip, > 0
   double box_mass = 0.1;        // kg, > 0
   double box_edge = 0.04;       // m
+  // The box's extent along the hemicylinder's axis (world y; 0: box_edge) and its shift along
+  // it: a box narrower than the fingertip, or one whose edge the fingertips overhang, touches
+  // only part of their length (docs/model.md section 8, "Edges").
+  double box_length_along_axis = 0.0;  // m, >= 0
+  double box_shift_along_axis = 0.0;   // m, finite
   PinchObject object = PinchObject::box;
   double object_radius = 0.02;  // m: the sphere's or the cylinder's (> 0)
   double object_length = 0.06;  // m: the cylinder's (> 0; a capsule's side, see pinch_scene.cpp)

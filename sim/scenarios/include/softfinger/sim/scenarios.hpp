@@ -233,6 +233,7 @@ struct TracePatch {
   models::PatchShape shape = models::PatchShape::disc;
   double half_width = 0.0, semi_minor = 0.0;
   plugin::ObjectSurfaceReading object_surface = plugin::ObjectSurfaceReading::flat;
+  bool cut_by_edge = false;
 };
 struct TraceSample {
   double time = 0.0;         // s
