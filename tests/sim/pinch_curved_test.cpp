@@ -107,9 +107,10 @@ TEST_P(PinchOnCurvedObject, SpinsAtTheHertzPatchsTorque) {
       const Prediction patch = c.predict(at_report);
       EXPECT_EQ(r.object_surface, plugin::ObjectSurfaceReading::curved);
       EXPECT_EQ(r.shape, expected.shape);
-      EXPECT_NEAR(r.half_width / patch.a, 1.0, 2e-3) << "a, N " << r.normal_force;
+      // Measured: below 1e-6 (the law's logarithms against the closed forms).
+      EXPECT_NEAR(r.half_width / patch.a, 1.0, 1e-5) << "a, N " << r.normal_force;
       if (expected.shape == models::PatchShape::ellipse) {
-        EXPECT_NEAR(r.semi_minor / patch.b, 1.0, 2e-3) << "b, N " << r.normal_force;
+        EXPECT_NEAR(r.semi_minor / patch.b, 1.0, 1e-5) << "b, N " << r.normal_force;
       }
       std::printf("%s: a %.6g (%+.4f %%), b %.6g (%+.4f %%) at N %.6g\n", c.name, r.half_width,
                   100.0 * (r.half_width / patch.a - 1.0), r.semi_minor,
@@ -122,7 +123,8 @@ TEST_P(PinchOnCurvedObject, SpinsAtTheHertzPatchsTorque) {
   const double measured = *r.slip_load_fraction * r.capacity.torque;
   std::printf("%s: onset %.6g N m, predicted %.6g N m (%+.3f %%)\n", c.name, measured, expected.torque,
               100.0 * (measured / expected.torque - 1.0));
-  EXPECT_NEAR(measured / expected.torque, 1.0, 0.02);
+  // Measured: +0.035 to +0.085 % (the detection lag); three and a half times the worst.
+  EXPECT_NEAR(measured / expected.torque, 1.0, 3e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -76,7 +76,8 @@ TEST_P(PinchOverPartOfTheLength, PatchIsThePartOnTheFaceAndSpinsAtItsTorque) {
   const double measured = *r.slip_load_fraction * r.capacity.torque;
   std::printf("%s: L_c %.4g mm, onset %.6g N m, predicted %.6g N m (%+.3f %%)\n", GetParam().name, 1e3 * length, measured,
               predicted, 100.0 * (measured / predicted - 1.0));
-  EXPECT_NEAR(measured / predicted, 1.0, 0.02);
+  // Measured: +0.025 to +0.040 % (the detection lag); about four times the worst.
+  EXPECT_NEAR(measured / predicted, 1.0, 1.5e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Edges, PinchOverPartOfTheLength,
