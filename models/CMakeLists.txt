@@ -10,6 +10,7 @@ add_library(softfinger_models
   src/fingertip.cpp
   src/pitch_table.cpp
   src/soft_finger_law.cpp
+  src/line_contact.cpp
   src/integrated_limit_surface.cpp
   src/elliptical_patch.cpp
   src/ellipse_pitch_table.cpp)

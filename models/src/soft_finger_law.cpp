@@ -10,6 +10,7 @@
 #include "softfinger/models/elliptical_patch.hpp"
 #include "softfinger/models/integrated_limit_surface.hpp"
 #include "softfinger/models/limit_surface.hpp"
+#include "softfinger/models/line_contact.hpp"
 #include "softfinger/models/pitch_table.hpp"
 
 namespace softfinger::models {
@@ -111,7 +112,7 @@ PatchSize SoftFingerLaw::flat_patch_over(double contact_length) const {
                                 ")");
   if (!rectangular() || contact_length >= fingertip_.length) return flat_;
   PatchSize size = flat_;
-  size.log_c += size.gamma * std::log(fingertip_.length / contact_length);
+  size.log_c = log_c_over(flat_line_law(*this), contact_length);
   return size;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace softfinger::plugin::detail {
@@ -80,6 +81,24 @@ ObjectSurfaceAt cone(const btConeShape& shape, const btTransform& frame, const b
   return curved(models::cone_surface(section_radius, half_angle), generator, normal);
 }
 
+// A box's face nearest the point, flat, with that face's outward normal: Bullet's normal between
+// a box and a tilted capsule comes out of GJK perpendicular to the capsule's axis (measured:
+// 2 degrees off the face for a 2 degree tilt), which would hide the tilt from the patch.
+ObjectSurfaceAt box_face(const btBoxShape& box, const btTransform& frame, const btVector3& local) {
+  const btVector3 extent = box.getHalfExtentsWithMargin();
+  int nearest = 0;
+  double gap = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const double from_face = std::abs(double(extent[i]) - std::abs(double(local[i])));
+    if (from_face < gap) gap = from_face, nearest = i;
+  }
+  btVector3 outward(0, 0, 0);
+  outward[nearest] = local[nearest] < 0 ? btScalar(-1) : btScalar(1);
+  ObjectSurfaceAt s = flat();
+  s.normal = frame.getBasis() * outward;
+  return s;
+}
+
 ObjectSurfaceAt read_shape(const btCollisionShape& shape, const btTransform& frame, const btVector3& point) {
   const btVector3 local = frame.invXform(point);
   switch (shape.getShapeType()) {
@@ -108,6 +127,7 @@ ObjectSurfaceAt read_shape(const btCollisionShape& shape, const btTransform& fra
     case CONE_SHAPE_PROXYTYPE:
       return cone(static_cast<const btConeShape&>(shape), frame, local);
     case BOX_SHAPE_PROXYTYPE:
+      return box_face(static_cast<const btBoxShape&>(shape), frame, local);
     case CONVEX_HULL_SHAPE_PROXYTYPE:
     case CONVEX_POINT_CLOUD_SHAPE_PROXYTYPE:
     case CONVEX_TRIANGLEMESH_SHAPE_PROXYTYPE:

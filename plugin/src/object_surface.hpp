@@ -12,8 +12,9 @@
 //   cone                         its side: straight along the generator, r / cos(phi) across
 //                                (r the section's radius there, phi the half-angle); its base:
 //                                flat; its rim and its apex: an edge (read as flat)
-//   box, convex hull, triangle   flat (their faces are; an edge or a corner of a polyhedron is
-//   mesh, plane                  read as the face Bullet's normal gives)
+//   box                          flat: the face nearest the point, with its own normal
+//   convex hull, triangle mesh,  flat (their faces are; an edge or a corner of a polyhedron is
+//   plane                        read as the face Bullet's normal gives)
 //   anything else                not read: flat, and the report says so
 //
 // A compound shape is read at the child the contact point belongs to.
@@ -29,9 +30,10 @@ struct ObjectSurfaceAt {
   SurfaceReading reading = SurfaceReading::flat;
   models::PrincipalRadii radii;   // the object's (flat: straight both ways)
   btVector3 axis{0, 0, 0};        // world direction of radii.along (zero where it does not matter)
-  // The curved surface's own outward unit normal at the point (world; zero unless curved).
-  // Bullet's normal on a btCylinderShape's side comes out of GJK tilted by up to 3 degrees; the
-  // shape's geometry gives it exactly.
+  // The surface's own outward unit normal at the point (world): a curved surface's, or a box
+  // face's (the face nearest the point); zero for other shapes. Bullet's normal on a
+  // btCylinderShape's side comes out of GJK tilted by up to 3 degrees, and against a tilted
+  // capsule by its tilt; the shape's geometry gives it exactly.
   btVector3 normal{0, 0, 0};
 };
 

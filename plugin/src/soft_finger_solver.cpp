@@ -13,19 +13,25 @@
 #include <string>
 
 #include "softfinger/models/limit_surface.hpp"
+#include "softfinger/models/line_contact.hpp"
 #include "softfinger/plugin/ellipsoid_projection.hpp"
 
 namespace softfinger::plugin {
 namespace {
 
-// Largest tilt of a cylinder's axis out of the contact plane (rad) for which its whole length is
-// taken to be in contact. A soft fingertip compressed by delta lifts off its far end once
-// L tilt > delta; delta ~ a^2 / R is of order 0.1 mm here, over L = 20 mm: about 0.3 degrees,
-// and 1 degree leaves room for the solver's own jitter.
-constexpr double kFlatTilt = 1.0 * 3.14159265358979323846 / 180.0;
-// cos(10 deg): how far Bullet's normal may be from a curved object's own for the latter to be the
-// patch's (further, the contact is not where the shape's geometry says, and Bullet's is kept).
-constexpr double kCurvedNormalCos = 0.98480775301220806;
+// cos(10 deg): how far Bullet's normal may be from the object's own (a curved surface's, a box
+// face's) for the latter to be the patch's (further, the contact is not where the shape's
+// geometry says, and Bullet's is kept).
+constexpr double kSurfaceNormalCos = 0.98480775301220806;
+// cos(1 mrad): closer than this Bullet's normal and the surface's are the same contact.
+constexpr double kSameNormalCos = 0.99999950000004167;
+// A fingertip on a jointed finger with joint coupling (a gripper's) keeps the level-line rule of
+// before the tilt was read (docs/model.md section 6, "Tilted hemicylinders"): its line is the
+// whole length while the axis is within 1 degree of the face. In its grasps the normal rows act
+// at the patch centre, so nothing but the patches' friction holds the object's rocking about t2,
+// and Bullet leaves a bar rocked by 0.7 to 0.9 degrees at 10 iterations, 1/240 s and random row
+// order (measured): read as a tilt, it would shorten the line by a solver artefact.
+constexpr double kCoupledLevelTilt = 1.0 * 3.14159265358979323846 / 180.0;
 
 // The report's reading is the internal one (object_surface.hpp), value for value.
 static_assert(int(ObjectSurfaceReading::flat) == int(detail::SurfaceReading::flat) &&
@@ -71,6 +77,16 @@ BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centr
       af.asDiagonal() * to_eigen(body.m_originalBody->getInvInertiaTensorWorld()) * af.asDiagonal();
   out.arm = centre - to_eigen(body.m_originalBody->getCenterOfMassPosition());
   return out;
+}
+
+// R' across a line contact (docs/model.md section 8): the fingertip's R in series with the
+// object's normal curvature across the fingertip's axis (along t2), by Euler's theorem from the
+// object's principal radii (a flat face: R itself).
+double line_radius(double radius, const detail::ObjectSurfaceAt& surface, const btVector3& t2) {
+  if (surface.reading != detail::SurfaceReading::curved) return radius;
+  const double c = surface.axis.length2() > btScalar(0) ? double(surface.axis.dot(t2)) : 1.0;
+  const double curvature = c * c / surface.radii.along + (1.0 - c * c) / surface.radii.across;
+  return 1.0 / (1.0 / radius + curvature);
 }
 
 }  // namespace
@@ -465,13 +481,25 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   btVector3 n = patch.normal_sum;
   if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
   n.normalize();
-  // The object's surface there; a curved one's own normal, where Bullet's is within 10 degrees
-  // of it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side).
+  // The object's surface there. A curved one's own normal, where Bullet's is within 10 degrees of
+  // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a box
+  // face's where Bullet's is more than 1 mrad off it (GJK's normal between a box and a tilted
+  // capsule is perpendicular to the capsule's axis, off by the tilt), and Bullet's normal rows are
+  // turned to it: left along GJK's, the pair's normal forces would push the object along the
+  // face. Closer than 1 mrad the two are the same contact (to 5e-7 in the cosine) and Bullet's
+  // rows are left alone; so are they on a jointed finger with joint coupling (below).
+  const bool coupled_finger = joint_coupling_ && tip.body->getNumConstraintRefs() > 0;
   const detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
                                               ? detail::read_object_surface(*patch.object, patch.object_child, centroid)
                                               : detail::ObjectSurfaceAt{};
-  if (surface.reading == detail::SurfaceReading::curved && double(surface.normal.dot(n)) > kCurvedNormalCos)
+  const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
+  if (surface.reading == detail::SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {
     n = surface.normal;
+  } else if (surface.reading == detail::SurfaceReading::flat && !coupled_finger && normal_cos > kSurfaceNormalCos &&
+             normal_cos < kSameNormalCos) {
+    n = surface.normal;
+    for (int i = 0; i < patch.row_count; ++i) turn_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], n);
+  }
   btVector3 t1, t2;
   bool have_axis = false;
   if (tip.cylinder) {
@@ -493,39 +521,61 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   }
   btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
   prepare_patch_size(patch, surface, t1, t2, info.m_timeStep);
-  // A hemicylinder crossing a curved object touches it at the crossing, not along its length.
-  double contact_length = tip.description.length;  // of a flat cylinder's line
+  patch.line_log_c = patch.size.log_c;
+  // A hemicylinder on a face or along a cylinder touches along a line (docs/model.md section 6,
+  // "Tilted hemicylinders"); crossing a curved object, it touches at the crossing (an ellipse or
+  // a disc, no l).
   patch.cut_by_edge = false;
-  const bool flat_cylinder = patch.size.shape == models::PatchShape::rectangle && tip.cylinder && have_axis &&
-                             std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
-                                 std::sin(kFlatTilt);
-  if (flat_cylinder) {
-    // Lying flat, the cylinder touches along its whole length, whose middle is level with the
-    // fingertip body's origin (the cylinder is centred on it): Bullet's cylinder reports a rim
-    // point at one end, which would put the patch centre L/2 off.
-    centre += t1 * (tip.body->getWorldTransform().getOrigin() - centre).dot(t1);
-    // Over an edge, or across an object narrower than the fingertip, only part of the length
-    // touches (docs/model.md section 8, "Edges"): the patch is that part, centred on its middle,
-    // carrying the load over the shorter line.
+  patch.indentation = 0.0;
+  patch.half_length = 0.0;
+  const bool line_contact = patch.size.shape == models::PatchShape::rectangle && tip.cylinder && have_axis;
+  const btVector3& origin = tip.body->getWorldTransform().getOrigin();
+  if (line_contact && !coupled_finger) {
+    const LinePatch line = line_patch(patch, surface, centre, t1, t2, info.m_timeStep);
+    centre += t1 * btScalar(line.centre - double((centre - origin).dot(t1)));
+    patch.half_length = line.half_length;
+    patch.indentation = line.indentation;
+    patch.cut_by_edge = line.cut_by_edge;
+    patch.size.log_c = line.log_c;
+  } else if (line_contact && std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
+                                 std::sin(kCoupledLevelTilt)) {
+    // On a jointed finger with joint coupling a line lying level (within kCoupledLevelTilt)
+    // touches along the whole length over the object, centred on the fingertip (section 8,
+    // "Edges", for the clipping).
+    centre += t1 * (origin - centre).dot(t1);
     const detail::LineSpan span = detail::line_over_object(*patch.object, patch.object_child, centre, t1,
                                                            0.5 * tip.description.length, n);
+    double contact_length = tip.description.length;
     if (span.to - span.from < tip.description.length * (1.0 - 1e-6)) {
       contact_length = std::max(span.to - span.from, 1e-3 * tip.description.length);
       centre += t1 * btScalar(0.5 * (span.from + span.to));
-      patch.size = patch.law->flat_patch_over(contact_length);
+      patch.size.log_c =
+          models::log_c_over({patch.size.log_c, patch.size.gamma, tip.description.length, tip.description.radius},
+                             contact_length);
       patch.cut_by_edge = true;
     }
-    // In a grasp the normal force of a flat cylinder acts at the patch centre, as the model's
-    // pressure (symmetric along the length) says. Left at Bullet's points along the line, the
-    // normal rows and the opposed patches' tangential forces could both hold the object's tilt
-    // about t2, a share the rigid model cannot decide: solved row by row it came out at 1.4 and
-    // 0.5 N of tangential force for a 1.96 N bar, and the more loaded patch slipped early. With
-    // the points at the centre the tilt goes to the tangential forces alone, shared by the
-    // object's balance. A lone fingertip keeps the line's resistance to tilt.
-    if (joint_coupling_ && patch.grasp >= 0)
+    patch.half_length = 0.5 * contact_length;
+    patch.indentation = [&] {  // the level line's chord depth, a^2 / (2 R')
+      const double a = std::exp(patch.size.log_c + patch.size.gamma * std::log(std::max(normal_impulse(patch), 0.0) / info.m_timeStep));
+      return a * a / (2.0 * line_radius(tip.description.radius, surface, t2));
+    }();
+    // The normal force of a level cylinder acts at the patch centre, as the model's pressure
+    // (symmetric along the length) says. Left at Bullet's points along the line, the normal rows
+    // and the opposed patches' tangential forces could both hold the object's tilt about t2, a
+    // share the rigid model cannot decide: solved row by row it came out at 1.4 and 0.5 N of
+    // tangential force for a 1.96 N bar, and the more loaded patch slipped early. With the points
+    // at the centre the tilt goes to the tangential forces alone, shared by the object's balance.
+    // A lone fingertip keeps the line's resistance to tilt.
+    if (patch.grasp >= 0)
       for (int i = 0; i < patch.row_count; ++i)
         if (patch.distances[i] <= in_contact)
           move_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], t1 * (centre - patch.points[i]).dot(t1));
+  } else if (line_contact) {
+    // Tilted on a jointed finger with joint coupling: the points' extent along the axis.
+    patch.half_length = std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
+  } else if (tip.cylinder && patch.size.shape == models::PatchShape::rectangle) {
+    // Standing on its end (axis along the normal): the points' extent is what there is.
+    patch.half_length = std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
   }
   patch.frame.centre = to_eigen(centre);
   patch.frame.normal = to_eigen(n);
@@ -533,15 +583,6 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   patch.frame.tangent2 = to_eigen(t2);
   assert(std::abs(patch.frame.tangent1.cross(patch.frame.tangent2).dot(patch.frame.normal) - 1.0) < 1e-4);
 
-  // l, half the length of the cylinder in contact (docs/model.md section 6). A cylinder lying flat on
-  // the surface (axis within kFlatTilt of the tangent plane) touches along its whole length, so
-  // l = L/2, however few points Bullet reports (a capsule on a face gets one). Tilted, it
-  // touches near one end only, and the points' extent along the axis is what we know: l is half
-  // of it (0 for a single point: the strip limit of the pitch table).
-  patch.half_length = 0.0;
-  if (tip.cylinder)
-    patch.half_length = flat_cylinder ? 0.5 * contact_length
-                                      : std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
   // ln(l); a single point (l = 0) is the strip limit of the table (ln(beta) -> -inf, clamped).
   patch.log_half_length = patch.half_length > 0.0 ? std::log(patch.half_length) : -1e300;
 
@@ -581,7 +622,13 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
     // The torsion limit's linearisation stays valid across steps for the same l while N moves
     // by less than 1e-3 (the rule in torsion_per_impulse).
-    if (w.log_half_length == patch.log_half_length && w.size == patch.size) {
+    models::PatchSize full = patch.size;
+    full.log_c = patch.line_log_c;
+    // l and a line's scaling to it move with the fingertip's tilt, by float rounding when it lies
+    // level: within 1e-9 of ln l and ln c the linearisation is the same to far below the table's
+    // 1e-6.
+    if (std::abs(w.log_half_length - patch.log_half_length) <= 1e-9 && std::abs(w.log_c - patch.size.log_c) <= 1e-9 &&
+        w.size == full) {
       patch.cached_impulse = w.cached_impulse;
       patch.cached_torsion = w.cached_torsion;
       patch.cached_exponent = w.cached_exponent;
@@ -699,8 +746,8 @@ Eigen::Matrix<double, 3, 6> SoftFingerSolver::fingertip_jacobian(const Patch& pa
 void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3& shift) {
   btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
   btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
-  const btRigidBody* rb_a = btRigidBody::upcast(a.m_originalBody);
-  const btRigidBody* rb_b = btRigidBody::upcast(b.m_originalBody);
+  const btRigidBody* rb_a = a.m_originalBody;  // null for the fixed body
+  const btRigidBody* rb_b = b.m_originalBody;
   const auto normal_velocity = [&] {
     btScalar v = 0;
     if (rb_a)
@@ -736,6 +783,62 @@ void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3
   const btScalar jac = relaxation / w;
   // rhs / jacDiagABInv = (position target) - (normal velocity at the point): the same distance,
   // the velocity of the new point.
+  row.m_rhs = (row.m_rhs / old_jac + old_velocity - normal_velocity()) * jac;
+  row.m_rhsPenetration = row.m_rhsPenetration / old_jac * jac;
+  row.m_cfm = row.m_cfm / old_jac * jac;
+  row.m_jacDiagABInv = jac;
+  if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, warm);
+}
+
+// Turns a Bullet contact row to the unit normal (either sign; the row keeps its own), at the
+// arms Bullet set it up with (its manifold point's positions on each body): the torque axes,
+// angular components and effective mass along the new normal
+// (btSequentialImpulseConstraintSolver::setupContactConstraint), its velocity target for the
+// same distance, and its warm start (already applied to the bodies along the old one) turned
+// with it.
+void SoftFingerSolver::turn_contact_row(btSolverConstraint& row, const btVector3& normal) {
+  const auto* point = static_cast<const btManifoldPoint*>(row.m_originalContactPoint);
+  if (point == nullptr) return;
+  btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
+  btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
+  const btRigidBody* rb_a = a.m_originalBody;  // null for the fixed body
+  const btRigidBody* rb_b = b.m_originalBody;
+  const btVector3 old_normal = row.m_contactNormal1.length2() > 0 ? row.m_contactNormal1 : -row.m_contactNormal2;
+  const btVector3 n = old_normal.dot(normal) >= 0 ? normal : -normal;
+  const auto normal_velocity = [&] {
+    btScalar v = 0;
+    if (rb_a)
+      v += row.m_contactNormal1.dot(rb_a->getLinearVelocity() + a.m_externalForceImpulse) +
+           row.m_relpos1CrossNormal.dot(rb_a->getAngularVelocity() + a.m_externalTorqueImpulse);
+    if (rb_b)
+      v += row.m_contactNormal2.dot(rb_b->getLinearVelocity() + b.m_externalForceImpulse) +
+           row.m_relpos2CrossNormal.dot(rb_b->getAngularVelocity() + b.m_externalTorqueImpulse);
+    return v;
+  };
+  const auto inverse_effective_mass = [&] {
+    btScalar w = 0;
+    if (rb_a) w += rb_a->getInvMass() + row.m_angularComponentA.dot(row.m_relpos1CrossNormal);
+    if (rb_b) w += rb_b->getInvMass() + row.m_angularComponentB.dot(row.m_relpos2CrossNormal);
+    return w;
+  };
+  const btScalar warm = row.m_appliedImpulse;
+  if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, -warm);
+  const btScalar old_jac = row.m_jacDiagABInv;
+  const btScalar relaxation = old_jac * inverse_effective_mass();
+  const btScalar old_velocity = normal_velocity();
+  if (rb_a) {
+    row.m_contactNormal1 = n;
+    row.m_relpos1CrossNormal = (point->getPositionWorldOnA() - rb_a->getWorldTransform().getOrigin()).cross(n);
+    row.m_angularComponentA = rb_a->getInvInertiaTensorWorld() * row.m_relpos1CrossNormal * rb_a->getAngularFactor();
+  }
+  if (rb_b) {
+    row.m_contactNormal2 = -n;
+    row.m_relpos2CrossNormal = -(point->getPositionWorldOnB() - rb_b->getWorldTransform().getOrigin()).cross(n);
+    row.m_angularComponentB = rb_b->getInvInertiaTensorWorld() * row.m_relpos2CrossNormal * rb_b->getAngularFactor();
+  }
+  const btScalar w = inverse_effective_mass();
+  if (!(w > 0) || !(old_jac > 0)) return;
+  const btScalar jac = relaxation / w;
   row.m_rhs = (row.m_rhs / old_jac + old_velocity - normal_velocity()) * jac;
   row.m_rhsPenetration = row.m_rhsPenetration / old_jac * jac;
   row.m_cfm = row.m_cfm / old_jac * jac;
@@ -801,6 +904,55 @@ void SoftFingerSolver::prepare_patch_size(Patch& patch, const detail::ObjectSurf
   // The integrated surfaces are the rectangle's and the disc's; an ellipse, or a hemicylinder's
   // disc, is held by the ellipse of Eq. 19.
   if (patch.size.shape != patch.law->flat_patch().shape) patch.surface = nullptr;
+}
+
+// The part of a hemicylinder's length in contact and the patch on it (docs/model.md section 6,
+// "Tilted hemicylinders", and section 8, "Edges"). Along the cylinder's lowest line, at axial s
+// from the body's origin (the cylinder is centred on it), the indentation rises as
+// -s (axis . n): the tilt is read from the fingertip's pose, not from Bullet's points (a
+// capsule reports one point, a btCylinderShape a rim point). That line's foot on the face lies at
+// s cos(tilt) - R sin(tilt) along t1. The span over the object (an edge clips it) and the load
+// give the part in contact (models::tilted_line_contact), continuously in the tilt; the patch
+// is that part's projection on the face, a carrying the load over it.
+SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, const detail::ObjectSurfaceAt& surface,
+                                                         const btVector3& centre, const btVector3& t1,
+                                                         const btVector3& t2, double dt) const {
+  const Fingertip& tip = fingertips_[patch.fingertip];
+  const double R = tip.description.radius, L = tip.description.length;
+  const btTransform& pose = tip.body->getWorldTransform();
+  const btVector3 axis = pose.getBasis() * tip.axis_local;
+  const btVector3 n = t1.cross(t2);
+  const double slope = std::clamp(-double(axis.dot(n)), -0.9999, 0.9999);  // d delta / ds
+  const double cos_tilt = std::sqrt(1.0 - slope * slope);
+  const double shift = -R * slope;  // the lowest line's foot from the axis's, along t1
+  const double origin_along = double((pose.getOrigin() - centre).dot(t1));
+  const btVector3 middle = centre + t1 * btScalar(origin_along + shift);  // foot of s = 0, on the face
+  const detail::LineSpan over = detail::line_over_object(*patch.object, patch.object_child, middle, t1,
+                                                         0.5 * L * cos_tilt, n);
+  double from = over.from / cos_tilt, to = over.to / cos_tilt;  // axial
+  LinePatch out;
+  out.cut_by_edge = to - from < L * (1.0 - 1e-6);
+  if (to - from < 1e-3 * L) {  // off the face: keep a sliver at the middle of what is left
+    const double mid = 0.5 * (from + to);
+    from = mid - 0.5e-3 * L, to = mid + 0.5e-3 * L;
+  }
+  const models::LineContactLaw law{patch.size.log_c, patch.size.gamma, L, line_radius(R, surface, t2)};
+  // The load is the previous step's, as the manifold points kept it: the rows' impulse here is
+  // that scaled by Bullet's warm-starting factor (0.85), or 0 without warm starting.
+  double load = 0.0;
+  for (int i = 0; i < patch.row_count; ++i) {
+    const auto* point = static_cast<const btManifoldPoint*>(m_tmpSolverContactConstraintPool[patch.rows[i]].m_originalContactPoint);
+    if (point != nullptr) load += double(point->m_appliedImpulse);
+  }
+  load /= dt;
+  models::LineIndentation part{from, to, 0.0, 0.5 * (from + to), false};
+  if (load > 0.0 && std::isfinite(load)) part = models::tilted_line_contact(law, load, slope, from, to);
+  out.lifted = part.lifted;
+  out.indentation = part.deepest;
+  out.centre = 0.5 * (part.from + part.to) * cos_tilt + shift;
+  out.half_length = 0.5 * part.length() * cos_tilt;
+  out.log_c = models::log_c_over(law, part.length());
+  return out;
 }
 
 double SoftFingerSolver::normal_impulse(const Patch& patch) const {
@@ -1009,15 +1161,18 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     // An ellipse's extent against R is its minor semi-axis: across the fingertip's curvature
     // (its major one runs along the weaker relative curvature, a hemicylinder's axis).
     const double width = patch.size.shape == models::PatchShape::ellipse ? l.semi_minor : l.half_width;
-    r.outside_model = width > radius / 2.0 || -deepest > radius / 5.0 ||
+    r.indentation = patch.indentation;
+    r.outside_model = width > radius / 3.0 || std::max(-deepest, patch.indentation) > radius / 5.0 ||
                       patch.object_surface == ObjectSurfaceReading::edge ||
                       patch.object_surface == ObjectSurfaceReading::unread;
     reports_.push_back(r);
     if (native) continue;
+    models::PatchSize full = patch.size;  // the law before a line's scaling, for reuse_patch_size
+    full.log_c = patch.line_log_c;
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
                           patch.cached_impulse, patch.cached_torsion, patch.cached_exponent, patch.cached_log_beta,
-                          patch.log_half_length, patch.size, patch.size_surface, patch.size_load});
+                          patch.log_half_length, patch.size.log_c, full, patch.size_surface, patch.size_load});
   }
   patches_.clear();
   grasps_.clear();

@@ -36,6 +36,7 @@ struct PinchCommandOptions {
   std::string object = "box";
   double object_radius = 0.02;
   double object_axis = 90.0;
+  double fingertip_tilt = 0.0;
   bool object_radius_given = false, object_axis_given = false;
 };
 
@@ -78,6 +79,14 @@ softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
   if (!std::isfinite(o.object_axis))
     throw std::invalid_argument("--object-axis: must be a finite number of degrees (got " +
                                 sim::exact_number(o.object_axis) + ")");
+  if (!(o.fingertip_tilt >= 0.0 && o.fingertip_tilt < 60.0))
+    throw std::invalid_argument("--fingertip-tilt: must be in [0, 60) degrees (got " +
+                                sim::exact_number(o.fingertip_tilt) + ")");
+  if (o.fingertip_tilt > 0.0 && scene.fingertip.shape != models::FingertipShape::hemicylinder)
+    throw std::invalid_argument("--fingertip-tilt: only a hemicylinder has an axis to tilt (got " + o.fingertip + ")");
+  if (o.fingertip_tilt > 0.0 && scene.object != sim::PinchObject::box)
+    throw std::invalid_argument("--fingertip-tilt: only with --object box (got " + o.object + ")");
+  scene.fingertip_tilt_deg = o.fingertip_tilt;
   scene.object_radius = o.object_radius;
   scene.object_axis_deg = o.object_axis;
   scene.fingertip.mu = o.mu;
@@ -126,6 +135,10 @@ nlohmann::json to_json(const softfinger::sim::PinchResult& r) {
     out["object_axis_deg"] = json_number(r.scene.object_axis_deg);
   out["patch_shape"] = std::string(softfinger::models::to_string(r.capacity.shape));
   out["b"] = json_number(r.capacity.semi_minor);
+  out["l"] = json_number(r.capacity.half_length);
+  out["fingertip_tilt_deg"] = json_number(r.scene.fingertip_tilt_deg);
+  out["patch_centre_along_axis"] = json_number(r.capacity.centre_along_axis);
+  out["indentation"] = json_number(r.capacity.indentation);
   out["force_capacity"] = json_number(r.capacity.force);
   out["torque_capacity"] = json_number(r.capacity.torque);
   out["load_angle_deg"] = json_number(r.scene.load_angle_deg);
@@ -161,6 +174,12 @@ std::string to_text(const softfinger::sim::PinchResult& r) {
   line("patch", std::string(softfinger::models::to_string(r.capacity.shape)));
   line("a (m)", exact_number(r.capacity.half_width));
   if (r.capacity.shape == softfinger::models::PatchShape::ellipse) line("b (m)", exact_number(r.capacity.semi_minor));
+  if (r.capacity.shape == softfinger::models::PatchShape::rectangle) {
+    line("l (m)", exact_number(r.capacity.half_length));
+    line("patch centre along the axis (m)", exact_number(r.capacity.centre_along_axis));
+    line("indentation (m)", exact_number(r.capacity.indentation));
+  }
+  if (r.scene.fingertip_tilt_deg > 0.0) line("fingertip tilt (deg)", exact_number(r.scene.fingertip_tilt_deg));
   line("beta", exact_number(r.capacity.beta));
   line("lambda", exact_number(r.capacity.pitch));
   line("force capacity (N)", exact_number(r.capacity.force));
@@ -211,6 +230,10 @@ void setup_pinch(CLI::App& parent) {
                       "The cylinder's axis in the contact plane, from the hemicylinder's axis (deg): 0 along, 90 "
                       "crossed");
   axis->capture_default_str();
+  command->add_option("--fingertip-tilt", options->fingertip_tilt,
+                      "A hemicylinder's axis tilted out of the box's face (deg, [0, 60)): only the part of its "
+                      "length near the lower end touches")
+      ->capture_default_str();
   softfinger::app::add_friction_option(*command, options->friction, "Bullet's");
   softfinger::app::add_limit_surface_option(*command, options->limit_surface);
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});

@@ -665,8 +665,8 @@ TEST(SoftFingerSolver, ReportsSlidingAndOutOfModelPatchesHonestly) {
           ++moving;
           EXPECT_EQ(r.regime, PatchRegime::slip) << "step " << s << ": sliding at " << sliding << " m/s";
         }
-        if (r.half_width > R / 2.0) ++outside;
-        EXPECT_EQ(r.outside_model, r.half_width > R / 2.0)
+        if (r.half_width > R / 3.0) ++outside;
+        EXPECT_EQ(r.outside_model, r.half_width > R / 3.0)
             << "a = " << r.half_width << " m, N = " << r.normal_force << " N";
       }
     }

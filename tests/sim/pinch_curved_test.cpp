@@ -115,7 +115,10 @@ TEST_P(PinchOnCurvedObject, SpinsAtTheHertzPatchsTorque) {
       std::printf("%s: a %.6g (%+.4f %%), b %.6g (%+.4f %%) at N %.6g\n", c.name, r.half_width,
                   100.0 * (r.half_width / patch.a - 1.0), r.semi_minor,
                   patch.b > 0.0 ? 100.0 * (r.semi_minor / patch.b - 1.0) : 0.0, r.normal_force);
-      EXPECT_FALSE(r.outside_model);
+      // Outside the model only where the half-width (an ellipse's minor semi-axis) exceeds R/3:
+      // the settling grip's normal forces reach 11 N on one side.
+      const double width = r.shape == models::PatchShape::ellipse ? r.semi_minor : r.half_width;
+      EXPECT_EQ(r.outside_model, width > c.scene.fingertip.radius / 3.0) << "a " << r.half_width;
     }
   }
   const PinchResult r = run_pinch(c.scene, onset_only());

@@ -93,7 +93,8 @@ TEST(PinchOverTheWholeLength, IsNotCut) {
   scene.settle(0.2);
   for (const plugin::PatchReport& r : scene.soft_solver()->patch_reports()) {
     EXPECT_FALSE(r.cut_by_edge);
-    EXPECT_EQ(r.half_length, 0.5 * o.fingertip.length);
+    // l follows the axis's tilt, here float Bullet's rounding: 1e-16 relative measured.
+    EXPECT_NEAR(r.half_length, 0.5 * o.fingertip.length, 1e-15);
   }
 }
 

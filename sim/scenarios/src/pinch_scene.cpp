@@ -8,6 +8,7 @@
 
 #include "softfinger/models/fingertip_shape.hpp"
 #include "softfinger/models/limit_surface.hpp"
+#include "softfinger/models/line_contact.hpp"
 #include "softfinger/models/soft_finger_law.hpp"
 
 namespace softfinger::sim {
@@ -33,6 +34,13 @@ void validate(const PinchSceneOptions& o) {
     throw std::invalid_argument("object_axis_deg: must be a finite number of degrees (got " +
                                 std::to_string(o.object_axis_deg) + ")");
   models::require_positive(o.fingertip_mass, "fingertip_mass");
+  if (!(o.fingertip_tilt_deg >= 0.0 && o.fingertip_tilt_deg < 60.0))
+    throw std::invalid_argument("fingertip_tilt_deg: must be in [0, 60) degrees (got " +
+                                std::to_string(o.fingertip_tilt_deg) + ")");
+  if (o.fingertip_tilt_deg > 0.0 && o.fingertip.shape != models::FingertipShape::hemicylinder)
+    throw std::invalid_argument("fingertip_tilt_deg: only a hemicylinder has an axis to tilt");
+  if (o.fingertip_tilt_deg > 0.0 && o.object != PinchObject::box)
+    throw std::invalid_argument("fingertip_tilt_deg: only on the box's flat face");
   models::require_positive(o.time_step, "dt");
   if (!std::isfinite(o.load_azimuth_deg))
     throw std::invalid_argument("load_azimuth_deg: must be a finite number of degrees (got " +
@@ -66,6 +74,30 @@ double length_over_box(const PinchSceneOptions& o) {
   return std::min(tip, o.box_shift_along_axis + half) - std::max(-tip, o.box_shift_along_axis - half);
 }
 
+// A tilted hemicylinder on the box (docs/model.md section 6, "Tilted hemicylinders"): the part of
+// its length in contact at the grip force, from its lowest line over the face (at axial s, y =
+// s cos(tilt) - R sin(tilt), its +y end the deeper).
+struct TiltedPart {
+  double contact_length = 0.0;  // axial (m)
+  double half_length = 0.0;     // l on the face (m)
+  double centre = 0.0;          // along y (m)
+  double indentation = 0.0;     // m
+};
+TiltedPart tilted_part(const models::SoftFingerLaw& law, const PinchSceneOptions& o) {
+  const double tilt = o.fingertip_tilt_deg * kDegree, R = o.fingertip.radius, L = o.fingertip.length;
+  const double shift = -R * std::sin(tilt);
+  const double half_box = 0.5 * box_length_along_axis(o);
+  const double from = std::max(-0.5 * L, (o.box_shift_along_axis - half_box - shift) / std::cos(tilt));
+  const double to = std::min(0.5 * L, (o.box_shift_along_axis + half_box - shift) / std::cos(tilt));
+  if (!(from < to))
+    throw std::invalid_argument("box_shift_along_axis: the fingertips miss the box (shift " +
+                                std::to_string(o.box_shift_along_axis) + " m)");
+  const models::LineIndentation part =
+      models::tilted_line_contact(models::flat_line_law(law), o.grip_force, std::sin(tilt), from, to);
+  return {part.length(), 0.5 * part.length() * std::cos(tilt), 0.5 * (part.from + part.to) * std::cos(tilt) + shift,
+          part.deepest};
+}
+
 // The patch's shape and size law on the scene's object (rigid): the fingertip's own on the box,
 // over the part of its length that lies on the face.
 models::PatchSize object_patch(const models::SoftFingerLaw& law, const PinchSceneOptions& o) {
@@ -92,11 +124,27 @@ PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   const plugin::FingertipDescription f = scene_fingertip(o);
   // lambda by integration, not the solver's table: the pinch tests check the table too.
   const models::SoftFingerLaw law(f, models::PitchSource::integration);
-  const models::PatchSize size = object_patch(law, o);
+  models::PatchSize size = object_patch(law, o);
   const bool cylinder = size.shape == models::PatchShape::rectangle;
   const double length = o.object == PinchObject::box ? std::min(f.length, length_over_box(o)) : f.length;
-  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? 0.5 * length : 0.0, size);
   PinchCapacity cap;
+  double half_length = 0.5 * length;
+  if (cylinder && o.object == PinchObject::box) {
+    const double half_box = 0.5 * box_length_along_axis(o), tip = 0.5 * f.length;
+    cap.centre_along_axis =
+        0.5 * (std::min(tip, o.box_shift_along_axis + half_box) + std::max(-tip, o.box_shift_along_axis - half_box));
+  }
+  if (o.fingertip_tilt_deg > 0.0) {
+    const TiltedPart part = tilted_part(law, o);
+    size.log_c = models::log_c_over(models::flat_line_law(law), part.contact_length);
+    half_length = part.half_length;
+    cap.centre_along_axis = part.centre;
+    cap.indentation = part.indentation;
+  } else if (cylinder) {
+    const models::PatchLimits level = law.patch(o.grip_force, half_length, size);
+    cap.indentation = level.half_width * level.half_width / (2.0 * f.radius);  // the chord's
+  }
+  const models::PatchLimits patch = law.patch(o.grip_force, cylinder ? half_length : 0.0, size);
   cap.c = std::exp(size.log_c);
   cap.gamma = size.gamma;
   if (size == law.flat_patch()) cap.c = law.contact_size().c;  // exactly, as before curved objects
@@ -186,10 +234,13 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   }
   btVector3 tip_inertia;
   tip_shape->calculateLocalInertia(btScalar(options_.fingertip_mass), tip_inertia);
+  const double tilt = options_.fingertip_tilt_deg * kDegree;
   for (int side = 0; side < 2; ++side) {
-    const btScalar x = (side == 0 ? -1 : 1) * (half + R);  // touching the face
-    motion_states_.push_back(std::make_unique<btDefaultMotionState>(
-        btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0))));
+    const double sign = side == 0 ? -1.0 : 1.0;
+    // Touching the face: tilted, at the rounded +y end, whose centre comes (L/2) sin(tilt) nearer.
+    const btScalar x = btScalar(sign * (half + R + 0.5 * tip.length * std::sin(tilt)));
+    const btQuaternion turn(btVector3(0, 0, 1), btScalar(sign * tilt));  // +y end towards the object
+    motion_states_.push_back(std::make_unique<btDefaultMotionState>(btTransform(turn, btVector3(x, 0, 0))));
     auto body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
         btScalar(options_.fingertip_mass), motion_states_.back().get(), tip_shape.get(), tip_inertia));
     body->setLinearFactor(btVector3(1, 0, 0));

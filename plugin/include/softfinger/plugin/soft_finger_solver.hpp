@@ -113,6 +113,10 @@ struct PatchReport {
   // A hemicylinder lying on a box face over only part of its length (the face's edge, a narrow
   // object): l and the centre are that part's, a carries the load over it.
   bool cut_by_edge = false;
+  // A hemicylinder's line contact: the fingertip's indentation at the deeper end of the part in
+  // contact, by the model's sections (docs/model.md section 6, "Tilted hemicylinders"; tilted,
+  // the length in contact and the centre follow from it). 0 for a disc or an ellipse.
+  double indentation = 0.0;  // m
   double force_limit = 0.0;     // mu N (N)
   double moment_limit = 0.0;    // m_z,max = lambda a mu N (N m)
   btVector3 friction_force{0, 0, 0};  // N, world, tangential
@@ -246,6 +250,10 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double half_length = 0.0;
     double mu = 0.0;
     double log_half_length = 0.0;             // ln(l), for the law's logarithmic form
+    // A line contact's size law over the fingertip's whole length, before it is scaled to the
+    // part in contact (size.log_c): what the next step's reuse of a curved object's law needs.
+    double line_log_c = 0.0;
+    double indentation = 0.0;                 // PatchReport's (a line contact's, else 0)
     const models::SoftFingerLaw* law = nullptr;  // the fingertip's
     int object_child = -1;                    // the object's compound child at the contact (-1: none)
     models::PatchSize size;                   // shape and size law: the law's flat_patch() on a face
@@ -293,7 +301,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     btVector3 angular; // N m s, world (spin about the old normal)
     double cached_impulse, cached_torsion, cached_exponent, cached_log_beta;  // Patch's, carried over
     double log_half_length;                                   // the l they were computed for
-    models::PatchSize size;                                   // and the size law,
+    double log_c;                                             // and the size law in use,
+    models::PatchSize size;                                   // before a line's scaling to its part,
     models::ObjectSurface size_surface;                       // on a curved object from this surface
     double size_load;                                         // at this load (0: a flat face)
   };
@@ -309,7 +318,21 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   bool reuse_patch_size(Patch& patch, const models::ObjectSurface& object, double load) const;
   void prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
                           const btVector3& t2, double time_step);
+  // A hemicylinder's line contact, on a face or along a cylinder (docs/model.md section 6,
+  // "Tilted hemicylinders"): the part of its length in contact from its tilt, the load and the
+  // object's edges.
+  struct LinePatch {
+    double centre = 0.0;       // along t1 from the fingertip body's origin (m)
+    double half_length = 0.0;  // l on the face (m)
+    double log_c = 0.0;        // ln c of a = c N^gamma over the part in contact
+    double indentation = 0.0;  // at the deeper end (m)
+    bool lifted = false;       // tilted so that part of the length lifts off
+    bool cut_by_edge = false;  // part of the length is not over the object
+  };
+  LinePatch line_patch(const Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& centre,
+                       const btVector3& t1, const btVector3& t2, double time_step) const;
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
+  void turn_contact_row(btSolverConstraint& row, const btVector3& normal);
   static Eigen::Matrix<double, 3, 6> fingertip_jacobian(const Patch& patch);
   Limits limits(const Patch& patch, double time_step) const;
   double normal_impulse(const Patch& patch) const;

@@ -69,6 +69,11 @@ struct PinchSceneOptions {
   // The cylinder's axis in the contact plane (y-z), degrees from the hemicylinder's axis (world
   // y) towards world z: 0 parallel (a line contact), 90 crossed. Finite.
   double object_axis_deg = 90.0;
+  // A hemicylinder's axis tilted out of the contact plane, degrees in [0, 60): each fingertip is
+  // turned about world z so that its +y end dips towards the object (both the same way, a
+  // mirror-symmetric pinch), and only the part of its length near that end touches
+  // (docs/model.md section 6, "Tilted hemicylinders"). 0 for a hemisphere.
+  double fingertip_tilt_deg = 0.0;
   double fingertip_mass = 0.05; // kg
   double load_angle_deg = 45.0; // theta, [0, 90]
   // alpha: direction of the tangential load in the contact plane, degrees from across the
@@ -85,7 +90,9 @@ struct PinchCapacity {
   models::PatchShape shape = models::PatchShape::disc;  // rectangle, disc or ellipse
   double half_width = 0.0;      // a at the grip force (m): the ellipse's major semi-axis
   double semi_minor = 0.0;      // b (m): the ellipse's; a for a disc, 0 for a rectangle
-  double half_length = 0.0;     // l = L/2 (a rectangle), 0 for a disc or an ellipse
+  double half_length = 0.0;     // l (a rectangle: L/2 lying level on the face), 0 for a disc or an ellipse
+  double centre_along_axis = 0.0;  // the patches' centre along world y (m): off 0 over an edge or tilted
+  double indentation = 0.0;     // a rectangle's at its deeper end (m; the line's sections, section 6)
   double beta = 1.0;            // l / a, 1 for a hemisphere
   double pitch = 0.0;           // lambda
   double force = 0.0;           // 2 mu N (N), the pair
