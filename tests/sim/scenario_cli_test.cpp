@@ -4,12 +4,17 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "cli_runner.hpp"
+#include "oracle/soft_finger_oracle.hpp"
+#include "softfinger/models/hertz_contact.hpp"
+#include "softfinger/models/limit_surface.hpp"
 
 namespace softfinger::test {
 namespace {
@@ -124,6 +129,133 @@ TEST(SimulateCli, ReleaseJsonHasTheContractFields) {
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))
     ++files;
   EXPECT_EQ(files, 1);
+}
+
+// The report says what each patch assumed (docs/model.md section 8): "patches", one object per
+// fingertip side, at the step "patches_at" names. The expected values come from the URDF's text
+// (the oracle's reader) and closed forms: l = L / 2, a = sqrt(4 N R / (pi L E*)) for the
+// hemicylinder's rectangle, (3 N R / (4 E*))^(1/3) for the hemisphere's disc, at each patch's
+// reported normal force; lambda by integration (models/, not the solver's table).
+double closed_form_half_width(const oracle::Fingertip& f, double normal_force) {
+  const double e_star = f.modulus / (1.0 - f.poisson * f.poisson);
+  if (!f.hertz) return f.c * std::pow(normal_force, f.gamma);
+  return f.shape == oracle::Shape::hemicylinder
+             ? std::sqrt(4.0 * normal_force * f.radius / (std::numbers::pi * f.length * e_star))
+             : std::cbrt(3.0 * normal_force * f.radius / (4.0 * e_star));
+}
+
+TEST(SimulateCli, JsonSaysWhatEachPatchAssumed) {
+  for (const char* shape : {"hemicylinder", "hemisphere"}) {
+    SCOPED_TRACE(shape);
+    const oracle::Fingertip tip =
+        oracle::fingertip_from_urdf(std::string(SOFTFINGER_URDF_DIR) + "/gripper_" + shape + ".urdf");
+    ASSERT_TRUE(tip.hertz);
+    const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", shape, "--format", "json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    // No onset in a hold: the last step's patches.
+    EXPECT_EQ(j.at("patches_at"), "end");
+    EXPECT_DOUBLE_EQ(j.at("patches_time_s").get<double>(), j.at("sim_time_s").get<double>());
+    const nlohmann::json& patches = j.at("patches");
+    ASSERT_EQ(patches.size(), 2u);
+    EXPECT_EQ(patches[0].at("side"), "left");
+    EXPECT_EQ(patches[1].at("side"), "right");
+    for (const nlohmann::json& p : patches) {
+      ASSERT_TRUE(p.at("in_contact").get<bool>()) << p;
+      const double n = p.at("normal_force").get<double>();
+      const double a = p.at("half_width").get<double>();
+      // Measured: N within 2.1e-7 of the grip force; a the closed form at it to rounding (6e-16);
+      // lambda within 1.3e-8 of the integration (the solver's pitch table), the disc's to the last
+      // digit; beta l / a to rounding.
+      EXPECT_NEAR(n / j.at("grip_force").get<double>(), 1.0, 1e-6);
+      EXPECT_NEAR(a / closed_form_half_width(tip, n), 1.0, 1e-12);
+      EXPECT_EQ(p.at("object_surface"), "flat");
+      EXPECT_FALSE(p.at("cut_by_edge").get<bool>());
+      EXPECT_FALSE(p.at("outside_model").get<bool>());
+      ASSERT_EQ(p.at("centre").size(), 3u);
+      EXPECT_EQ(p.at("major_axis"), nlohmann::json::array({0.0, 0.0, 0.0}));
+      if (tip.shape == oracle::Shape::hemicylinder) {
+        EXPECT_EQ(p.at("shape"), "rectangle");
+        EXPECT_NEAR(p.at("half_length").get<double>(), 0.5 * tip.length, 1e-9);
+        EXPECT_EQ(p.at("semi_minor").get<double>(), 0.0);
+        EXPECT_NEAR(p.at("beta").get<double>() / (0.5 * tip.length / a), 1.0, 1e-12);
+        EXPECT_NEAR(p.at("pitch").get<double>() / models::rectangle_pitch(tip.k, p.at("beta").get<double>()), 1.0, 5e-8);
+      } else {
+        EXPECT_EQ(p.at("shape"), "disc");
+        EXPECT_EQ(p.at("semi_minor").get<double>(), a);
+        EXPECT_EQ(p.at("half_length").get<double>(), 0.0);
+        EXPECT_EQ(p.at("beta").get<double>(), 1.0);
+        EXPECT_NEAR(p.at("pitch").get<double>() / models::disc_pitch(tip.k), 1.0, 1e-12);
+      }
+    }
+    // The centres are on the object's faces either side of it: as far apart as it is wide along
+    // the grip axis (measured: 3.7e-9 m further apart).
+    double gap = 0.0;
+    for (int i = 0; i < 3; ++i)
+      gap += std::pow(patches[0].at("centre")[i].get<double>() - patches[1].at("centre")[i].get<double>(), 2);
+    EXPECT_NEAR(std::sqrt(gap), j.at("object").at("grasped_width").get<double>(), 2e-8);
+  }
+}
+
+// The hemisphere on the upright cylinder: the Hertz ellipse of a sphere on a cylinder (the Hertz
+// solution of models/ from the URDFs' radii, at the reported normal force), its major axis along
+// the cylinder's (world z), read as a curved surface.
+TEST(SimulateCli, JsonSaysAPatchOnTheCylinderIsAnEllipse) {
+  const oracle::Fingertip tip =
+      oracle::fingertip_from_urdf(std::string(SOFTFINGER_URDF_DIR) + "/gripper_hemisphere.urdf");
+  const std::string cylinder = read_whole_file(std::string(SOFTFINGER_URDF_DIR) + "/cylinder.urdf");
+  const std::string attribute = "<cylinder radius=\"";
+  const std::size_t at = cylinder.find(attribute);
+  ASSERT_NE(at, std::string::npos);
+  const double object_radius = std::stod(cylinder.substr(at + attribute.size()));
+  const CliResult r = run_softfinger({"simulate", "--scenario", "hold", "--fingertip", "hemisphere", "--object",
+                                      "cylinder", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const nlohmann::json& p : j.at("patches")) {
+    ASSERT_TRUE(p.at("in_contact").get<bool>()) << p;
+    EXPECT_EQ(p.at("shape"), "ellipse");
+    EXPECT_EQ(p.at("object_surface"), "curved");
+    EXPECT_FALSE(p.at("outside_model").get<bool>());
+    models::HertzGeometry geometry;
+    geometry.fingertip = models::sphere_surface(tip.radius);
+    geometry.object = models::cylinder_surface(object_radius);
+    const models::HertzContact hertz = models::hertz_contact(
+        geometry, tip.modulus / (1.0 - tip.poisson * tip.poisson), p.at("normal_force").get<double>());
+    // Measured: a within 6.7e-10 of Hertz's, b within 2.2e-9 (Bullet's float radius), the axis
+    // along z to float rounding.
+    EXPECT_NEAR(p.at("half_width").get<double>() / hertz.semi_major, 1.0, 5e-9);
+    EXPECT_NEAR(p.at("semi_minor").get<double>() / hertz.semi_minor, 1.0, 1e-8);
+    EXPECT_LT(p.at("semi_minor").get<double>(), 0.9 * p.at("half_width").get<double>());
+    EXPECT_NEAR(std::abs(p.at("major_axis")[2].get<double>()), 1.0, 1e-7);
+  }
+}
+
+// With an onset the patches are the last step's before the motion began: the step at which the
+// measurement's patch_normal_force (their mean) was taken, one step before onset_time_s.
+TEST(SimulateCli, PatchesOfAnOnsetAreTheLastStepsBeforeIt) {
+  const CliResult r =
+      run_softfinger({"simulate", "--scenario", "release", "--fingertip", "hemisphere", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("patches_at"), "before_onset");
+  EXPECT_NEAR(j.at("patches_time_s").get<double>(),
+              j.at("measured").at("onset_time_s").get<double>() - j.at("dt").get<double>(), 1e-9);
+  EXPECT_LT(j.at("patches_time_s").get<double>(), j.at("sim_time_s").get<double>());
+  const nlohmann::json& patches = j.at("patches");
+  ASSERT_EQ(patches.size(), 2u);
+  EXPECT_DOUBLE_EQ(0.5 * (patches[0].at("normal_force").get<double>() + patches[1].at("normal_force").get<double>()),
+                   j.at("measured").at("patch_normal_force").get<double>());
+  for (const nlohmann::json& p : patches) {
+    EXPECT_EQ(p.at("shape"), "disc");
+    EXPECT_EQ(p.at("semi_minor"), p.at("half_width"));
+  }
+  // The text report has them too.
+  const CliResult text = run_softfinger({"simulate", "--scenario", "release", "--fingertip", "hemisphere"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("patches at: the last step before the onset"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("left patch: disc, a "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("right patch: disc, a "), std::string::npos) << text.out;
 }
 
 struct BadInput {

@@ -21,6 +21,34 @@ constexpr std::string_view kObjectNames[] = {"box", "cylinder", "bar"};
 std::string_view to_string(Scenario scenario) { return kScenarioNames[int(scenario)]; }
 std::string_view to_string(GraspObject object) { return kObjectNames[int(object)]; }
 
+std::string_view to_string(PatchesAt at) {
+  switch (at) {
+    case PatchesAt::before_onset: return "before_onset";
+    case PatchesAt::onset: return "onset";
+    case PatchesAt::end: return "end";
+  }
+  return "?";
+}
+
+ScenarioPatch scenario_patch(const plugin::PatchReport& r) {
+  ScenarioPatch p;
+  p.shape = r.shape;
+  p.half_width = r.half_width;
+  p.semi_minor = r.semi_minor;
+  p.half_length = r.half_length;
+  p.beta = r.beta;
+  p.pitch = r.pitch;
+  for (int i = 0; i < 3; ++i) {
+    p.centre[i] = double(r.centre[i]);
+    p.major_axis[i] = double(r.major_axis[i]);
+  }
+  p.normal_force = r.normal_force;
+  p.object_surface = r.object_surface;
+  p.cut_by_edge = r.cut_by_edge;
+  p.outside_model = r.outside_model;
+  return p;
+}
+
 Scenario parse_scenario(std::string_view name, std::string_view option) {
   for (int i = 0; i < 5; ++i)
     if (name == kScenarioNames[i]) return Scenario(i);
@@ -143,6 +171,8 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
       detail::run_lift(scene, grip_force, result);
       break;
   }
+  // Without an onset (hold, lift, a ramp that held) the patches are the last step's.
+  if (result.patches_at == PatchesAt::end) detail::record_patches(scene.patches(), PatchesAt::end, result);
   result.steps = scene.steps();
   result.steps_outside_model = scene.steps_outside_model();
   result.sim_time_s = scene.time();
@@ -153,6 +183,43 @@ ScenarioResult run_scenario(const ScenarioOptions& options) {
 }
 
 namespace {
+
+nlohmann::json vector_json(const double (&v)[3]) {
+  return nlohmann::json::array({json_number(v[0]), json_number(v[1]), json_number(v[2])});
+}
+
+// One fingertip's patch (ScenarioResult::patches): "side", "in_contact" and, in contact, what the
+// patch assumed, under PatchReport's names.
+nlohmann::json patch_json(const char* side, const std::optional<ScenarioPatch>& patch) {
+  nlohmann::json out = {{"side", side}, {"in_contact", patch.has_value()}};
+  if (!patch) return out;
+  out["shape"] = std::string(models::to_string(patch->shape));
+  out["half_width"] = json_number(patch->half_width);
+  out["semi_minor"] = json_number(patch->semi_minor);
+  out["half_length"] = json_number(patch->half_length);
+  out["beta"] = json_number(patch->beta);
+  out["pitch"] = json_number(patch->pitch);
+  out["centre"] = vector_json(patch->centre);
+  out["major_axis"] = vector_json(patch->major_axis);
+  out["normal_force"] = json_number(patch->normal_force);
+  out["object_surface"] = std::string(to_string(patch->object_surface));
+  out["cut_by_edge"] = patch->cut_by_edge;
+  out["outside_model"] = patch->outside_model;
+  return out;
+}
+
+// The same as one line of text.
+std::string patch_text(const ScenarioPatch& p) {
+  std::string text = std::string(models::to_string(p.shape)) + ", a " + exact_number(p.half_width) + " m";
+  if (p.shape == models::PatchShape::ellipse) text += ", b " + exact_number(p.semi_minor) + " m";
+  if (p.shape == models::PatchShape::rectangle) text += ", l " + exact_number(p.half_length) + " m";
+  text += ", beta " + exact_number(p.beta) + ", lambda " + exact_number(p.pitch) + ", centre (" +
+          exact_number(p.centre[0]) + ", " + exact_number(p.centre[1]) + ", " + exact_number(p.centre[2]) +
+          ") m, N " + exact_number(p.normal_force) + " N, " + std::string(to_string(p.object_surface)) + " surface";
+  if (p.cut_by_edge) text += ", cut by an edge";
+  if (p.outside_model) text += ", outside the model";
+  return text;
+}
 
 // The fields of a prediction or measurement as a JSON object, under their report keys.
 template <class Values>
@@ -264,6 +331,9 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
   out["steps"] = r.steps;
   out["outside_model"] = r.steps_outside_model > 0;
   out["steps_outside_model"] = r.steps_outside_model;
+  out["patches"] = nlohmann::json::array({patch_json("left", r.patches[0]), patch_json("right", r.patches[1])});
+  out["patches_at"] = std::string(to_string(r.patches_at));
+  out["patches_time_s"] = json_number(r.patches_time_s);
   out["wall_s"] = json_number(r.wall_s);
   return out;
 }
@@ -310,6 +380,12 @@ std::string scenario_text(const ScenarioResult& r) {
   line("sim time (s)", exact_number(r.sim_time_s));
   line("steps", std::to_string(r.steps));
   line("steps outside the model", std::to_string(r.steps_outside_model));
+  line("patches at", std::string(r.patches_at == PatchesAt::before_onset ? "the last step before the onset"
+                                 : r.patches_at == PatchesAt::onset      ? "the onset (moving from the start)"
+                                                                         : "the end") +
+                         ", t = " + exact_number(r.patches_time_s) + " s");
+  for (int side = 0; side < 2; ++side)
+    line(side == 0 ? "left patch" : "right patch", r.patches[side] ? patch_text(*r.patches[side]) : "none");
   line("wall (s)", exact_number(r.wall_s));
   return text;
 }

@@ -744,6 +744,14 @@ std::optional<plugin::PatchReport> ScenarioScene::patch(FingerSide side) const {
   return found;
 }
 
+PatchesAtStep ScenarioScene::patches() const {
+  PatchesAtStep out;
+  out.time = time();
+  for (int side = 0; side < 2; ++side)
+    if (const auto r = patch(side == 0 ? FingerSide::left : FingerSide::right)) out.sides[side] = scenario_patch(*r);
+  return out;
+}
+
 double ScenarioScene::largest_utilisation() const {
   double u = 0.0;
   for (const plugin::PatchReport& r : solver_->patch_reports())
@@ -808,9 +816,15 @@ bool OnsetDetector::update(const ScenarioScene& scene, double value) {
     if (!streak_start_) {
       streak_start_ = value;
       streak_time_ = scene.time();
+      if (!patches_before_) {  // moving from the first step watched: no still step before it
+        patches_before_ = scene.patches();
+        patches_at_ = PatchesAt::onset;
+      }
     }
   } else {
     streak_start_.reset();
+    patches_before_ = scene.patches();
+    patches_at_ = PatchesAt::before_onset;
   }
   if (streak_start_ && (m.slide > kGrossSlide || m.turn > kGrossTurn)) {
     onset_ = streak_start_;
@@ -820,10 +834,21 @@ bool OnsetDetector::update(const ScenarioScene& scene, double value) {
   return false;
 }
 
+void record_patches(const PatchesAtStep& patches, PatchesAt at, ScenarioResult& result) {
+  for (int side = 0; side < 2; ++side) result.patches[side] = patches.sides[side];
+  result.patches_at = at;
+  result.patches_time_s = patches.time;
+}
+
+void record_patches(const OnsetDetector& detector, ScenarioResult& result) {
+  if (detector.patches_before()) record_patches(*detector.patches_before(), detector.patches_at(), result);
+}
+
 GripForceRampMeasurement record_grip_force_onset(const Onset& onset, double start, double predicted,
                                                  double utilisation_before, ScenarioResult& result) {
   GripForceRampMeasurement measured;
   result.slipped = onset.value.has_value();
+  if (onset.value && onset.patches_before) record_patches(*onset.patches_before, onset.patches_at, result);
   if (onset.value && *onset.value >= start) {
     // Slipping at the starting force already: the onset is above it, not measured.
     measured.slipped_at_start_grip_force_N = start;
@@ -859,6 +884,8 @@ Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor) {
     onset.value = detector.onset();
     onset.time = detector.onset_time();
     onset.before = previous;
+    onset.patches_before = detector.patches_before();
+    onset.patches_at = detector.patches_at();
   }
   return onset;
 }

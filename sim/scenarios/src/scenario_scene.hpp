@@ -71,6 +71,12 @@ struct ResolvedScenario {
 // adds it there.
 ResolvedScenario resolve(const ScenarioOptions& options, ObjectGeometries* measured = nullptr);
 
+// Each fingertip's patch on the object at one step (left, right; empty where it has none).
+struct PatchesAtStep {
+  std::optional<ScenarioPatch> sides[2];
+  double time = 0.0;  // s
+};
+
 // Motion of the object relative to the left fingertip since the grasp was completed.
 struct RelativeMotion {
   // m/s, of the object's material point at the grip centre, across the grip axis
@@ -131,6 +137,8 @@ class ScenarioScene {
   double grasped_width() const { return grasped_width_; }  // m, along the grip axis
   // Patch reports of this step between a fingertip and the object (left, right; empty if none).
   std::optional<plugin::PatchReport> patch(FingerSide side) const;
+  // Both, for the report, with this step's time.
+  PatchesAtStep patches() const;
   double largest_utilisation() const;
   bool moving_in_grasp() const;  // relative speed or spin above the onset thresholds
 
@@ -253,6 +261,9 @@ struct Onset {
   std::optional<double> value;  // the ramped quantity at the first moving step; empty: none
   GraspSnapshot before;         // the grasp at the last step before the motion began
   double time = 0.0;            // s
+  // The patches there (OnsetDetector::patches_before), with an onset.
+  std::optional<PatchesAtStep> patches_before;
+  PatchesAt patches_at = PatchesAt::before_onset;
 };
 
 // Onset of gross slip while a quantity (grip force, wrist angle) is ramped. The grasp is
@@ -276,19 +287,32 @@ class OnsetDetector {
   bool moving() const { return streak_start_.has_value(); }
   std::optional<double> onset() const { return onset_; }
   double onset_time() const { return onset_time_; }
+  // The patches at the last step watched that was not moving (once the onset is found: the step
+  // before its motion began), or, if every step watched so far was moving, at the first step of
+  // the motion (patches_at() onset). Empty before the first update.
+  const std::optional<PatchesAtStep>& patches_before() const { return patches_before_; }
+  PatchesAt patches_at() const { return patches_at_; }
 
  private:
   std::optional<double> streak_start_, onset_;
   double streak_time_ = 0.0, onset_time_ = 0.0;
+  std::optional<PatchesAtStep> patches_before_;
+  PatchesAt patches_at_ = PatchesAt::before_onset;
 };
+
+// Sets result's patches, patches_at and patches_time_s.
+void record_patches(const PatchesAtStep& patches, PatchesAt at, ScenarioResult& result);
+// The detector's patches_before (an onset's), if it has them.
+void record_patches(const OnsetDetector& detector, ScenarioResult& result);
 
 // Ramps the grip force down from `start` (N) until the object moves in the grasp or the force
 // reaches `floor` (N). Onset at the start itself (moving already) gives value = start.
 Onset ramp_grip_force_down(ScenarioScene& scene, double start, double floor);
 
 // A grip-force ramp's onset (release and pivot): the measured onset force with the grasp's state
-// just before it; sets result's slipped and measured / predicted. utilisation_before is the
-// patch utilisation that scenario reports (one patch's, or the mean of the two).
+// just before it; sets result's slipped and measured / predicted, and with an onset its patches
+// (record_patches). utilisation_before is the patch utilisation that scenario reports (one
+// patch's, or the mean of the two).
 GripForceRampMeasurement record_grip_force_onset(const Onset& onset, double start, double predicted,
                                                  double utilisation_before, ScenarioResult& result);
 

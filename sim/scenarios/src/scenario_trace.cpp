@@ -11,9 +11,8 @@
 #include "softfinger/sim/scenarios.hpp"
 
 namespace softfinger::sim {
-namespace {
 
-std::string_view object_surface_name(plugin::ObjectSurfaceReading reading) {
+std::string_view to_string(plugin::ObjectSurfaceReading reading) {
   switch (reading) {
     case plugin::ObjectSurfaceReading::flat: return "flat";
     case plugin::ObjectSurfaceReading::curved: return "curved";
@@ -22,8 +21,6 @@ std::string_view object_surface_name(plugin::ObjectSurfaceReading reading) {
   }
   return "?";
 }
-
-}  // namespace
 
 void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesystem::path& path) {
   ReplacingFile file(path, "--trace");
@@ -53,7 +50,7 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
       for (const TracePatch& p : s.patches) out << ',' << (p.outside_model ? 1 : 0);
       for (const TracePatch& p : s.patches)
         out << ',' << models::to_string(p.shape) << ',' << exact_number(p.half_width) << ','
-            << exact_number(p.semi_minor) << ',' << object_surface_name(p.object_surface) << ','
+            << exact_number(p.semi_minor) << ',' << to_string(p.object_surface) << ','
             << (p.cut_by_edge ? 1 : 0);
       out << '\n';
     }

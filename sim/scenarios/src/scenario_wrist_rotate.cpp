@@ -147,6 +147,7 @@ void run_wrist_rotate(ScenarioScene& scene, double grip_force, ScenarioResult& r
   }
   result.slipped = found;
   if (found) {
+    record_patches(detector, result);
     const double bar_angle_now = result.grasp.perturbed() ? signed_bar_angle(scene) : bar_angle(scene);
     outcome.measured.onset = WristRotateOnset{.onset_angle_rad = bar_angle_now,
                                               .bar_angle_at_start_rad = start_bar_angle,

@@ -244,6 +244,37 @@ struct TraceSample {
   TracePatch patches[2];     // left, right fingertip
 };
 
+// One fingertip's patch on the object as the solver took it (plugin::PatchReport), for the
+// report: what the patch assumed (docs/model.md section 8, "In the solver").
+struct ScenarioPatch {
+  // rectangle (a hemicylinder), disc (a hemisphere), or on a curved object the Hertz contact's
+  // disc, ellipse or line contact's rectangle
+  models::PatchShape shape = models::PatchShape::disc;
+  double half_width = 0.0;   // a (m): the rectangle's half-width, the disc's radius, an ellipse's
+                             // major semi-axis
+  double semi_minor = 0.0;   // b (m): an ellipse's minor semi-axis; a for a disc, 0 for a rectangle
+  double half_length = 0.0;  // l (m): the rectangle's half-length (the part in contact)
+  double beta = 1.0;         // l / a for a rectangle, 1 for a disc (PatchReport::beta)
+  double pitch = 0.0;        // lambda, m_z,max / (a mu N)
+  double centre[3] = {0, 0, 0};      // m, world
+  double major_axis[3] = {0, 0, 0};  // unit, world, the ellipse's major axis (zero otherwise)
+  double normal_force = 0.0;         // N
+  plugin::ObjectSurfaceReading object_surface = plugin::ObjectSurfaceReading::flat;
+  bool cut_by_edge = false;    // l and the centre are the part of the length over the face
+  bool outside_model = false;  // PatchReport::outside_model
+};
+ScenarioPatch scenario_patch(const plugin::PatchReport& report);
+// "flat", "curved", "edge", "unread" (the trace's and the JSON's names).
+std::string_view to_string(plugin::ObjectSurfaceReading reading);
+
+// Which step ScenarioResult::patches are from.
+enum class PatchesAt {
+  before_onset,  // the last step before the motion of the onset began (release, pivot, wrist-rotate)
+  onset,         // the first step watched, already moving (a ramp slipping at its start)
+  end,           // the run's last step: no onset (hold, lift, a ramp that held)
+};
+std::string_view to_string(PatchesAt at);  // "before_onset", "onset", "end"
+
 struct ScenarioResult {
   Scenario scenario = Scenario::release;
   ScenarioObject object = GraspObject::box;
@@ -284,6 +315,11 @@ struct ScenarioResult {
   // hold and lift); empty when the prediction is 0 or not defined (no onset found).
   std::optional<double> ratio;
   bool slipped = false;
+  // Each fingertip's patch on the object (left, right; empty where it has none) at the step
+  // patches_at says, which was at patches_time_s.
+  std::optional<ScenarioPatch> patches[2];
+  PatchesAt patches_at = PatchesAt::end;
+  double patches_time_s = 0.0;
   double sim_time_s = 0.0;
   long steps = 0;
   double wall_s = 0.0;
