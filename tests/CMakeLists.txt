@@ -19,7 +19,7 @@ set(SOFTFINGER_TEST_PCH_HEADERS
 # The simulation accuracy tests' independent oracle (tests/oracle/soft_finger_oracle.hpp): the
 # model computed again from the inputs' own values with code of its own, so that a bug shared by
 # the solver and the library's predictions cannot cancel. It links no softfinger library.
-add_library(softfinger_test_oracle STATIC oracle/soft_finger_oracle.cpp)
+add_library(softfinger_test_oracle STATIC oracle/soft_finger_oracle.cpp oracle/tilted_line_oracle.cpp)
 target_include_directories(softfinger_test_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(softfinger_test_oracle PRIVATE PkgConfig::SOFTFINGER_TINYXML2 softfinger_warnings)
 

@@ -23,6 +23,10 @@ namespace {
 // face's) for the latter to be the patch's (further, the contact is not where the shape's
 // geometry says, and Bullet's is kept).
 constexpr double kSurfaceNormalCos = 0.98480775301220806;
+// cos(45 deg): a box face's normal replaces Bullet's up to this far off: GJK's normal against a
+// capsule tilted by up to 20 degrees is perpendicular to the capsule's axis (beyond, its rounded
+// end touches and the normal is the face's again).
+constexpr double kBoxFaceNormalCos = 0.70710678118654752;
 // cos(1 mrad): closer than this Bullet's normal and the surface's are the same contact.
 constexpr double kSameNormalCos = 0.99999950000004167;
 // A fingertip on a jointed finger with joint coupling (a gripper's) keeps the level-line rule of
@@ -483,10 +487,10 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   n.normalize();
   // The object's surface there. A curved one's own normal, where Bullet's is within 10 degrees of
   // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a box
-  // face's where Bullet's is more than 1 mrad off it (GJK's normal between a box and a tilted
-  // capsule is perpendicular to the capsule's axis, off by the tilt), and Bullet's normal rows are
-  // turned to it: left along GJK's, the pair's normal forces would push the object along the
-  // face. Closer than 1 mrad the two are the same contact (to 5e-7 in the cosine) and Bullet's
+  // face's where Bullet's is more than 1 mrad and less than 45 degrees off it (GJK's normal
+  // between a box and a tilted capsule is perpendicular to the capsule's axis, off by the tilt),
+  // and Bullet's normal rows are turned to it: left along GJK's, the pair's normal forces would
+  // push the object along the face. Closer than 1 mrad the two are the same contact (to 5e-7 in the cosine) and Bullet's
   // rows are left alone; so are they on a jointed finger with joint coupling (below).
   const bool coupled_finger = joint_coupling_ && tip.body->getNumConstraintRefs() > 0;
   const detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
@@ -495,7 +499,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
   if (surface.reading == detail::SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {
     n = surface.normal;
-  } else if (surface.reading == detail::SurfaceReading::flat && !coupled_finger && normal_cos > kSurfaceNormalCos &&
+  } else if (surface.reading == detail::SurfaceReading::flat && !coupled_finger && normal_cos > kBoxFaceNormalCos &&
              normal_cos < kSameNormalCos) {
     n = surface.normal;
     for (int i = 0; i < patch.row_count; ++i) turn_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], n);

@@ -1,9 +1,7 @@
 // A tilted hemicylinder's line contact (docs/model.md section 6, "Tilted hemicylinders") against
-// an oracle written out here: the rigid cylinder posed in 3-D at a tilt and a height, each
-// section's lowest point found by a search over its circle, its half-width the chord there and
-// its load per unit length the inverse of the fingertip's contact-size law (ContactSizeLaw, not
-// the line law's K), the load integrated by composite Simpson over the part below the surface and
-// the height found by bisection until it is N.
+// the geometric oracle of tests/oracle/tilted_line_oracle.hpp (the rigid cylinder posed in 3-D,
+// the load integrated numerically, the height found by bisection; the size law's formulas
+// written out there, not the line law's K).
 #include "softfinger/models/line_contact.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +10,7 @@
 #include <limits>
 #include <numbers>
 
+#include "oracle/tilted_line_oracle.hpp"
 #include "softfinger/models/contact_size.hpp"
 
 namespace softfinger::models {
@@ -26,72 +25,20 @@ FingertipDescription fit_tip() {
   return f;
 }
 
-// The lowest point's depth below the surface z = 0 of the cylinder's section at axial s, for the
-// axis through (0, 0, height) along (cos t, 0, -sin t): min over the circle of radius R around
-// the axis point, by golden-section search on the angle.
-double section_depth(double s, double height, double tilt, double radius) {
-  const double ax = std::cos(tilt), az = -std::sin(tilt);
-  // e1, e2: perpendicular to the axis; e1 in the x-z plane.
-  const double e1z = ax;  // e1 = (sin t, 0, cos t), e2 = (0, 1, 0)
-  const auto z_at = [&](double phi) { return height + s * az + radius * std::cos(phi) * e1z; };
-  double lo = 0.0, hi = 2.0 * std::numbers::pi;
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-  for (int i = 0; i < 40; ++i) {
-    if (z_at(x1) < z_at(x2)) hi = x2; else lo = x1;
-    x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-  }
-  return -z_at(0.5 * (lo + hi));
-}
-
-struct OracleContact {
-  double from, to, deepest;
-};
-
-// The contact of the fingertip at tilt (rad, deeper towards +s) under N over [from, to].
-OracleContact oracle(const FingertipDescription& tip, double N, double tilt, double from, double to) {
-  const ContactSizeLaw size = contact_size_law(tip);
-  const double R = tip.radius, L = tip.length;
-  // q(s): the whole line's load at the section's chord, over the line's length.
-  const auto load_per_length = [&](double depth) {
-    return depth > 0.0 ? size.normal_force(std::sqrt(2.0 * R * depth)) / L : 0.0;
-  };
-  // Where the lowest line crosses the surface (the contact's shallow end), by bisection on s.
-  const auto contact_start = [&](double height) {
-    if (section_depth(from, height, tilt, R) > 0.0) return from;
-    double lo = from, hi = to;
-    for (int i = 0; i < 60; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (section_depth(mid, height, tilt, R) > 0.0 ? hi : lo) = mid;
-    }
-    return hi;
-  };
-  const auto load = [&](double height) {
-    const double start = contact_start(height);
-    const int n = 2000;  // Simpson panels: the integrand is smooth on the part in contact
-    const double h = (to - start) / n;
-    double sum = 0.0;
-    for (int i = 0; i <= n; ++i) {
-      const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
-      sum += w * load_per_length(section_depth(start + i * h, height, tilt, R));
-    }
-    return sum * h / 3.0;
-  };
-  // Bisection on the axis height: from touching at the deep end only to far below.
-  double hi = R * std::cos(tilt) + to * std::sin(tilt), lo = hi - 0.5 * R;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (load(mid) > N ? lo : hi) = mid;
-  }
-  const double height = 0.5 * (lo + hi);
-  return {contact_start(height), to, section_depth(to, height, tilt, R)};
+// The oracle's description of the fingertip's line law, from its description's own numbers.
+oracle::LineLawOracle oracle_law(const FingertipDescription& tip) {
+  oracle::LineLawOracle law{tip.radius, tip.length, tip.contact_size.kind == ContactSizeSpec::Kind::hertz};
+  law.e_star = tip.contact_size.modulus / (1.0 - tip.contact_size.poisson * tip.contact_size.poisson);
+  law.c = tip.contact_size.c;
+  law.gamma = tip.contact_size.gamma;
+  return law;
 }
 
 void expect_matches_oracle(const FingertipDescription& tip, double N, double tilt_deg, double from, double to) {
   const SoftFingerLaw law(tip, PitchSource::integration);
   const double tilt = tilt_deg * kDegree;
   const LineIndentation got = tilted_line_contact(flat_line_law(law), N, std::sin(tilt), from, to);
-  const OracleContact expected = oracle(tip, N, tilt, from, to);
+  const oracle::TiltedLineOracle expected = oracle::tilted_line_oracle(oracle_law(tip), N, tilt, from, to);
   const auto where = [&] { return testing::Message() << "N " << N << ", tilt " << tilt_deg << " deg"; };
   // Measured: 8e-12 m on from; the depth 9e-16 relative for Hertz's line, 4.6e-10 for the fit
   // (the oracle's Simpson on q ~ delta^1.25, whose derivative is not smooth where it starts).
@@ -99,6 +46,9 @@ void expect_matches_oracle(const FingertipDescription& tip, double N, double til
   EXPECT_EQ(got.to, to) << where();
   EXPECT_NEAR(got.deepest, expected.deepest, 2e-9 * expected.deepest) << where();
   EXPECT_EQ(got.lifted, expected.from > from + 1e-9) << where();
+  // Measured: up to 1.5e-9 m, for the fit just before lift-off (its 8-point Gauss-Legendre on
+  // q ~ delta^1.25 with delta near 0 at the shallow end); 1e-15 m for Hertz's.
+  EXPECT_NEAR(got.pressure_centre, expected.pressure_centre, 5e-9) << where();
 }
 
 TEST(TiltedLineContact, HertzLineAgainstTheGeometryAtTiltsToThirtyDegrees) {

@@ -46,6 +46,7 @@ ScenarioPatch scenario_patch(const plugin::PatchReport& r) {
   p.object_surface = r.object_surface;
   p.cut_by_edge = r.cut_by_edge;
   p.outside_model = r.outside_model;
+  p.indentation = r.indentation;
   return p;
 }
 
@@ -205,6 +206,7 @@ nlohmann::json patch_json(const char* side, const std::optional<ScenarioPatch>& 
   out["object_surface"] = std::string(to_string(patch->object_surface));
   out["cut_by_edge"] = patch->cut_by_edge;
   out["outside_model"] = patch->outside_model;
+  out["indentation"] = json_number(patch->indentation);
   return out;
 }
 

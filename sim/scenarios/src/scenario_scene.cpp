@@ -786,6 +786,8 @@ void ScenarioScene::record_trace() {
       p.semi_minor = r->semi_minor;
       p.object_surface = r->object_surface;
       p.cut_by_edge = r->cut_by_edge;
+      p.half_length = r->half_length;
+      p.indentation = r->indentation;
       const btVector3 offset =
           r->centre - object_body_->getWorldTransform() * grip_centre_in_object_;
       for (int i = 0; i < 3; ++i) p.centre_offset[i] = double(offset[i]);

@@ -37,6 +37,7 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
     for (const char* side : {"left", "right"})
       out << ',' << side << "_patch_shape," << side << "_a_m," << side << "_b_m," << side << "_object_surface,"
           << side << "_cut_by_edge";
+    for (const char* side : {"left", "right"}) out << ',' << side << "_l_m," << side << "_indentation_m";
     out << '\n';
     for (const TraceSample& s : trace) {
       out << exact_number(s.time) << ',' << exact_number(s.grip_force) << ','
@@ -52,6 +53,8 @@ void write_trace_csv(const std::vector<TraceSample>& trace, const std::filesyste
         out << ',' << models::to_string(p.shape) << ',' << exact_number(p.half_width) << ','
             << exact_number(p.semi_minor) << ',' << to_string(p.object_surface) << ','
             << (p.cut_by_edge ? 1 : 0);
+      for (const TracePatch& p : s.patches)
+        out << ',' << exact_number(p.half_length) << ',' << exact_number(p.indentation);
       out << '\n';
     }
     out.flush();

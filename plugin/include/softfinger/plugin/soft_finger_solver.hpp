@@ -24,8 +24,8 @@
 //                      (they carry only their normal rows; the manifold keeps its values). The
 //                      points between one fingertip and one other body are gathered into one patch: mean normal, tangent t1 along the cylinder
 //                      axis, centre in the middle of the extent of the points in contact (within
-//                      1 % of R of the deepest), half length l (L/2 for a cylinder lying flat
-//                      within 1 degree, else half the points' extent), effective mass; warm start
+//                      1 % of R of the deepest), half length l (from the cylinder's tilt, the
+//                      load and the object's edges: docs/model.md sections 6 and 8), effective mass; warm start
 //                      from the same pair's impulse of the previous step.
 //   solveSingleIteration  after Bullet's rows, each patch solves its 3x3 block (patch_block.hpp):
 //                      N from the patch's normal impulses of this iteration, a = c N^gamma,
@@ -128,10 +128,10 @@ struct PatchReport {
   btVector3 slip_velocity{0, 0, 0};  // m/s, world, tangential
   double slip_spin = 0.0;            // rad/s about the normal
   // The contact is outside what the model covers: the half-width a (an ellipse's minor
-  // semi-axis b) above half the fingertip radius (Hertz's law and the fits assume a small against R; the grippers of urdf/ stay below
-  // R/2 up to their largest grip force, 21 N: a = 4.9 mm for R = 10 mm), or a point
-  // deeper than a fifth of the radius (interpenetration, for example a static or kinematic
-  // fingertip pushed into a body). The plugin still applies the law with that a; the flag says
+  // semi-axis b) above a third of the fingertip radius (Hertz's law and the fits assume a small
+  // against R; the hemisphere of urdf/ reaches R/3 at 6.6 N, the hemicylinder at 23 N), or a
+  // point or a line's indentation deeper than a fifth of the radius (interpenetration, for
+  // example a static or kinematic fingertip pushed into a body). The plugin still applies the law with that a; the flag says
   // that the result is not the model's. Also set where the object's surface is an edge or was
   // not read (object_surface), so that the flat-face size the patch got is not the model's either.
   bool outside_model = false;

@@ -234,6 +234,8 @@ struct TracePatch {
   double half_width = 0.0, semi_minor = 0.0;
   plugin::ObjectSurfaceReading object_surface = plugin::ObjectSurfaceReading::flat;
   bool cut_by_edge = false;
+  double half_length = 0.0;  // l (m), a rectangle's
+  double indentation = 0.0;  // PatchReport::indentation (m)
 };
 struct TraceSample {
   double time = 0.0;         // s
@@ -262,6 +264,7 @@ struct ScenarioPatch {
   plugin::ObjectSurfaceReading object_surface = plugin::ObjectSurfaceReading::flat;
   bool cut_by_edge = false;    // l and the centre are the part of the length over the face
   bool outside_model = false;  // PatchReport::outside_model
+  double indentation = 0.0;    // a line contact's at its deeper end (m; PatchReport::indentation)
 };
 ScenarioPatch scenario_patch(const plugin::PatchReport& report);
 // "flat", "curved", "edge", "unread" (the trace's and the JSON's names).
