@@ -83,6 +83,26 @@ BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centr
   return out;
 }
 
+// A contact row's normal velocity at the step's start (the bodies' velocities and this step's
+// external impulses) and its inverse effective mass, as btSequentialImpulseConstraintSolver sets
+// them up; a and b are its solver bodies (the fixed body has no original body).
+btScalar row_normal_velocity(const btSolverConstraint& row, const btSolverBody& a, const btSolverBody& b) {
+  btScalar v = 0;
+  if (const btRigidBody* rb = a.m_originalBody)
+    v += row.m_contactNormal1.dot(rb->getLinearVelocity() + a.m_externalForceImpulse) +
+         row.m_relpos1CrossNormal.dot(rb->getAngularVelocity() + a.m_externalTorqueImpulse);
+  if (const btRigidBody* rb = b.m_originalBody)
+    v += row.m_contactNormal2.dot(rb->getLinearVelocity() + b.m_externalForceImpulse) +
+         row.m_relpos2CrossNormal.dot(rb->getAngularVelocity() + b.m_externalTorqueImpulse);
+  return v;
+}
+btScalar row_inverse_mass(const btSolverConstraint& row, const btSolverBody& a, const btSolverBody& b) {
+  btScalar w = 0;
+  if (const btRigidBody* rb = a.m_originalBody) w += rb->getInvMass() + row.m_angularComponentA.dot(row.m_relpos1CrossNormal);
+  if (const btRigidBody* rb = b.m_originalBody) w += rb->getInvMass() + row.m_angularComponentB.dot(row.m_relpos2CrossNormal);
+  return w;
+}
+
 // R' across a line contact (docs/model.md section 8): the fingertip's R in series with the
 // object's normal curvature across the fingertip's axis (along t2), by Euler's theorem from the
 // object's principal radii (a flat face: R itself).
@@ -559,10 +579,9 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
       patch.cut_by_edge = true;
     }
     patch.half_length = 0.5 * contact_length;
-    patch.indentation = [&] {  // the level line's chord depth, a^2 / (2 R')
-      const double a = std::exp(patch.size.log_c + patch.size.gamma * std::log(std::max(normal_impulse(patch), 0.0) / info.m_timeStep));
-      return a * a / (2.0 * line_radius(tip.description.radius, surface, t2));
-    }();
+    const double load = previous_normal_force(patch, info.m_timeStep);  // the level line's chord depth, a^2 / (2 R')
+    const double a = load > 0.0 ? std::exp(patch.size.log_c + patch.size.gamma * std::log(load)) : 0.0;
+    patch.indentation = a * a / (2.0 * line_radius(tip.description.radius, surface, t2));
     // The normal force of a level cylinder acts at the patch centre, as the model's pressure
     // (symmetric along the length) says. Left at Bullet's points along the line, the normal rows
     // and the opposed patches' tangential forces could both hold the object's tilt about t2, a
@@ -752,22 +771,8 @@ void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3
   btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
   const btRigidBody* rb_a = a.m_originalBody;  // null for the fixed body
   const btRigidBody* rb_b = b.m_originalBody;
-  const auto normal_velocity = [&] {
-    btScalar v = 0;
-    if (rb_a)
-      v += row.m_contactNormal1.dot(rb_a->getLinearVelocity() + a.m_externalForceImpulse) +
-           row.m_relpos1CrossNormal.dot(rb_a->getAngularVelocity() + a.m_externalTorqueImpulse);
-    if (rb_b)
-      v += row.m_contactNormal2.dot(rb_b->getLinearVelocity() + b.m_externalForceImpulse) +
-           row.m_relpos2CrossNormal.dot(rb_b->getAngularVelocity() + b.m_externalTorqueImpulse);
-    return v;
-  };
-  const auto inverse_effective_mass = [&] {
-    btScalar w = 0;
-    if (rb_a) w += rb_a->getInvMass() + row.m_angularComponentA.dot(row.m_relpos1CrossNormal);
-    if (rb_b) w += rb_b->getInvMass() + row.m_angularComponentB.dot(row.m_relpos2CrossNormal);
-    return w;
-  };
+  const auto normal_velocity = [&] { return row_normal_velocity(row, a, b); };
+  const auto inverse_effective_mass = [&] { return row_inverse_mass(row, a, b); };
   const btScalar warm = row.m_appliedImpulse;
   if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, -warm);
   const btScalar old_jac = row.m_jacDiagABInv;
@@ -809,22 +814,8 @@ void SoftFingerSolver::turn_contact_row(btSolverConstraint& row, const btVector3
   const btRigidBody* rb_b = b.m_originalBody;
   const btVector3 old_normal = row.m_contactNormal1.length2() > 0 ? row.m_contactNormal1 : -row.m_contactNormal2;
   const btVector3 n = old_normal.dot(normal) >= 0 ? normal : -normal;
-  const auto normal_velocity = [&] {
-    btScalar v = 0;
-    if (rb_a)
-      v += row.m_contactNormal1.dot(rb_a->getLinearVelocity() + a.m_externalForceImpulse) +
-           row.m_relpos1CrossNormal.dot(rb_a->getAngularVelocity() + a.m_externalTorqueImpulse);
-    if (rb_b)
-      v += row.m_contactNormal2.dot(rb_b->getLinearVelocity() + b.m_externalForceImpulse) +
-           row.m_relpos2CrossNormal.dot(rb_b->getAngularVelocity() + b.m_externalTorqueImpulse);
-    return v;
-  };
-  const auto inverse_effective_mass = [&] {
-    btScalar w = 0;
-    if (rb_a) w += rb_a->getInvMass() + row.m_angularComponentA.dot(row.m_relpos1CrossNormal);
-    if (rb_b) w += rb_b->getInvMass() + row.m_angularComponentB.dot(row.m_relpos2CrossNormal);
-    return w;
-  };
+  const auto normal_velocity = [&] { return row_normal_velocity(row, a, b); };
+  const auto inverse_effective_mass = [&] { return row_inverse_mass(row, a, b); };
   const btScalar warm = row.m_appliedImpulse;
   if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, -warm);
   const btScalar old_jac = row.m_jacDiagABInv;
@@ -941,14 +932,7 @@ SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, con
     from = mid - 0.5e-3 * L, to = mid + 0.5e-3 * L;
   }
   const models::LineContactLaw law{patch.size.log_c, patch.size.gamma, L, line_radius(R, surface, t2)};
-  // The load is the previous step's, as the manifold points kept it: the rows' impulse here is
-  // that scaled by Bullet's warm-starting factor (0.85), or 0 without warm starting.
-  double load = 0.0;
-  for (int i = 0; i < patch.row_count; ++i) {
-    const auto* point = static_cast<const btManifoldPoint*>(m_tmpSolverContactConstraintPool[patch.rows[i]].m_originalContactPoint);
-    if (point != nullptr) load += double(point->m_appliedImpulse);
-  }
-  load /= dt;
+  const double load = previous_normal_force(patch, dt);
   models::LineIndentation part{from, to, 0.0, 0.5 * (from + to), false};
   if (load > 0.0 && std::isfinite(load)) part = models::tilted_line_contact(law, load, slope, from, to);
   out.lifted = part.lifted;
@@ -957,6 +941,19 @@ SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, con
   out.half_length = 0.5 * part.length() * cos_tilt;
   out.log_c = models::log_c_over(law, part.length());
   return out;
+}
+
+// The normal force the patch's points carried at the end of the previous step (their manifold
+// impulses over dt): the rows' impulse at the step's start is that scaled by Bullet's
+// warm-starting factor (0.85), or 0 without warm starting.
+double SoftFingerSolver::previous_normal_force(const Patch& patch, double dt) const {
+  double impulse = 0.0;
+  for (int i = 0; i < patch.row_count; ++i) {
+    const auto* point =
+        static_cast<const btManifoldPoint*>(m_tmpSolverContactConstraintPool[patch.rows[i]].m_originalContactPoint);
+    if (point != nullptr) impulse += double(point->m_appliedImpulse);
+  }
+  return impulse / dt;
 }
 
 double SoftFingerSolver::normal_impulse(const Patch& patch) const {

@@ -333,6 +333,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
                        const btVector3& t1, const btVector3& t2, double time_step) const;
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
   void turn_contact_row(btSolverConstraint& row, const btVector3& normal);
+  double previous_normal_force(const Patch& patch, double dt) const;
   static Eigen::Matrix<double, 3, 6> fingertip_jacobian(const Patch& patch);
   Limits limits(const Patch& patch, double time_step) const;
   double normal_impulse(const Patch& patch) const;
