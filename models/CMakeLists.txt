@@ -5,6 +5,7 @@ add_library(softfinger_models
   src/pressure_profile.cpp
   src/contact_size.cpp
   src/hertz_contact.cpp
+  src/hertz_shape_table.cpp
   src/tanh_sinh.cpp
   src/limit_surface.cpp
   src/fingertip.cpp

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "elliptic.hpp"
+#include "softfinger/models/hertz_shape_table.hpp"
 
 namespace softfinger::models {
 namespace {
@@ -105,15 +107,32 @@ double curvature_across_reference(const HertzGeometry& g) {
   return 0.5 * (1.0 / g.fingertip.across + object);
 }
 
+// B/A within rounding of 1: the disc (the ratio moves by ~3(1 - k)/2 near k = 1).
+bool is_disc(double curvature_ratio) {
+  return curvature_ratio - 1.0 <= 4.0 * std::numeric_limits<double>::epsilon();
+}
+
+// b/a and q = (K - E)/e^2 of the ellipse with the curvature ratio B/A >= 1 (finite): from the
+// table within its range but for the disc, which both ways get exactly (k = 1, q = pi/4).
+HertzShapeTable::Shape ellipse_shape(double curvature_ratio, HertzSolution solution) {
+  if (solution == HertzSolution::table && !is_disc(curvature_ratio)) {
+    const double log_ratio = std::log(curvature_ratio);
+    if (log_ratio <= HertzShapeTable::kMaxLogRatio) return HertzShapeTable::shared()(log_ratio);
+  }
+  const double k = hertz_axis_ratio(curvature_ratio);
+  return {k, k_minus_e_over_m((1.0 - k) * (1.0 + k), k)};
+}
+
 // The disc or ellipse of section 8.
-HertzContact elliptic_contact(const RelativeCurvatures& rc, double e_star, double normal_force) {
-  const double k = hertz_axis_ratio(rc.B / rc.A);
-  const double m = (1.0 - k) * (1.0 + k);
+HertzContact elliptic_contact(const RelativeCurvatures& rc, double e_star, double normal_force,
+                              HertzSolution solution) {
+  const HertzShapeTable::Shape shape = ellipse_shape(rc.B / rc.A, solution);
+  const double k = shape.axis_ratio;
   HertzContact contact;
   contact.shape = k == 1.0 ? HertzShape::disc : HertzShape::ellipse;
   contact.curvatures = rc;
   contact.semi_major =
-      std::cbrt(3.0 * normal_force * k_minus_e_over_m(m, k) / (2.0 * kPi * e_star * rc.A));
+      std::cbrt(3.0 * normal_force * shape.size_factor / (2.0 * kPi * e_star * rc.A));
   contact.semi_minor = contact.semi_major * k;
   contact.major_axis_angle = contact.shape == HertzShape::disc ? 0.0 : rc.major_axis_angle;
   if (normal_force > 0.0)
@@ -181,8 +200,7 @@ RelativeCurvatures relative_curvatures(const HertzGeometry& g) {
 double hertz_axis_ratio(double curvature_ratio) {
   if (!(curvature_ratio >= 1.0)) refuse("curvature_ratio", "B/A must be >= 1", curvature_ratio);
   if (curvature_ratio == kStraight) return 0.0;
-  // B/A within rounding of 1: the disc (the ratio moves by ~3(1 - k)/2 near k = 1).
-  if (curvature_ratio - 1.0 <= 4.0 * std::numeric_limits<double>::epsilon()) return 1.0;
+  if (is_disc(curvature_ratio)) return 1.0;
   // B/A falls monotonically from infinity (k -> 0) to 1 (k = 1). Start from the asymptote
   // b/a ~ (A/B)^(2/3) and widen by factors of 4 until the root is bracketed.
   double lo = std::min(0.5, std::pow(curvature_ratio, -2.0 / 3.0)) * 0.25;
@@ -196,7 +214,8 @@ double hertz_axis_ratio(double curvature_ratio) {
   // The root of g(k) = ln(ratio(k) / target), falling through 0 in [lo, hi], by the Illinois
   // variant of regula falsi: the bracket is kept, and halving the weight of an end that stays
   // put keeps the convergence superlinear (about 10 evaluations instead of bisection's 50; the
-  // solver solves this every step a curved contact moves).
+  // solver's table of the shape, HertzShapeTable, solves this at each of its nodes, and the
+  // solver itself beyond the table).
   const double log_target = std::log(curvature_ratio);
   const auto g = [&](double k) { return std::log(curvature_ratio_of(k)) - log_target; };
   double g_lo = g(lo), g_hi = hi < 1.0 ? g(hi) : -log_target;
@@ -219,7 +238,13 @@ double hertz_axis_ratio(double curvature_ratio) {
   return 0.5 * (lo + hi);
 }
 
-HertzContact hertz_contact(const HertzGeometry& geometry, double e_star, double normal_force) {
+double hertz_size_factor(double axis_ratio) {
+  if (!(axis_ratio > 0.0 && axis_ratio <= 1.0)) refuse("axis_ratio", "b/a must be in (0, 1]", axis_ratio);
+  return k_minus_e_over_m((1.0 - axis_ratio) * (1.0 + axis_ratio), axis_ratio);
+}
+
+HertzContact hertz_contact(const HertzGeometry& geometry, double e_star, double normal_force,
+                           HertzSolution solution) {
   const RelativeCurvatures rc = relative_curvatures(geometry);
   require_positive(e_star, "effective_modulus");
   require_non_negative(normal_force, "force");
@@ -231,7 +256,7 @@ HertzContact hertz_contact(const HertzGeometry& geometry, double e_star, double 
       refuse("fingertip_length", "a line contact needs the fingertip's finite length", length);
     return line_contact(rc, rc.B, rc.major_axis_angle, length, e_star, normal_force);
   }
-  const HertzContact ellipse = elliptic_contact(rc, e_star, normal_force);
+  const HertzContact ellipse = elliptic_contact(rc, e_star, normal_force, solution);
   // An ellipse longer than the fingertip cannot form: the fingertip's ends bound it, and the
   // contact is the line contact along the fingertip over its whole length (docs/model.md
   // section 8), with the gap's curvature across the fingertip.
@@ -279,23 +304,27 @@ double fingertip_modulus(const FingertipDescription& f, double normal_force) {
 
 }  // namespace
 
-HertzContact curved_contact(const FingertipDescription& fingertip, const ObjectSurface& object,
-                            double normal_force) {
-  validate(fingertip);
-  const double object_side = object_compliance(object);
-  require_non_negative(normal_force, "force");
+HertzGeometry hertz_geometry(const FingertipDescription& fingertip, const ObjectSurface& object) {
   const bool cylinder = fingertip.shape == FingertipShape::hemicylinder;
   HertzGeometry geometry;
-  geometry.fingertip =
-      cylinder ? cylinder_surface(fingertip.radius) : sphere_surface(fingertip.radius);
+  geometry.fingertip = {cylinder ? kStraight : fingertip.radius, fingertip.radius};
   geometry.fingertip_length = cylinder ? fingertip.length : kStraight;
   geometry.object = object.radii;
   geometry.crossing_angle = object.crossing_angle;
+  return geometry;
+}
+
+HertzContact curved_contact(const FingertipDescription& fingertip, const ObjectSurface& object,
+                            double normal_force, HertzSolution solution) {
+  validate(fingertip);
+  const double object_side = object_compliance(object);
+  require_non_negative(normal_force, "force");
+  const HertzGeometry geometry = hertz_geometry(fingertip, object);
   // No load: the shape of the geometry with zero size; any modulus gives it (and the fit's
   // apparent modulus is 0/0 there).
-  if (normal_force == 0.0) return hertz_contact(geometry, 1.0, 0.0);
+  if (normal_force == 0.0) return hertz_contact(geometry, 1.0, 0.0, solution);
   const double e_star = 1.0 / (1.0 / fingertip_modulus(fingertip, normal_force) + object_side);
-  return hertz_contact(geometry, e_star, normal_force);
+  return hertz_contact(geometry, e_star, normal_force, solution);
 }
 
 }  // namespace softfinger::models

@@ -119,7 +119,10 @@ PatchSize SoftFingerLaw::patch_on(const ObjectSurface& object, double normal_for
   if (!(normal_force > 0.0) || !std::isfinite(normal_force))
     throw std::invalid_argument("normal_force: must be positive and finite for a patch on a curved object (got " +
                                 std::to_string(normal_force) + ")");
-  const HertzContact at = curved_contact(fingertip_, object, normal_force);
+  // Hertz's ellipse from its table for the solver, solved for the predictions that check it
+  // (hertz_contact.hpp, HertzSolution), as lambda below.
+  const HertzSolution solution = source_ == PitchSource::table ? HertzSolution::table : HertzSolution::exact;
+  const HertzContact at = curved_contact(fingertip_, object, normal_force, solution);
   // The size that grows with N: a line contact's half-width (its length is the fingertip's),
   // else the disc's radius or the ellipse's major semi-axis.
   const auto size_of = [](const HertzContact& c) { return c.shape == HertzShape::line ? c.semi_minor : c.semi_major; };
@@ -130,7 +133,7 @@ PatchSize SoftFingerLaw::patch_on(const ObjectSurface& object, double normal_for
     size.gamma = at.shape == HertzShape::line ? 0.5 : 1.0 / 3.0;
   } else {
     // A fit's apparent modulus moves with N: gamma through a second load.
-    const HertzContact above = curved_contact(fingertip_, object, kSizeLawLoadRatio * normal_force);
+    const HertzContact above = curved_contact(fingertip_, object, kSizeLawLoadRatio * normal_force, solution);
     size.gamma = at.shape == above.shape ? std::log(size_of(above) / size_of(at)) / std::log(kSizeLawLoadRatio)
                                          : flat_.gamma;
   }
@@ -150,8 +153,9 @@ PatchSize SoftFingerLaw::patch_on(const ObjectSurface& object, double normal_for
       size.shape = PatchShape::ellipse;
       size.aspect = at.semi_minor / at.semi_major;
       size.major_axis_angle = at.major_axis_angle;
-      size.log_pitch = source_ == PitchSource::table ? std::log(EllipsePitchTable::shared(fingertip_.k)(size.aspect))
-                                                     : std::log(ellipse_pitch(fingertip_.k, size.aspect));
+      size.log_pitch = source_ == PitchSource::table
+                           ? EllipsePitchTable::shared(fingertip_.k).log_pitch(std::log(size.aspect))
+                           : std::log(ellipse_pitch(fingertip_.k, size.aspect));
       break;
     }
   }

@@ -13,8 +13,8 @@
 //                                axis with the relative curvature across the axis for B
 //
 // Angles are in the common tangent plane, measured from the fingertip's reference direction (a
-// hemicylinder's axis; any fixed tangent direction of a hemisphere). SI throughout. Not used by
-// the solver yet: the solver's patches keep the flat-face size of section 3.
+// hemicylinder's axis; any fixed tangent direction of a hemisphere). SI throughout. The solver's
+// patches on curved objects come from here through SoftFingerLaw::patch_on.
 #include <limits>
 #include <string_view>
 
@@ -68,6 +68,16 @@ RelativeCurvatures relative_curvatures(const HertzGeometry& geometry);
 // b/a of the Hertz ellipse whose relative curvatures have the ratio B/A >= 1 (1 gives 1: the
 // disc; kStraight gives 0: the line). Bracketed regula falsi (Illinois) in b/a, to 1e-15 relative.
 double hertz_axis_ratio(double curvature_ratio);
+// The ellipse's size factor q = (K(e) - E(e)) / e^2 of its axis ratio b/a in (0, 1], e^2 = 1 -
+// (b/a)^2: a^3 = 3 N q / (2 pi E* A). pi/4 at b/a = 1 (the disc). Throws std::invalid_argument
+// naming axis_ratio outside (0, 1] or NaN.
+double hertz_size_factor(double axis_ratio);
+
+// How an ellipse's b/a and size factor are found from B/A: `exact` solves the elliptic-integral
+// equation (hertz_axis_ratio, to 1e-15: models' callers and the scenarios' predictions); `table`
+// interpolates HertzShapeTable (hertz_shape_table.hpp: within 1e-9, without the solve's twenty or
+// so elliptic integrals, the solver's choice), and solves outside the table's range.
+enum class HertzSolution { exact, table };
 
 enum class HertzShape { disc, ellipse, line };
 std::string_view to_string(HertzShape shape);  // "disc", "ellipse", "line"
@@ -92,7 +102,7 @@ struct HertzContact {
 // non-finite angle, N < 0 or NaN, E* <= 0 or NaN, two flat surfaces (no curvature: no Hertz
 // contact), or a contact along a straight line of a fingertip without a finite length.
 HertzContact hertz_contact(const HertzGeometry& geometry, double effective_modulus,
-                           double normal_force);
+                           double normal_force, HertzSolution solution = HertzSolution::exact);
 
 // E* = [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]^-1 (Pa) of two elastic bodies; E2 = infinity is a rigid
 // second body (E* = E1 / (1 - nu1^2)). Throws on E <= 0, NaN, nu outside [0, 0.5], or both rigid.
@@ -115,6 +125,9 @@ struct ObjectSurface {
 //   hemicylinder's line contact c N^gamma (R_eff / R)^(1/2).
 // Validates the fingertip and the object (the object's fields named "object.<field>").
 HertzContact curved_contact(const FingertipDescription& fingertip, const ObjectSurface& object,
-                            double normal_force);
+                            double normal_force, HertzSolution solution = HertzSolution::exact);
+// The fingertip's surface against the object's as hertz_contact takes them (the hemicylinder's
+// length bounding its contacts), without checking either.
+HertzGeometry hertz_geometry(const FingertipDescription& fingertip, const ObjectSurface& object);
 
 }  // namespace softfinger::models

@@ -14,7 +14,8 @@
 // from is the one choice: PitchSource::table interpolates the tabulated integration (pitch_table.hpp,
 // relative error below 1e-6, no integration per call: the solver's choice), PitchSource::integration
 // integrates at every call (limit_surface.hpp, 1e-10: the predictions', so that they check the
-// solver's table rather than share it).
+// solver's table rather than share it). The same choice takes a Hertz ellipse's shape on a curved
+// object (patch_on) from its table (hertz_shape_table.hpp, below 1e-9) or solves it exactly.
 //
 // Outside the rectangle's integrated range beta in [1e-3, 1e3] both sources continue the same way:
 // below, lambda(1e-3) (the strip limit); above, lambda(1e3) + (beta - 1e3) / 2 (the long patch,
@@ -116,7 +117,8 @@ class SoftFingerLaw {
   // fingertip, at an N that depends on the crossing) and its size law a = c N^gamma through N.
   // A rectangle's l stays the caller's (the length in contact). An ellipse's lambda(k, b/a) is
   // that of docs/model.md section 5, "Elliptical patches" (from the table or the integration, as
-  // the rectangle's). Throws std::invalid_argument
+  // the rectangle's), its b/a and size factor from HertzSolution::table or ::exact likewise.
+  // Throws std::invalid_argument
   // naming the bad value (curved_contact's messages, or normal_force).
   PatchSize patch_on(const ObjectSurface& object, double normal_force) const;
   // The solver's form, without pow: ln(lambda a) at ln N, for ln l (rectangle; ignored for the
