@@ -40,7 +40,9 @@ LimitSurfaceKind parse_limit_surface(std::string_view name) {
 void validate(const FingertipDescription& f) {
   if (!(f.radius > 0.0) || !std::isfinite(f.radius)) refuse(field(f, "radius"), "must be > 0", f.radius);
   if (!(f.mu >= 0.0 && f.mu <= kMaxFrictionCoefficient)) refuse(field(f, "mu"), "must be in [0, 10]", f.mu);
-  require_shape_factor(f.k, field(f, "k"));  // the one rule for k: [0.1, inf]
+  // The one rule for k, [0.1, inf]; the field's name is built only for its message: a solver
+  // validates at every curved patch it sizes, and a named fingertip's name would allocate.
+  if (!is_shape_factor(f.k)) require_shape_factor(f.k, field(f, "k"));
   if (f.shape == FingertipShape::hemicylinder) {
     if (!(f.length > 0.0) || !std::isfinite(f.length))
       refuse(field(f, "length"), "must be > 0 for a hemicylinder", f.length);

@@ -25,6 +25,8 @@ namespace {
 }
 }  // namespace
 
+bool is_shape_factor(double k) { return k >= kMinShapeFactor; }  // inf included, NaN not
+
 void require_shape_factor(double k, std::string_view what) {
   // k = +inf is the uniform profile and allowed; NaN compares false and is refused here.
   if (!(k > 0.0)) refuse(what, "shape factor must be > 0 (inf for uniform pressure)", k);

@@ -77,6 +77,9 @@ struct BenchScene {
              const plugin::PatchGeometry* crossed = nullptr) {
     plugin::FingertipDescription tip;
     tip.axis = {0, 1, 0};
+    // Named, as a URDF's fingertips are (after their link), longer than a short string's inline
+    // capacity: a message naming a field, built where nothing fails, would show in allocs_per_step.
+    tip.name = "pinch_bench_fingertip";
     if (integrated) tip.limit_surface = models::LimitSurfaceKind::integrated;
     const models::PatchLimits patch = models::SoftFingerLaw(tip).patch(5.0, 0.5 * tip.length);  // 5 N grip
     force = 2 * patch.force_limit();

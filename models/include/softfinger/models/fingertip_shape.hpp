@@ -23,6 +23,7 @@ inline constexpr double kMinShapeFactor = 0.1;
 inline constexpr double kMinAspectRatio = 1e-3;
 inline constexpr double kMaxAspectRatio = 1e3;
 void require_shape_factor(double k, std::string_view what = "k");      // in [0.1, inf], not NaN
+bool is_shape_factor(double k);  // the same rule without the exception
 void require_aspect_ratio(double beta, std::string_view what = "beta");  // in [1e-3, 1e3]
 void require_positive(double value, std::string_view what);             // > 0, finite
 void require_non_negative(double value, std::string_view what);         // >= 0, finite
