@@ -9,6 +9,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,32 @@ constexpr double kFlatTilt = 1.0 * 3.14159265358979323846 / 180.0;
 // cos(10 deg): how far Bullet's normal may be from a curved object's own for the latter to be the
 // patch's (further, the contact is not where the shape's geometry says, and Bullet's is kept).
 constexpr double kCurvedNormalCos = 0.98480775301220806;
+
+// Two readings of a curved contact whose relative curvatures A, B and curvature across the
+// fingertip's axis (A sin^2 phi + B cos^2 phi, phi the major axis's angle) agree to this
+// fraction give patches whose a and b agree to 2 kSameCurvature (5e-7): a^3 goes as q / A with
+// |d ln q / d ln(B/A)| <= 1/2, b / a moves by at most 2/3 of ln(B/A)'s change
+// (hertz_shape_table.hpp), a line contact's half-width as the curvature across to the -1/2.
+// About two float roundings, finer than the geometry Bullet reports; a held object's contact
+// reads the same each step and is sized once.
+constexpr double kSameCurvature = 2.5e-7;
+// The same for the major axis's direction (rad): float's resolution of a direction.
+constexpr double kSameAxis = 2.5e-7;
+
+bool same_curvature(double a, double b) { return std::abs(a - b) <= kSameCurvature * std::max(a, b); }
+
+double curvature_across(const models::RelativeCurvatures& c) {
+  const double s = std::sin(c.major_axis_angle), co = std::cos(c.major_axis_angle);
+  return c.A * s * s + c.B * co * co;
+}
+
+// Whether the contact of these curvatures has the patch of those within the tolerances above.
+bool same_contact(const models::RelativeCurvatures& a, const models::RelativeCurvatures& b) {
+  if (!same_curvature(a.A, b.A) || !same_curvature(a.B, b.B)) return false;
+  double turn = std::abs(a.major_axis_angle - b.major_axis_angle);  // both in [0, pi)
+  turn = std::min(turn, std::numbers::pi - turn);
+  return turn <= kSameAxis && same_curvature(curvature_across(a), curvature_across(b));
+}
 
 // The report's reading is the internal one (object_surface.hpp), value for value.
 static_assert(int(ObjectSurfaceReading::flat) == int(detail::SurfaceReading::flat) &&
@@ -743,20 +770,17 @@ void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3
   if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, warm);
 }
 
-// The previous step's size law of the same pair, if it was computed for the same surface within
-// 1e-5 rad of crossing angle and 1 % of load (the law itself holds at any load; only a
-// hemicylinder's switch between ellipse and line contact moves with it): Hertz's ellipse costs
-// about a microsecond a patch, a fifth of a pinch step, and a held object's geometry does not move.
-bool SoftFingerSolver::reuse_patch_size(Patch& patch, const models::ObjectSurface& object, double load) const {
+// The previous step's size law of the same pair, if it was computed for the same contact
+// (same_contact) within 1 % of load (the law itself holds at any load; only a hemicylinder's
+// switch between ellipse and line contact moves with it): sizing a patch costs about 3000
+// instructions even from the tables (8000 solving Hertz's equation), comparing 500, and a held
+// object's contact does not move.
+bool SoftFingerSolver::reuse_patch_size(Patch& patch, const models::RelativeCurvatures& curvatures, double load) const {
   for (const WarmStart& w : warm_previous_) {
     if (w.fingertip != patch.fingertip_object || w.object != patch.object || !(w.size_load > 0.0)) continue;
-    const bool same = w.size_surface.radii.along == object.radii.along &&
-                      w.size_surface.radii.across == object.radii.across &&
-                      std::abs(w.size_surface.crossing_angle - object.crossing_angle) <= 1e-5 &&
-                      std::abs(load / w.size_load - 1.0) <= 0.01;
-    if (!same) return false;
+    if (!same_contact(w.size_curvatures, curvatures) || !(std::abs(load / w.size_load - 1.0) <= 0.01)) return false;
     patch.size = w.size;
-    patch.size_surface = w.size_surface;
+    patch.size_curvatures = w.size_curvatures;
     patch.size_load = w.size_load;
     return true;
   }
@@ -783,16 +807,19 @@ void SoftFingerSolver::prepare_patch_size(Patch& patch, const detail::ObjectSurf
     object.crossing_angle = std::atan2(double(surface.axis.dot(t2)), double(surface.axis.dot(t1)));
   const double impulse = normal_impulse(patch);
   const double load = impulse > 0.0 ? impulse / dt : 1.0;
-  if (!reuse_patch_size(patch, object, load)) {
-    try {
+  try {
+    const models::RelativeCurvatures curvatures =
+        models::relative_curvatures(models::hertz_geometry(patch.law->fingertip(), object));
+    if (!reuse_patch_size(patch, curvatures, load)) {
       patch.size = patch.law->patch_on(object, load);
-    } catch (const std::invalid_argument&) {  // a radius Bullet gave that Hertz cannot take
-      patch.object_surface = ObjectSurfaceReading::unread;
-      patch.size = patch.law->flat_patch();
-      return;
+      patch.size_curvatures = curvatures;
+      patch.size_load = load;
     }
-    patch.size_surface = object;
-    patch.size_load = load;
+  } catch (const std::invalid_argument&) {  // a radius Bullet gave that Hertz cannot take
+    patch.object_surface = ObjectSurfaceReading::unread;
+    patch.size = patch.law->flat_patch();
+    patch.size_load = 0.0;
+    return;
   }
   if (patch.size.shape == models::PatchShape::ellipse) {
     const double angle = patch.size.major_axis_angle;
@@ -1017,7 +1044,7 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
                           patch.cached_impulse, patch.cached_torsion, patch.cached_exponent, patch.cached_log_beta,
-                          patch.log_half_length, patch.size, patch.size_surface, patch.size_load});
+                          patch.log_half_length, patch.size, patch.size_curvatures, patch.size_load});
   }
   patches_.clear();
   grasps_.clear();

@@ -9,8 +9,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <vector>
+
+#include "softfinger/models/hertz_contact.hpp"
 
 namespace softfinger::plugin {
 namespace {
@@ -678,6 +681,82 @@ TEST(SoftFingerSolver, ReportsSlidingAndOutOfModelPatchesHonestly) {
       EXPECT_GT(moving, 0);  // the box does slide out
     }
   }
+}
+
+// A hemicylinder pressed with 5 N across a static capsule's side (20 mm) and turned about the
+// normal, so that the crossing angle moves by up to a milliradian every step through every
+// crossing, the ellipse's and the line contact's, then held: every step's patch has the a and b
+// of Hertz's exact solution (models' hertz_contact, neither the solver's table nor its reuse of
+// an earlier step's size) at the report's crossing angle and normal force.
+TEST(SoftFingerSolver, SizesATurningCurvedContactAsHertzEveryStep) {
+  World w;
+  const double R = 0.01, Ro = 0.02, N = 5.0;
+  w.add(std::make_unique<btCapsuleShapeX>(btScalar(Ro), btScalar(0.2)), 0.0, btVector3(0, 0, 0));
+  btRigidBody& tip =
+      w.add(std::make_unique<btCapsuleShape>(btScalar(R), btScalar(0.02)), 0.05, btVector3(0, 0, btScalar(Ro + R)));
+  tip.setLinearFactor(btVector3(0, 0, 1));
+  tip.setAngularFactor(btVector3(0, 0, 1));
+  FingertipDescription f;  // the default hemicylinder, R 10 mm, L 20 mm, along the capsule's y
+  f.axis = {0, 1, 0};
+  w.solver.register_fingertip(tip, f);
+  models::ObjectSurface capsule;
+  capsule.radii = models::cylinder_surface(Ro);
+  // The angle from parallel (rad) below which the contact at this load is the line contact.
+  const auto switch_angle = [&](double load) {
+    double line = 1e-3, ellipse = 0.5 * M_PI;
+    for (int i = 0; i < 60; ++i) {
+      capsule.crossing_angle = 0.5 * (line + ellipse);
+      (models::curved_contact(f, capsule, load).shape == models::HertzShape::line ? line : ellipse) =
+          capsule.crossing_angle;
+    }
+    return line;
+  };
+  // The shape is read at the load the rows were warm started with, Bullet's warm-starting factor
+  // (0.85) times the last step's: between the switches at those two loads it may be either.
+  const double factor = double(w.world.getSolverInfo().m_warmstartingFactor);
+  const double switch_lo = switch_angle(0.99 * factor * N), switch_hi = switch_angle(1.01 * N);
+  double worst_a = 0.0, worst_b = 0.0;
+  int checked = 0, ellipses = 0, switching = 0;
+  for (int s = 0; s < 2900; ++s) {
+    // Held at 90 deg, turned by 150 deg, held again.
+    tip.applyCentralForce(btVector3(0, 0, btScalar(-N)));
+    tip.setAngularVelocity(btVector3(0, 0, s >= 200 && s < 2700 ? 3.0f : 0.0f));
+    w.step(1e-3);
+    const PatchReport* r = report_for(w.solver, &tip);
+    if (s < 100 || r == nullptr) continue;
+    ASSERT_EQ(r->object_surface, ObjectSurfaceReading::curved) << "step " << s;
+    ASSERT_GT(r->normal_force, 0.0) << "step " << s;
+    // The crossing angle from the report's frame: from the fingertip's axis t1 to the capsule's x.
+    const btVector3 t1 = r->tangent1, t2 = r->normal.cross(t1);
+    capsule.crossing_angle = std::atan2(double(t2.x()), double(t1.x()));
+    const models::HertzContact exact = models::curved_contact(f, capsule, r->normal_force);
+    const bool ellipse = exact.shape == models::HertzShape::ellipse;
+    ASSERT_TRUE(ellipse || exact.shape == models::HertzShape::line);
+    if (r->shape != (ellipse ? models::PatchShape::ellipse : models::PatchShape::rectangle)) {
+      const double from_parallel = std::acos(std::abs(std::cos(capsule.crossing_angle)));
+      EXPECT_TRUE(from_parallel > switch_lo && from_parallel < switch_hi)
+          << "step " << s << ": " << from_parallel * 180 / M_PI << " deg from parallel";
+      ++switching;
+      continue;
+    }
+    ++checked;
+    if (ellipse) {
+      ++ellipses;
+      worst_a = std::max(worst_a, std::abs(r->half_width / exact.semi_major - 1.0));
+      worst_b = std::max(worst_b, std::abs(r->semi_minor / exact.semi_minor - 1.0));
+    } else {
+      worst_a = std::max(worst_a, std::abs(r->half_width / exact.semi_minor - 1.0));
+    }
+  }
+  std::printf("%d steps (%d ellipses), %d between the switches at %.2f and %.2f deg: a within %.3g, b within "
+              "%.3g\n",
+              checked, ellipses, switching, switch_lo * 180 / M_PI, switch_hi * 180 / M_PI, worst_a, worst_b);
+  EXPECT_GT(ellipses, 500);
+  EXPECT_GT(checked - ellipses, 500);  // line contacts about the parallel crossing
+  // Measured 1.1e-8 and 4.1e-9, from the crossing angle the solver reads in float (the table's
+  // error is 1e-10, the reuse's bound 5e-7 for contacts that move by less than 2.5e-7).
+  EXPECT_LT(worst_a, 5e-8);
+  EXPECT_LT(worst_b, 2e-8);
 }
 
 TEST(SoftFingerSolver, RefusesInvalidFingertip) {

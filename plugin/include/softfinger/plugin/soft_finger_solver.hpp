@@ -249,9 +249,9 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     const models::SoftFingerLaw* law = nullptr;  // the fingertip's
     int object_child = -1;                    // the object's compound child at the contact (-1: none)
     models::PatchSize size;                   // shape and size law: the law's flat_patch() on a face
-    // On a curved object: what the size law was computed from (the surface relative to the
-    // fingertip, and the load), so that the next step can reuse it (prepare_patch_size).
-    models::ObjectSurface size_surface;
+    // On a curved object: what the size law was computed from (the contact's relative
+    // curvatures, and the load), so that the next step can reuse it (prepare_patch_size).
+    models::RelativeCurvatures size_curvatures;
     double size_load = 0.0;
     ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
     btVector3 major_axis{0, 0, 0};            // the ellipse's, world
@@ -294,7 +294,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double cached_impulse, cached_torsion, cached_exponent, cached_log_beta;  // Patch's, carried over
     double log_half_length;                                   // the l they were computed for
     models::PatchSize size;                                   // and the size law,
-    models::ObjectSurface size_surface;                       // on a curved object from this surface
+    models::RelativeCurvatures size_curvatures;               // on a curved object from this contact
     double size_load;                                         // at this load (0: a flat face)
   };
 
@@ -306,7 +306,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
-  bool reuse_patch_size(Patch& patch, const models::ObjectSurface& object, double load) const;
+  bool reuse_patch_size(Patch& patch, const models::RelativeCurvatures& curvatures, double load) const;
   void prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
                           const btVector3& t2, double time_step);
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
