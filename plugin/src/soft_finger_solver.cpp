@@ -789,83 +789,61 @@ Eigen::Matrix<double, 3, 6> SoftFingerSolver::fingertip_jacobian(const Patch& pa
   return patch_jacobian(patch.frame, to_eigen(patch.fast.arm_fingertip));
 }
 
-// Moves a Bullet contact row's point by shift (world), as if Bullet had found it there: its lever
-// arms, angular components and effective mass at the new point (btSequentialImpulseConstraintSolver
-// ::setupContactConstraint), its velocity target for the same distance, and its warm start
-// (already applied to the bodies at the old point) moved with it.
-void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3& shift) {
+// Sets a Bullet contact row up again after `change` has given it a new point or normal (its
+// torque axes; its normals for a turn), as btSequentialImpulseConstraintSolver
+// ::setupContactConstraint would have: its angular components and effective mass there, its
+// velocity target for the same distance (rhs / jacDiagABInv = position target - normal velocity),
+// and its warm start (already applied to the bodies along the old row) applied along the new one.
+template <class Change>
+void SoftFingerSolver::reset_contact_row(btSolverConstraint& row, Change change) {
   btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
   btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
   const btRigidBody* rb_a = a.m_originalBody;  // null for the fixed body
   const btRigidBody* rb_b = b.m_originalBody;
-  const auto normal_velocity = [&] { return row_normal_velocity(row, a, b); };
-  const auto inverse_effective_mass = [&] { return row_inverse_mass(row, a, b); };
   const btScalar warm = row.m_appliedImpulse;
   if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, -warm);
   const btScalar old_jac = row.m_jacDiagABInv;
-  const btScalar relaxation = old_jac * inverse_effective_mass();
-  const btScalar old_velocity = normal_velocity();
-  const btVector3 n = row.m_contactNormal1.length2() > 0 ? row.m_contactNormal1 : -row.m_contactNormal2;
-  if (rb_a) {
-    row.m_relpos1CrossNormal += shift.cross(n);
-    row.m_angularComponentA = rb_a->getInvInertiaTensorWorld() * row.m_relpos1CrossNormal * rb_a->getAngularFactor();
-  }
-  if (rb_b) {
-    row.m_relpos2CrossNormal -= shift.cross(n);
-    row.m_angularComponentB = rb_b->getInvInertiaTensorWorld() * row.m_relpos2CrossNormal * rb_b->getAngularFactor();
-  }
-  const btScalar w = inverse_effective_mass();
+  const btScalar relaxation = old_jac * row_inverse_mass(row, a, b);
+  const btScalar old_velocity = row_normal_velocity(row, a, b);
+  change(rb_a, rb_b);
+  if (rb_a) row.m_angularComponentA = rb_a->getInvInertiaTensorWorld() * row.m_relpos1CrossNormal * rb_a->getAngularFactor();
+  if (rb_b) row.m_angularComponentB = rb_b->getInvInertiaTensorWorld() * row.m_relpos2CrossNormal * rb_b->getAngularFactor();
+  const btScalar w = row_inverse_mass(row, a, b);
   if (!(w > 0) || !(old_jac > 0)) return;
   const btScalar jac = relaxation / w;
-  // rhs / jacDiagABInv = (position target) - (normal velocity at the point): the same distance,
-  // the velocity of the new point.
-  row.m_rhs = (row.m_rhs / old_jac + old_velocity - normal_velocity()) * jac;
+  row.m_rhs = (row.m_rhs / old_jac + old_velocity - row_normal_velocity(row, a, b)) * jac;
   row.m_rhsPenetration = row.m_rhsPenetration / old_jac * jac;
   row.m_cfm = row.m_cfm / old_jac * jac;
   row.m_jacDiagABInv = jac;
   if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, warm);
 }
 
+// Moves a Bullet contact row's point by shift (world), as if Bullet had found it there.
+void SoftFingerSolver::move_contact_row(btSolverConstraint& row, const btVector3& shift) {
+  const btVector3 n = row.m_contactNormal1.length2() > 0 ? row.m_contactNormal1 : -row.m_contactNormal2;
+  reset_contact_row(row, [&](const btRigidBody* rb_a, const btRigidBody* rb_b) {
+    if (rb_a) row.m_relpos1CrossNormal += shift.cross(n);
+    if (rb_b) row.m_relpos2CrossNormal -= shift.cross(n);
+  });
+}
+
 // Turns a Bullet contact row to the unit normal (either sign; the row keeps its own), at the
-// arms Bullet set it up with (its manifold point's positions on each body): the torque axes,
-// angular components and effective mass along the new normal
-// (btSequentialImpulseConstraintSolver::setupContactConstraint), its velocity target for the
-// same distance, and its warm start (already applied to the bodies along the old one) turned
-// with it.
+// arms Bullet set it up with (its manifold point's positions on each body).
 void SoftFingerSolver::turn_contact_row(btSolverConstraint& row, const btVector3& normal) {
   const auto* point = static_cast<const btManifoldPoint*>(row.m_originalContactPoint);
   if (point == nullptr) return;
-  btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
-  btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
-  const btRigidBody* rb_a = a.m_originalBody;  // null for the fixed body
-  const btRigidBody* rb_b = b.m_originalBody;
   const btVector3 old_normal = row.m_contactNormal1.length2() > 0 ? row.m_contactNormal1 : -row.m_contactNormal2;
   const btVector3 n = old_normal.dot(normal) >= 0 ? normal : -normal;
-  const auto normal_velocity = [&] { return row_normal_velocity(row, a, b); };
-  const auto inverse_effective_mass = [&] { return row_inverse_mass(row, a, b); };
-  const btScalar warm = row.m_appliedImpulse;
-  if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, -warm);
-  const btScalar old_jac = row.m_jacDiagABInv;
-  const btScalar relaxation = old_jac * inverse_effective_mass();
-  const btScalar old_velocity = normal_velocity();
-  if (rb_a) {
-    row.m_contactNormal1 = n;
-    row.m_relpos1CrossNormal = (point->getPositionWorldOnA() - rb_a->getWorldTransform().getOrigin()).cross(n);
-    row.m_angularComponentA = rb_a->getInvInertiaTensorWorld() * row.m_relpos1CrossNormal * rb_a->getAngularFactor();
-  }
-  if (rb_b) {
-    row.m_contactNormal2 = -n;
-    row.m_relpos2CrossNormal = -(point->getPositionWorldOnB() - rb_b->getWorldTransform().getOrigin()).cross(n);
-    row.m_angularComponentB = rb_b->getInvInertiaTensorWorld() * row.m_relpos2CrossNormal * rb_b->getAngularFactor();
-  }
-  const btScalar w = inverse_effective_mass();
-  if (!(w > 0) || !(old_jac > 0)) return;
-  const btScalar jac = relaxation / w;
-  row.m_rhs = (row.m_rhs / old_jac + old_velocity - normal_velocity()) * jac;
-  row.m_rhsPenetration = row.m_rhsPenetration / old_jac * jac;
-  row.m_cfm = row.m_cfm / old_jac * jac;
-  row.m_jacDiagABInv = jac;
-  if (warm != 0) apply_row_impulse(row, m_tmpSolverBodyPool, warm);
+  reset_contact_row(row, [&](const btRigidBody* rb_a, const btRigidBody* rb_b) {
+    if (rb_a) {
+      row.m_contactNormal1 = n;
+      row.m_relpos1CrossNormal = (point->getPositionWorldOnA() - rb_a->getWorldTransform().getOrigin()).cross(n);
+    }
+    if (rb_b) {
+      row.m_contactNormal2 = -n;
+      row.m_relpos2CrossNormal = -(point->getPositionWorldOnB() - rb_b->getWorldTransform().getOrigin()).cross(n);
+    }
+  });
 }
 
 // The previous step's size law of the same pair, if it was computed for the same contact

@@ -331,6 +331,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   };
   LinePatch line_patch(const Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& centre,
                        const btVector3& t1, const btVector3& t2, double time_step) const;
+  template <class Change>
+  void reset_contact_row(btSolverConstraint& row, Change change);
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
   void turn_contact_row(btSolverConstraint& row, const btVector3& normal);
   double previous_normal_force(const Patch& patch, double dt) const;
