@@ -940,7 +940,6 @@ SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, con
   const double load = previous_normal_force(patch, dt);
   models::LineIndentation part{from, to, 0.0, 0.5 * (from + to), false};
   if (load > 0.0 && std::isfinite(load)) part = models::tilted_line_contact(law, load, slope, from, to);
-  out.lifted = part.lifted;
   out.indentation = part.deepest;
   out.centre = 0.5 * (part.from + part.to) * cos_tilt + shift;
   out.half_length = 0.5 * part.length() * cos_tilt;

@@ -68,10 +68,17 @@ double box_length_along_axis(const PinchSceneOptions& o) {
   return o.box_length_along_axis > 0.0 ? o.box_length_along_axis : o.box_edge;
 }
 
-// The length of the hemicylinder (centred at y = 0, along y) over the box's face.
-double length_over_box(const PinchSceneOptions& o) {
+// The part of the hemicylinder (centred at y = 0, along y) over the box's face: {from, to} in y.
+struct Span {
+  double from, to;
+};
+Span span_over_box(const PinchSceneOptions& o) {
   const double half = 0.5 * box_length_along_axis(o), tip = 0.5 * o.fingertip.length;
-  return std::min(tip, o.box_shift_along_axis + half) - std::max(-tip, o.box_shift_along_axis - half);
+  return {std::max(-tip, o.box_shift_along_axis - half), std::min(tip, o.box_shift_along_axis + half)};
+}
+double length_over_box(const PinchSceneOptions& o) {
+  const Span span = span_over_box(o);
+  return span.to - span.from;
 }
 
 // A tilted hemicylinder on the box (docs/model.md section 6, "Tilted hemicylinders"): the part of
@@ -130,9 +137,8 @@ PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   PinchCapacity cap;
   double half_length = 0.5 * length;
   if (cylinder && o.object == PinchObject::box) {
-    const double half_box = 0.5 * box_length_along_axis(o), tip = 0.5 * f.length;
-    cap.centre_along_axis =
-        0.5 * (std::min(tip, o.box_shift_along_axis + half_box) + std::max(-tip, o.box_shift_along_axis - half_box));
+    const Span span = span_over_box(o);
+    cap.centre_along_axis = 0.5 * (span.from + span.to);
   }
   if (o.fingertip_tilt_deg > 0.0) {
     const TiltedPart part = tilted_part(law, o);

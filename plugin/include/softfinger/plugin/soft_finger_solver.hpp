@@ -326,7 +326,6 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double half_length = 0.0;  // l on the face (m)
     double log_c = 0.0;        // ln c of a = c N^gamma over the part in contact
     double indentation = 0.0;  // at the deeper end (m)
-    bool lifted = false;       // tilted so that part of the length lifts off
     bool cut_by_edge = false;  // part of the length is not over the object
   };
   LinePatch line_patch(const Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& centre,
