@@ -19,7 +19,9 @@ add_library(softfinger_plugin
   src/support_chain.cpp
   src/grasp_block.cpp
   src/object_surface.cpp
-  src/soft_finger_solver.cpp)
+  src/patch_steps.cpp
+  src/soft_finger_solver.cpp
+  src/multibody_soft_finger_solver.cpp)
 add_library(softfinger::plugin ALIAS softfinger_plugin)
 set_target_properties(softfinger_plugin PROPERTIES EXPORT_NAME plugin OUTPUT_NAME softfinger_plugin)
 target_include_directories(softfinger_plugin PUBLIC

@@ -99,7 +99,7 @@ softfinger_add_area_tests(models softfinger::models)
 if(TARGET softfinger_plugin)
   softfinger_add_area_tests(plugin softfinger::plugin)
 
-  # The solver's tests once more with the plugin built under AddressSanitizer and UBSan: the
+  # The solvers' tests once more with the plugin built under AddressSanitizer and UBSan: the
   # registrations follow the bodies' lives (a fingertip deleted without unregistering, a body
   # built at its address) and the joint coupling indexes Bullet's row pools. The plugin's
   # sources are compiled into the test with the sanitizers; models and Bullet stay as they are.
@@ -110,7 +110,7 @@ if(TARGET softfinger_plugin)
     list(TRANSFORM plugin_sources PREPEND ${plugin_dir}/)
     set(sanitizers -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     add_executable(plugin_soft_finger_solver_sanitized_test plugin/soft_finger_solver_test.cpp
-                   ${plugin_sources})
+                   plugin/multibody_soft_finger_solver_test.cpp ${plugin_sources})
     target_include_directories(plugin_soft_finger_solver_sanitized_test PRIVATE ${plugin_dir}/include)
     target_link_libraries(plugin_soft_finger_solver_sanitized_test PRIVATE softfinger::models
                           Eigen3::Eigen PkgConfig::SOFTFINGER_BULLET GTest::gtest GTest::gtest_main

@@ -1,9 +1,11 @@
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
 #include "object_surface.hpp"
+#include "patch_steps.hpp"
 
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <algorithm>
 #include <cassert>
@@ -18,18 +20,13 @@
 #include "softfinger/plugin/ellipsoid_projection.hpp"
 
 namespace softfinger::plugin {
+
+using detail::body_at_patch;
+using detail::limit_at;
+using detail::torsion_per_impulse;
+
 namespace {
 
-// cos(10 deg): how far Bullet's normal may be from the object's own (a curved surface's, a box
-// face's) for the latter to be the patch's (further, the contact is not where the shape's
-// geometry says, and Bullet's is kept).
-constexpr double kSurfaceNormalCos = 0.98480775301220806;
-// cos(45 deg): a box face's normal replaces Bullet's up to this far off: GJK's normal against a
-// capsule tilted by up to 20 degrees is perpendicular to the capsule's axis (beyond, its rounded
-// end touches and the normal is the face's again).
-constexpr double kBoxFaceNormalCos = 0.70710678118654752;
-// cos(1 mrad): closer than this Bullet's normal and the surface's are the same contact.
-constexpr double kSameNormalCos = 0.99999950000004167;
 // A fingertip on a jointed finger with joint coupling (a gripper's) keeps the level-line rule of
 // before the tilt was read (docs/model.md section 6, "Tilted hemicylinders"): its line is the
 // whole length while the axis is within 1 degree of the face. In its grasps the normal rows act
@@ -37,46 +34,6 @@ constexpr double kSameNormalCos = 0.99999950000004167;
 // and Bullet leaves a bar rocked by 0.7 to 0.9 degrees at 10 iterations, 1/240 s and random row
 // order (measured): read as a tilt, it would shorten the line by a solver artefact.
 constexpr double kCoupledLevelTilt = 1.0 * 3.14159265358979323846 / 180.0;
-
-// Two readings of a curved contact whose relative curvatures A, B and curvature across the
-// fingertip's axis (A sin^2 phi + B cos^2 phi, phi the major axis's angle) agree to this
-// fraction give patches whose a and b agree to 2 kSameCurvature (5e-7): a^3 goes as q / A with
-// |d ln q / d ln(B/A)| <= 1/2, b / a moves by at most 2/3 of ln(B/A)'s change
-// (hertz_shape_table.hpp), a line contact's half-width as the curvature across to the -1/2.
-// About two float roundings, finer than the geometry Bullet reports; a held object's contact
-// reads the same each step and is sized once.
-constexpr double kSameCurvature = 2.5e-7;
-// The same for the major axis's direction (rad): float's resolution of a direction.
-constexpr double kSameAxis = 2.5e-7;
-
-bool same_curvature(double a, double b) { return std::abs(a - b) <= kSameCurvature * std::max(a, b); }
-
-double curvature_across(const models::RelativeCurvatures& c) {
-  const double s = std::sin(c.major_axis_angle), co = std::cos(c.major_axis_angle);
-  return c.A * s * s + c.B * co * co;
-}
-
-// Whether the contact of these curvatures has the patch of those within the tolerances above.
-bool same_contact(const models::RelativeCurvatures& a, const models::RelativeCurvatures& b) {
-  if (!same_curvature(a.A, b.A) || !same_curvature(a.B, b.B)) return false;
-  double turn = std::abs(a.major_axis_angle - b.major_axis_angle);  // both in [0, pi)
-  turn = std::min(turn, std::numbers::pi - turn);
-  return turn <= kSameAxis && same_curvature(curvature_across(a), curvature_across(b));
-}
-
-// The report's reading is the internal one (object_surface.hpp), value for value.
-static_assert(int(ObjectSurfaceReading::flat) == int(detail::SurfaceReading::flat) &&
-              int(ObjectSurfaceReading::curved) == int(detail::SurfaceReading::curved) &&
-              int(ObjectSurfaceReading::edge) == int(detail::SurfaceReading::edge) &&
-              int(ObjectSurfaceReading::unread) == int(detail::SurfaceReading::unread));
-
-// The broadphase's id of a body in the world (-1 without a proxy). With Bullet's default
-// btDbvtBroadphase ids are never reused, so a body deleted and another built at the same address
-// and added has a different id.
-int proxy_id(const btCollisionObject& body) {
-  const btBroadphaseProxy* proxy = body.getBroadphaseHandle();
-  return proxy == nullptr ? -1 : proxy->m_uniqueId;
-}
 
 // Sharing a solver between worlds would mix their warm starts and reports, and the other world's
 // fingertips would not be its fingertips: refused on the step.
@@ -89,25 +46,6 @@ int proxy_id(const btCollisionObject& body) {
 Eigen::Vector3d to_eigen(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
 btVector3 to_bullet(const Eigen::Vector3d& v) {
   return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
-}
-Eigen::Matrix3d to_eigen(const btMatrix3x3& m) {
-  Eigen::Matrix3d out;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out(r, c) = double(m[r][c]);
-  return out;
-}
-
-// The body as the block sees it: the impulse-to-velocity map Bullet applies (inverse mass times
-// linear factor; angular factor on both sides of the world inverse inertia), arm to the centre.
-BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centre) {
-  BodyAtPatch out;
-  if (body.m_originalBody == nullptr) return out;  // static: shares Bullet's fixed body
-  out.inverse_mass = to_eigen(body.m_invMass).cwiseProduct(to_eigen(body.m_linearFactor));
-  const Eigen::Vector3d af = to_eigen(body.m_angularFactor);
-  out.inverse_inertia =
-      af.asDiagonal() * to_eigen(body.m_originalBody->getInvInertiaTensorWorld()) * af.asDiagonal();
-  out.arm = centre - to_eigen(body.m_originalBody->getCenterOfMassPosition());
-  return out;
 }
 
 // A contact row's normal velocity at the step's start (the bodies' velocities and this step's
@@ -130,109 +68,47 @@ btScalar row_inverse_mass(const btSolverConstraint& row, const btSolverBody& a, 
   return w;
 }
 
-// R' across a line contact (docs/model.md section 8): the fingertip's R in series with the
-// object's normal curvature across the fingertip's axis (along t2), by Euler's theorem from the
-// object's principal radii (a flat face: R itself).
-double line_radius(double radius, const detail::ObjectSurfaceAt& surface, const btVector3& t2) {
-  if (surface.reading != detail::SurfaceReading::curved) return radius;
-  const double c = surface.axis.length2() > btScalar(0) ? double(surface.axis.dot(t2)) : 1.0;
-  const double curvature = c * c / surface.radii.along + (1.0 - c * c) / surface.radii.across;
-  return 1.0 / (1.0 / radius + curvature);
-}
-
 }  // namespace
 
 SoftFingerSolver::SoftFingerSolver() = default;
 SoftFingerSolver::~SoftFingerSolver() = default;
 
 void SoftFingerSolver::attach(btDiscreteDynamicsWorld& world) {
+  // A multibody world solves its islands with its multibody solver, whatever setConstraintSolver
+  // was given: this solver's fingertips would never be solved.
+  if (dynamic_cast<btMultiBodyDynamicsWorld*>(&world) != nullptr)
+    throw std::logic_error(
+        "SoftFingerSolver::attach: the world is a btMultiBodyDynamicsWorld; use MultiBodySoftFingerSolver "
+        "(multibody_soft_finger_solver.hpp) there");
   if (world_ != nullptr && world_ != &world)
     throw std::logic_error("SoftFingerSolver::attach: already attached to another world");
   world_ = &world;
   world.setConstraintSolver(this);
 }
 
-int SoftFingerSolver::world_index(const btCollisionObject* body, int hint) const {
-  const btCollisionObjectArray& objects = world_->getCollisionObjectArray();
-  if (hint >= 0 && hint < objects.size() && objects[hint] == body) return hint;
-  const int found = objects.findLinearSearch(const_cast<btCollisionObject*>(body));
-  return found < objects.size() ? found : -1;
-}
-
 int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescription& description) {
-  Fingertip tip(description);  // validates: throws naming the fingertip and the field
-  const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
-  if (world_ == nullptr)
+  if (world_ == nullptr) {
+    const detail::Fingertip validated(description);  // a bad description is named first
+    const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
     throw std::logic_error(name + ": attach the solver to its world (solver.attach(world)) before registering");
-  const int in_world = world_index(&body, body.getWorldArrayIndex());
-  if (in_world < 0)
-    throw std::invalid_argument(name + ": the body is not in the solver's world (add it first)");
-  tip.body = &body;
-  tip.world_index = in_world;
-  tip.proxy_id = proxy_id(body);
-  tip.cylinder = tip.law.rectangular();
-  const auto axis = unit_axis(description);
-  tip.axis_local = btVector3(btScalar(axis[0]), btScalar(axis[1]), btScalar(axis[2]));
-
-  const auto found = index_of_.find(&body);
-  if (found != index_of_.end()) {  // replace the description, keep the registration
-    fingertips_[found->second] = tip;
-    // What was carried over for this fingertip was computed with its old description.
-    std::erase_if(warm_previous_, [&](const WarmStart& w) { return w.fingertip == &body; });
-    std::erase_if(warm_next_, [&](const WarmStart& w) { return w.fingertip == &body; });
-    return found->second;
   }
-  fingertips_.push_back(tip);
-  index_of_[&body] = fingertip_count() - 1;
-  return fingertip_count() - 1;
+  return fingertips_.add(body, description, *world_);
 }
 
-bool SoftFingerSolver::unregister_fingertip(const btCollisionObject& body) {
-  const auto found = index_of_.find(&body);
-  if (found == index_of_.end()) return false;
-  forget_fingertip(found->second);
-  return true;
-}
-
-void SoftFingerSolver::forget_fingertip(int index) {
-  const btCollisionObject* body = fingertips_[index].body;
-  std::erase_if(warm_previous_, [&](const WarmStart& w) { return w.fingertip == body; });
-  std::erase_if(warm_next_, [&](const WarmStart& w) { return w.fingertip == body; });
-  fingertips_.erase(fingertips_.begin() + index);
-  index_of_.clear();
-  for (int i = 0; i < fingertip_count(); ++i) index_of_[fingertips_[i].body] = i;
-}
-
-// A registration lasts while its body is in the world. Nothing here reads a body that is not in
-// the world's object array (it may have been deleted): the array is searched for the pointer
-// first, and only a body found there is asked for its broadphase id.
-void SoftFingerSolver::drop_fingertips_not_in_world() {
-  for (int i = fingertip_count() - 1; i >= 0; --i) {
-    Fingertip& tip = fingertips_[i];
-    tip.world_index = world_index(tip.body, tip.world_index);
-    if (tip.world_index < 0 || proxy_id(*tip.body) != tip.proxy_id) forget_fingertip(i);
-  }
-}
+bool SoftFingerSolver::unregister_fingertip(const btCollisionObject& body) { return fingertips_.remove(body); }
 
 const FingertipDescription* SoftFingerSolver::fingertip_description(const btCollisionObject& body) const {
   const int index = fingertip_index(&body);
   return index < 0 ? nullptr : &fingertips_[index].description;
 }
 
-int SoftFingerSolver::fingertip_index(const btCollisionObject* body) const {
-  if (index_of_.empty()) return -1;
-  const auto found = index_of_.find(body);
-  return found == index_of_.end() ? -1 : found->second;
-}
-
 void SoftFingerSolver::prepareSolve(int numBodies, int numManifolds) {
   // Called, yet the attached world uses another solver: the caller is another world.
   if (world_ != nullptr && world_->getConstraintSolver() != this) refuse_foreign_world();
   btSequentialImpulseConstraintSolver::prepareSolve(numBodies, numManifolds);
-  if (world_ != nullptr) drop_fingertips_not_in_world();
+  if (world_ != nullptr) fingertips_.drop_not_in(*world_);
   reports_.clear();
-  warm_previous_.swap(warm_next_);
-  warm_next_.clear();
+  warm_starts_.next_step();
 }
 
 btScalar SoftFingerSolver::solveGroup(btCollisionObject** bodies, int numBodies,
@@ -252,7 +128,7 @@ SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btColl
   for (Patch& p : patches_)
     if (p.fingertip_object == tip && p.object == object && p.row_count < kMaxPatchPoints) return p;
   Patch& p = patches_.emplace_back();
-  const Fingertip& f = fingertips_[fingertip];
+  const detail::Fingertip& f = fingertips_[fingertip];
   p.fingertip = fingertip;
   p.fingertip_object = tip;
   p.object = object;
@@ -513,83 +389,35 @@ bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
 }
 
 void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& info) {
-  const Fingertip& tip = fingertips_[patch.fingertip];
-  // Frame: mean normal, t1 along the cylinder axis (or Bullet's plane space), centre in the
-  // middle of the points' extent along t1 and t2. Bullet's manifold points are the corners of
-  // the contact region, not a sample of it: three points of a line contact (two at one end)
-  // have their centroid a third of the way along, their extent's middle is the line's middle.
-  // Only points in contact shape the patch: Bullet keeps points that are still a fraction of a
-  // millimetre apart (within the breaking threshold), which belong to the fingertip's surface
-  // next to the contact, not to it. In contact: within 1 % of R of the deepest point.
-  double deepest = patch.distances[0];
-  for (int i = 1; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
-  const double in_contact = deepest + 0.01 * tip.description.radius;
-  btVector3 centroid(0, 0, 0);
-  int touching = 0;
-  for (int i = 0; i < patch.row_count; ++i)
-    if (patch.distances[i] <= in_contact) centroid += patch.points[i], ++touching;
-  centroid /= btScalar(touching);
-  btVector3 n = patch.normal_sum;
-  if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
-  n.normalize();
-  // The object's surface there. A curved one's own normal, where Bullet's is within 10 degrees of
-  // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a box
-  // face's where Bullet's is more than 1 mrad and less than 45 degrees off it (GJK's normal
-  // between a box and a tilted capsule is perpendicular to the capsule's axis, off by the tilt),
-  // and Bullet's normal rows are turned to it: left along GJK's, the pair's normal forces would
-  // push the object along the face. Closer than 1 mrad the two are the same contact (to 5e-7 in the cosine) and Bullet's
-  // rows are left alone; so are they on a jointed finger with joint coupling (below).
-  const bool coupled_finger = joint_coupling_ && tip.body->getNumConstraintRefs() > 0;
-  const detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
-                                              ? detail::read_object_surface(*patch.object, patch.object_child, centroid)
-                                              : detail::ObjectSurfaceAt{};
-  const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
-  if (surface.reading == detail::SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {
-    n = surface.normal;
-  } else if (surface.reading == detail::SurfaceReading::flat && !coupled_finger && normal_cos > kBoxFaceNormalCos &&
-             normal_cos < kSameNormalCos) {
-    n = surface.normal;
-    for (int i = 0; i < patch.row_count; ++i) turn_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], n);
-  }
-  btVector3 t1, t2;
-  bool have_axis = false;
-  if (tip.cylinder) {
-    const btVector3 axis = tip.body->getWorldTransform().getBasis() * tip.axis_local;
-    t1 = axis - n * axis.dot(n);
-    have_axis = t1.length2() > btScalar(1e-8);
-    if (have_axis) t1.normalize();
-  }
-  if (!have_axis) btPlaneSpace1(n, t1, t2);
-  t2 = n.cross(t1);
-  double lo1 = 0.0, hi1 = 0.0, lo2 = 0.0, hi2 = 0.0;
-  for (int i = 0; i < patch.row_count; ++i) {
-    if (patch.distances[i] > in_contact) continue;
-    const btVector3 d = patch.points[i] - centroid;
-    lo1 = std::min(lo1, double(d.dot(t1)));
-    hi1 = std::max(hi1, double(d.dot(t1)));
-    lo2 = std::min(lo2, double(d.dot(t2)));
-    hi2 = std::max(hi2, double(d.dot(t2)));
-  }
-  btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
-  prepare_patch_size(patch, surface, t1, t2, info.m_timeStep);
+  const detail::Fingertip& tip = fingertips_[patch.fingertip];
+  // A box face's normal, where it is the patch's, turns Bullet's normal rows to it; not on a
+  // jointed finger with joint coupling (below).
+  const bool coupled_finger = joint_coupling_ && btRigidBody::upcast(tip.body)->getNumConstraintRefs() > 0;
+  const detail::PatchFrameReading reading = detail::read_patch_frame(patch, tip, geometry_, !coupled_finger);
+  if (reading.turned_to_face)
+    for (int i = 0; i < patch.row_count; ++i)
+      turn_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], reading.normal);
+  const detail::ObjectSurfaceAt& surface = reading.surface;
+  const btVector3 &n = reading.normal, &t1 = reading.t1, &t2 = reading.t2;
+  const bool have_axis = reading.have_axis;
+  const double lo1 = reading.lo1, hi1 = reading.hi1, in_contact = reading.in_contact;
+  btVector3 centre = reading.centre;
+  const double warm_impulse = normal_impulse(patch);
+  detail::prepare_patch_size(patch, surface, t1, t2, warm_impulse > 0.0 ? warm_impulse / info.m_timeStep : 1.0,
+                             warm_starts_);
   patch.line_log_c = patch.size.log_c;
   // A hemicylinder on a face or along a cylinder touches along a line (docs/model.md section 6,
   // "Tilted hemicylinders"); crossing a curved object, it touches at the crossing (an ellipse or
-  // a disc, no l).
+  // a disc, no l). On a jointed finger with joint coupling, the rule below.
+  const bool line_contact = patch.size.shape == models::PatchShape::rectangle && tip.cylinder && have_axis;
+  const btVector3& origin = tip.body->getWorldTransform().getOrigin();
   patch.cut_by_edge = false;
   patch.indentation = 0.0;
   patch.half_length = 0.0;
-  const bool line_contact = patch.size.shape == models::PatchShape::rectangle && tip.cylinder && have_axis;
-  const btVector3& origin = tip.body->getWorldTransform().getOrigin();
-  if (line_contact && !coupled_finger) {
-    const LinePatch line = line_patch(patch, surface, centre, t1, t2, info.m_timeStep);
-    centre += t1 * btScalar(line.centre - double((centre - origin).dot(t1)));
-    patch.half_length = line.half_length;
-    patch.indentation = line.indentation;
-    patch.cut_by_edge = line.cut_by_edge;
-    patch.size.log_c = line.log_c;
-  } else if (line_contact && std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
-                                 std::sin(kCoupledLevelTilt)) {
+  if (!(line_contact && coupled_finger)) {
+    centre = detail::place_patch(patch, tip, reading, previous_normal_force(patch, info.m_timeStep));
+  } else if (std::abs(double((tip.body->getWorldTransform().getBasis() * tip.axis_local).dot(n))) <=
+             std::sin(kCoupledLevelTilt)) {
     // On a jointed finger with joint coupling a line lying level (within kCoupledLevelTilt)
     // touches along the whole length over the object, centred on the fingertip (section 8,
     // "Edges", for the clipping).
@@ -608,7 +436,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     patch.half_length = 0.5 * contact_length;
     const double load = previous_normal_force(patch, info.m_timeStep);  // the level line's chord depth, a^2 / (2 R')
     const double a = load > 0.0 ? std::exp(patch.size.log_c + patch.size.gamma * std::log(load)) : 0.0;
-    patch.indentation = a * a / (2.0 * line_radius(tip.description.radius, surface, t2));
+    patch.indentation = a * a / (2.0 * detail::line_radius(tip.description.radius, surface, t2));
     // The normal force of a level cylinder acts at the patch centre, as the model's pressure
     // (symmetric along the length) says. Left at Bullet's points along the line, the normal rows
     // and the opposed patches' tangential forces could both hold the object's tilt about t2, a
@@ -620,21 +448,11 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
       for (int i = 0; i < patch.row_count; ++i)
         if (patch.distances[i] <= in_contact)
           move_contact_row(m_tmpSolverContactConstraintPool[patch.rows[i]], t1 * (centre - patch.points[i]).dot(t1));
-  } else if (line_contact) {
+  } else {
     // Tilted on a jointed finger with joint coupling: the points' extent along the axis.
     patch.half_length = std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
-  } else if (tip.cylinder && patch.size.shape == models::PatchShape::rectangle) {
-    // Standing on its end (axis along the normal): the points' extent is what there is.
-    patch.half_length = std::min(0.5 * (hi1 - lo1), 0.5 * tip.description.length);
   }
-  patch.frame.centre = to_eigen(centre);
-  patch.frame.normal = to_eigen(n);
-  patch.frame.tangent1 = to_eigen(t1);
-  patch.frame.tangent2 = to_eigen(t2);
-  assert(std::abs(patch.frame.tangent1.cross(patch.frame.tangent2).dot(patch.frame.normal) - 1.0) < 1e-4);
-
-  // ln(l); a single point (l = 0) is the strip limit of the table (ln(beta) -> -inf, clamped).
-  patch.log_half_length = patch.half_length > 0.0 ? std::log(patch.half_length) : -1e300;
+  detail::set_patch_frame(patch, centre, n, t1, t2);
 
   const btSolverBody& object = m_tmpSolverBodyPool[patch.solver_body_object];
   const btSolverBody& fingertip = m_tmpSolverBodyPool[patch.solver_body_fingertip];
@@ -668,25 +486,8 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   // Warm start from the same pair's impulse of the previous step, in the new frame.
   patch.block.impulse.setZero();
   if (!(info.m_solverMode & SOLVER_USE_WARMSTARTING)) return;
-  for (const WarmStart& w : warm_previous_) {
-    if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
-    // The torsion limit's linearisation stays valid across steps for the same l while N moves
-    // by less than 1e-3 (the rule in torsion_per_impulse).
-    models::PatchSize full = patch.size;
-    full.log_c = patch.line_log_c;
-    // l and a line's scaling to it move with the fingertip's tilt, by float rounding when it lies
-    // level: within 1e-9 of ln l and ln c the linearisation is the same to far below the table's
-    // 1e-6.
-    if (std::abs(w.log_half_length - patch.log_half_length) <= 1e-9 && std::abs(w.log_c - patch.size.log_c) <= 1e-9 &&
-        w.size == full) {
-      patch.cached_impulse = w.cached_impulse;
-      patch.cached_torsion = w.cached_torsion;
-      patch.cached_exponent = w.cached_exponent;
-      patch.cached_log_beta = w.cached_log_beta;
-    }
-    const Eigen::Vector3d linear = to_eigen(w.linear), angular = to_eigen(w.angular);
-    const Eigen::Vector3d previous(linear.dot(patch.frame.tangent1), linear.dot(patch.frame.tangent2),
-                                   angular.dot(patch.frame.normal));
+  if (const detail::WarmStart* w = warm_starts_.previous(patch.fingertip_object, patch.object)) {
+    const Eigen::Vector3d previous = detail::take_warm_start(patch, *w);
     const double impulse = normal_impulse(patch);
     if (impulse > 0.0) {
       const Eigen::Vector3d start = patch.block.warm_start(previous, limit_at(patch, impulse, info.m_timeStep));
@@ -696,7 +497,6 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
       if (patch.support.chain().count > 0)
         add_transpose_product(patch.support.coupling, start.data(), warm_start_load(patch.support.chain()));
     }
-    break;
   }
 }
 
@@ -846,107 +646,6 @@ void SoftFingerSolver::turn_contact_row(btSolverConstraint& row, const btVector3
   });
 }
 
-// The previous step's size law of the same pair, if it was computed for the same contact
-// (same_contact) within 1 % of load (the law itself holds at any load; only a hemicylinder's
-// switch between ellipse and line contact moves with it): sizing a patch costs about 3000
-// instructions even from the tables (8000 solving Hertz's equation), comparing 500, and a held
-// object's contact does not move.
-bool SoftFingerSolver::reuse_patch_size(Patch& patch, const models::RelativeCurvatures& curvatures, double load) const {
-  for (const WarmStart& w : warm_previous_) {
-    if (w.fingertip != patch.fingertip_object || w.object != patch.object || !(w.size_load > 0.0)) continue;
-    if (!same_contact(w.size_curvatures, curvatures) || !(std::abs(load / w.size_load - 1.0) <= 0.01)) return false;
-    patch.size = w.size;
-    patch.size_curvatures = w.size_curvatures;
-    patch.size_load = w.size_load;
-    return true;
-  }
-  return false;
-}
-
-// The object's surface under the patch and, from it, the patch's shape and size law
-// (docs/model.md section 8): the fingertip's own on a flat face, else the Hertz contact of both
-// curvatures. The Hertz shape does not depend on N but for a hemicylinder's switch between an
-// ellipse and a line contact; it is read at the normal impulse the rows were warm started with
-// (1 N without one), and its size law a = c N^gamma holds for any N of the step.
-void SoftFingerSolver::prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
-                                          const btVector3& t2, double dt) {
-  patch.object_surface = static_cast<ObjectSurfaceReading>(surface.reading);
-  patch.size = patch.law->flat_patch();
-  patch.size_load = 0.0;
-  patch.major_axis = btVector3(0, 0, 0);
-  patch.surface = patch.law->integrated_surface();
-  if (surface.reading != detail::SurfaceReading::curved) return;
-  models::ObjectSurface object;
-  object.radii = surface.radii;
-  // alpha, from the fingertip's reference direction t1 (a hemicylinder's axis) to the object's.
-  if (surface.axis.length2() > btScalar(0))
-    object.crossing_angle = std::atan2(double(surface.axis.dot(t2)), double(surface.axis.dot(t1)));
-  const double impulse = normal_impulse(patch);
-  const double load = impulse > 0.0 ? impulse / dt : 1.0;
-  try {
-    const models::RelativeCurvatures curvatures =
-        models::relative_curvatures(models::hertz_geometry(patch.law->fingertip(), object));
-    if (!reuse_patch_size(patch, curvatures, load)) {
-      patch.size = patch.law->patch_on(object, load);
-      patch.size_curvatures = curvatures;
-      patch.size_load = load;
-    }
-  } catch (const std::invalid_argument&) {  // a radius Bullet gave that Hertz cannot take
-    patch.object_surface = ObjectSurfaceReading::unread;
-    patch.size = patch.law->flat_patch();
-    patch.size_load = 0.0;
-    return;
-  }
-  if (patch.size.shape == models::PatchShape::ellipse) {
-    const double angle = patch.size.major_axis_angle;
-    patch.major_axis = t1 * btScalar(std::cos(angle)) + t2 * btScalar(std::sin(angle));
-  }
-  // The integrated surfaces are the rectangle's and the disc's; an ellipse, or a hemicylinder's
-  // disc, is held by the ellipse of Eq. 19.
-  if (patch.size.shape != patch.law->flat_patch().shape) patch.surface = nullptr;
-}
-
-// The part of a hemicylinder's length in contact and the patch on it (docs/model.md section 6,
-// "Tilted hemicylinders", and section 8, "Edges"). Along the cylinder's lowest line, at axial s
-// from the body's origin (the cylinder is centred on it), the indentation rises as
-// -s (axis . n): the tilt is read from the fingertip's pose, not from Bullet's points (a
-// capsule reports one point, a btCylinderShape a rim point). That line's foot on the face lies at
-// s cos(tilt) - R sin(tilt) along t1. The span over the object (an edge clips it) and the load
-// give the part in contact (models::tilted_line_contact), continuously in the tilt; the patch
-// is that part's projection on the face, a carrying the load over it.
-SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, const detail::ObjectSurfaceAt& surface,
-                                                         const btVector3& centre, const btVector3& t1,
-                                                         const btVector3& t2, double dt) const {
-  const Fingertip& tip = fingertips_[patch.fingertip];
-  const double R = tip.description.radius, L = tip.description.length;
-  const btTransform& pose = tip.body->getWorldTransform();
-  const btVector3 axis = pose.getBasis() * tip.axis_local;
-  const btVector3 n = t1.cross(t2);
-  const double slope = std::clamp(-double(axis.dot(n)), -0.9999, 0.9999);  // d delta / ds
-  const double cos_tilt = std::sqrt(1.0 - slope * slope);
-  const double shift = -R * slope;  // the lowest line's foot from the axis's, along t1
-  const double origin_along = double((pose.getOrigin() - centre).dot(t1));
-  const btVector3 middle = centre + t1 * btScalar(origin_along + shift);  // foot of s = 0, on the face
-  const detail::LineSpan over = detail::line_over_object(*patch.object, patch.object_child, middle, t1,
-                                                         0.5 * L * cos_tilt, n);
-  double from = over.from / cos_tilt, to = over.to / cos_tilt;  // axial
-  LinePatch out;
-  out.cut_by_edge = to - from < L * (1.0 - 1e-6);
-  if (to - from < 1e-3 * L) {  // off the face: keep a sliver at the middle of what is left
-    const double mid = 0.5 * (from + to);
-    from = mid - 0.5e-3 * L, to = mid + 0.5e-3 * L;
-  }
-  const models::LineContactLaw law{patch.size.log_c, patch.size.gamma, L, line_radius(R, surface, t2)};
-  const double load = previous_normal_force(patch, dt);
-  models::LineIndentation part{from, to, 0.0, 0.5 * (from + to), false};
-  if (load > 0.0 && std::isfinite(load)) part = models::tilted_line_contact(law, load, slope, from, to);
-  out.indentation = part.deepest;
-  out.centre = 0.5 * (part.from + part.to) * cos_tilt + shift;
-  out.half_length = 0.5 * part.length() * cos_tilt;
-  out.log_c = models::log_c_over(law, part.length());
-  return out;
-}
-
 // The normal force the patch's points carried at the end of the previous step (their manifold
 // impulses over dt): the rows' impulse at the step's start is that scaled by Bullet's
 // warm-starting factor (0.85), or 0 without warm starting.
@@ -965,46 +664,6 @@ double SoftFingerSolver::normal_impulse(const Patch& patch) const {
   for (int i = 0; i < patch.row_count; ++i)
     sum += double(m_tmpSolverContactConstraintPool[patch.rows[i]].m_appliedImpulse);
   return sum;
-}
-
-// m_z,max / (N dt) = lambda a mu for the iterations. The exact value (limits()) costs a log, an
-// exp and a table lookup; within a step the normal impulse moves by tiny amounts between
-// iterations, so the value is kept with its local exponent e = d ln(lambda a) / d ln N
-// (gamma (1 - d ln lambda / d ln beta), at most 1/2) and extrapolated to first order while
-// |dN / N| <= 1e-3: relative error <= (e dN/N)^2 / 2 <= 1.3e-7, far below float Bullet.
-double SoftFingerSolver::torsion_per_impulse(Patch& patch, double impulse, double dt) {
-  if (patch.cached_impulse > 0.0) {
-    const double change = impulse / patch.cached_impulse - 1.0;
-    if (std::abs(change) <= 1e-3) return patch.cached_torsion * (1.0 + patch.cached_exponent * change);
-  }
-  // ln(beta) is kept with it: within |dN / N| <= 1e-3 it moves by at most gamma 1e-3, and the
-  // integrated surface's shape by far less than its table's error.
-  const double log_pitch_a = patch.law->log_pitch_times_half_width(
-      std::log(impulse / dt), patch.log_half_length, patch.size, &patch.cached_exponent, &patch.cached_log_beta);
-  patch.cached_impulse = impulse;
-  patch.cached_torsion = std::exp(log_pitch_a) * patch.mu;
-  return patch.cached_torsion;
-}
-
-PatchBlock::Limit SoftFingerSolver::limit_at(Patch& patch, double impulse, double dt) {
-  const double moment = torsion_per_impulse(patch, impulse, dt) * impulse;
-  return PatchBlock::Limit{patch.mu * impulse, moment, patch.surface, patch.cached_log_beta};
-}
-
-// The law's limits at the patch's normal impulse, in impulses (force x dt: docs/model.md section 6).
-SoftFingerSolver::Limits SoftFingerSolver::limits(const Patch& patch, double dt) const {
-  Limits l{};
-  const double impulse = normal_impulse(patch);
-  l.normal_impulse = impulse > 0.0 ? impulse : 0.0;
-  const models::PatchLimits p = patch.law->patch(l.normal_impulse / dt, patch.half_length, patch.size);
-  l.half_width = p.half_width;
-  l.semi_minor = p.semi_minor;
-  l.beta = p.beta;
-  l.log_beta = p.log_beta;
-  l.pitch = p.pitch;
-  l.force_limit = p.force_limit() * dt;
-  l.moment_limit = p.moment_limit() * dt;
-  return l;
 }
 
 Eigen::Vector3d SoftFingerSolver::twist(const Patch& patch) const {
@@ -1126,58 +785,11 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
   const double dt = info.m_timeStep;
   const bool native = friction_ == ContactFriction::native;
   for (const Patch& patch : patches_) {
-    const Limits l = limits(patch, dt);
     bool on_bound = patch.block.clamped;
     const Eigen::Vector3d p = native ? native_friction_impulse(patch, info, on_bound) : patch.block.impulse;
-    const Eigen::Vector3d w = twist(patch);
-    const PatchFrame& f = patch.frame;
-    PatchReport r;
-    r.fingertip = patch.fingertip_object;
-    r.object = patch.object;
-    r.fingertip_index = patch.fingertip;
-    r.point_count = patch.row_count;
-    r.centre = to_bullet(f.centre);
-    r.normal = to_bullet(f.normal);
-    r.tangent1 = to_bullet(f.tangent1);
-    r.normal_force = l.normal_impulse / dt;
-    r.half_width = l.half_width;
-    const bool rectangle = patch.size.shape == models::PatchShape::rectangle;
-    r.half_length = rectangle ? patch.half_length : 0.0;
-    r.beta = l.beta;
-    r.pitch = l.pitch;
-    r.shape = patch.size.shape;
-    r.semi_minor = l.semi_minor;
-    r.major_axis = patch.major_axis;
-    r.object_surface = patch.object_surface;
-    r.cut_by_edge = patch.cut_by_edge;
-    r.force_limit = l.force_limit / dt;
-    r.moment_limit = l.moment_limit / dt;
-    r.friction_force = to_bullet((p.x() * f.tangent1 + p.y() * f.tangent2) / dt);
-    r.friction_moment = p.z() / dt;
-    if (l.force_limit > 0.0 && l.moment_limit > 0.0)
-      r.utilisation = PatchBlock::Limit{l.force_limit, l.moment_limit, patch.surface, l.log_beta}.level(p);
-    r.slip_velocity = to_bullet(w.x() * f.tangent1 + w.y() * f.tangent2);
-    r.slip_spin = w.z();
-    const double sliding = std::hypot(w.x(), w.y()) + l.half_width * std::abs(w.z());
-    r.regime = on_bound || sliding > kStickSpeed ? PatchRegime::slip : PatchRegime::stick;
-    const double radius = fingertips_[patch.fingertip].description.radius;
-    double deepest = 0.0;
-    for (int i = 0; i < patch.row_count; ++i) deepest = std::min(deepest, patch.distances[i]);
-    // An ellipse's extent against R is its minor semi-axis: across the fingertip's curvature
-    // (its major one runs along the weaker relative curvature, a hemicylinder's axis).
-    const double width = patch.size.shape == models::PatchShape::ellipse ? l.semi_minor : l.half_width;
-    r.indentation = patch.indentation;
-    r.outside_model = width > radius / 3.0 || std::max(-deepest, patch.indentation) > radius / 5.0 ||
-                      patch.object_surface == ObjectSurfaceReading::edge ||
-                      patch.object_surface == ObjectSurfaceReading::unread;
-    reports_.push_back(r);
-    if (native) continue;
-    models::PatchSize full = patch.size;  // the law before a line's scaling, for reuse_patch_size
-    full.log_c = patch.line_log_c;
-    warm_next_.push_back({patch.fingertip_object, patch.object,
-                          to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
-                          patch.cached_impulse, patch.cached_torsion, patch.cached_exponent, patch.cached_log_beta,
-                          patch.log_half_length, patch.size.log_c, full, patch.size_curvatures, patch.size_load});
+    reports_.push_back(detail::patch_report(patch, fingertips_[patch.fingertip], normal_impulse(patch), p,
+                                            twist(patch), on_bound, dt));
+    if (!native) warm_starts_.record(detail::warm_start_of(patch, p));
   }
   patches_.clear();
   grasps_.clear();

@@ -1,5 +1,6 @@
 // `softfinger pinch`: JSON contents, determinism, and the bad-input contract (exit 2, one line).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -16,7 +17,9 @@ struct CommandRun {
 };
 
 CommandRun run(const std::string& args) {
-  const std::string err_file = testing::TempDir() + "pinch_command_err.txt";
+  // One file per process: ctest runs this file's tests in parallel processes (and other builds may
+  // run them at the same time), which must not share it.
+  const std::string err_file = testing::TempDir() + "pinch_command_err_" + std::to_string(getpid()) + ".txt";
   const std::string command = std::string(SOFTFINGER_EXE) + " pinch " + args + " 2>" + err_file;
   CommandRun r{};
   FILE* pipe = popen(command.c_str(), "r");
@@ -28,6 +31,7 @@ CommandRun run(const std::string& args) {
     while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), f)) r.err.append(buffer.data(), n);
     std::fclose(f);
   }
+  std::remove(err_file.c_str());
   return r;
 }
 

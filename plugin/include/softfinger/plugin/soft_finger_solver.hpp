@@ -51,11 +51,11 @@
 #error "softfinger::plugin and this translation unit disagree on BT_USE_DOUBLE_PRECISION"
 #endif
 
-#include <unordered_map>
 #include <vector>
 
 #include "softfinger/models/soft_finger_law.hpp"
 #include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/plugin/fingertip_patch.hpp"
 #include "softfinger/plugin/grasp_block.hpp"
 #include "softfinger/plugin/patch_block.hpp"
 #include "softfinger/plugin/support_chain.hpp"
@@ -66,85 +66,9 @@ namespace detail {
 struct ObjectSurfaceAt;
 }
 
-enum class PatchRegime { stick, slip };
+// PatchReport, PatchRegime, ObjectSurfaceReading, PatchGeometry and ContactFriction are in
+// fingertip_patch.hpp, shared with the multibody solver.
 
-// What the solver read of the object's surface at a patch (docs/model.md section 8): flat (a box
-// face, a polyhedron's face, a cylinder's cap), curved (a sphere, a capsule, a cylinder's or a
-// cone's side: the patch's size from both curvatures), an edge (a cylinder's or a cone's rim, a
-// cone's apex: read as flat, outside the model) or not read (a shape whose curvature the solver
-// does not know: read as flat, outside the model).
-enum class ObjectSurfaceReading { flat, curved, edge, unread };
-
-// Where a patch's shape and size come from (docs/model.md section 8, "In the solver"):
-// from_contact (the default) reads the object's surface under the patch from its collision shape
-// and takes the Hertz contact of both curvatures on a curved one; flat_face gives every patch the
-// fingertip's own flat-face size (section 3), as if every object were a box face.
-enum class PatchGeometry { from_contact, flat_face };
-
-// The friction of fingertip contacts.
-enum class ContactFriction {
-  soft,    // the soft-finger law (the default)
-  native,  // Bullet's own rows, as the bodies' friction, rolling and spinning friction make
-           // them; the solver only gathers and reports the patches, reading their friction
-           // from Bullet's rows, with the soft-finger limits for reference
-};
-
-struct PatchReport {
-  const btCollisionObject* fingertip = nullptr;
-  const btCollisionObject* object = nullptr;
-  int fingertip_index = -1;  // registration order in the solver
-  int point_count = 0;       // manifold points in the patch
-  btVector3 centre{0, 0, 0};    // m, world
-  btVector3 normal{0, 0, 1};    // unit, object -> fingertip
-  btVector3 tangent1{1, 0, 0};  // unit, along the cylinder axis for a hemicylinder
-  double normal_force = 0.0;    // N (N)
-  double half_width = 0.0;      // a (m)
-  double half_length = 0.0;     // l (m) of a rectangle (hemicylinder); 0 for a disc or an ellipse
-  double beta = 1.0;            // l / a (hemicylinder); 1 for a hemisphere (disc)
-  double pitch = 0.0;           // lambda (dimensionless)
-  // The patch's shape: the fingertip's own on a flat face (rectangle: hemicylinder, disc:
-  // hemisphere), or on a curved object the Hertz contact's (a disc, an ellipse, or a line
-  // contact's rectangle). For an ellipse half_width is its major semi-axis a (along
-  // major_axis, world), semi_minor its minor one b; half_length is a.
-  models::PatchShape shape = models::PatchShape::disc;
-  double semi_minor = 0.0;            // b (m): the ellipse's; a for a disc, 0 for a rectangle
-  btVector3 major_axis{0, 0, 0};      // unit, world, the ellipse's major axis (zero otherwise)
-  ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
-  // A hemicylinder lying on a box face over only part of its length (the face's edge, a narrow
-  // object): l and the centre are that part's, a carries the load over it.
-  bool cut_by_edge = false;
-  // A hemicylinder's line contact: the fingertip's indentation at the deeper end of the part in
-  // contact, by the model's sections (docs/model.md section 6, "Tilted hemicylinders"; tilted,
-  // the length in contact and the centre follow from it). 0 for a disc or an ellipse.
-  double indentation = 0.0;  // m
-  double force_limit = 0.0;     // mu N (N)
-  double moment_limit = 0.0;    // m_z,max = lambda a mu N (N m)
-  btVector3 friction_force{0, 0, 0};  // N, world, tangential
-  double friction_moment = 0.0;       // N m about the normal
-  double utilisation = 0.0;  // sqrt((|f_t|/(mu N))^2 + (m_z/m_z,max)^2), 0 without normal force
-  // slip: the friction ended on the limit surface, or the patch is moving (sliding speed at the
-  // patch centre plus a times its spin above kStickSpeed) whatever the solver's last block said.
-  PatchRegime regime = PatchRegime::stick;
-  btVector3 slip_velocity{0, 0, 0};  // m/s, world, tangential
-  double slip_spin = 0.0;            // rad/s about the normal
-  // The contact is outside what the model covers: the half-width a (an ellipse's minor
-  // semi-axis b) above a third of the fingertip radius (Hertz's law and the fits assume a small
-  // against R; the hemisphere of urdf/ reaches R/3 at 6.6 N, the hemicylinder at 23 N), or a
-  // point or a line's indentation deeper than a fifth of the radius (interpenetration, for
-  // example a static or kinematic fingertip pushed into a body). The plugin still applies the law with that a; the flag says
-  // that the result is not the model's. Also set where the object's surface is an edge or was
-  // not read (object_surface), so that the flat-face size the patch got is not the model's either.
-  bool outside_model = false;
-};
-
-// Sliding speed (m/s) above which a patch is reported as slipping even if its last block solve
-// stuck: a converged stick leaves a twist of order 1e-7 m/s in float Bullet; the grasp scenarios
-// call 2e-4 m/s slip.
-inline constexpr double kStickSpeed = 1e-4;
-
-// Number of manifold points one patch holds (four manifolds of Bullet's four points). More
-// points between the same two bodies start a second patch.
-inline constexpr int kMaxPatchPoints = 16;
 
 class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
  public:
@@ -168,7 +92,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   bool unregister_fingertip(const btCollisionObject& body);
   // nullptr if the body is not a registered fingertip.
   const FingertipDescription* fingertip_description(const btCollisionObject& body) const;
-  int fingertip_count() const { return static_cast<int>(fingertips_.size()); }
+  int fingertip_count() const { return fingertips_.size(); }
 
   // Joint coupling (on by default): each patch is solved together with the joint rows that hold
   // its fingertip (support_chain.hpp), and the patches on one object together while they all
@@ -214,32 +138,14 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
                                          const btContactSolverInfo& info) override;
 
  private:
-  struct Fingertip {
-    explicit Fingertip(const FingertipDescription& d) : description(d), law(d) {}
-    btRigidBody* body = nullptr;  // read only while it is in world_'s object array
-    FingertipDescription description;
-    int world_index = -1;  // where it was last found in world_'s object array
-    int proxy_id = -1;     // its broadphase proxy's id when registered
-    bool cylinder = true;
-    btVector3 axis_local{0, 0, 1};  // unit, body frame
-    models::SoftFingerLaw law;      // a, lambda and the limits (soft_finger_law.hpp)
-  };
-
-  // Everything a patch needs inside the iterations, copied at prepare time.
-  struct Patch {
+  // Everything a patch needs inside the iterations, copied at prepare time: the state both
+  // solvers keep (fingertip_patch.hpp) and this solver's rows and bodies.
+  struct Patch : detail::PatchState {
     // User-provided, so that emplace_back does not value-initialise (zero) the whole struct: with
     // its support chain's fixed-capacity storage that is 20 kB per patch and step.
     Patch() {}
-    int fingertip = -1;
-    const btCollisionObject* fingertip_object = nullptr;
-    const btCollisionObject* object = nullptr;
     int solver_body_fingertip = -1, solver_body_object = -1;
-    int rows[kMaxPatchPoints];
-    btVector3 points[kMaxPatchPoints];
-    double distances[kMaxPatchPoints];  // m, Bullet's signed distance (< 0: penetration)
-    int row_count = 0;
-    btVector3 normal_sum{0, 0, 0};
-    PatchFrame frame;
+    int rows[kMaxPatchPoints];  // the points' normal rows in m_tmpSolverContactConstraintPool
     BodyAtPatch object_mass, fingertip_mass;
     // The same in Bullet's types for the per-iteration twist and impulse application (no
     // conversions in the hot loop): frame, arms, inverse masses and inverse inertias.
@@ -247,25 +153,6 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
       btVector3 t1, t2, n, arm_object, arm_fingertip, inv_mass_object, inv_mass_fingertip;
       btMatrix3x3 inv_inertia_object, inv_inertia_fingertip;
     } fast;
-    double half_length = 0.0;
-    double mu = 0.0;
-    double log_half_length = 0.0;             // ln(l), for the law's logarithmic form
-    // A line contact's size law over the fingertip's whole length, before it is scaled to the
-    // part in contact (size.log_c): what the next step's reuse of a curved object's law needs.
-    double line_log_c = 0.0;
-    double indentation = 0.0;                 // PatchReport's (a line contact's, else 0)
-    const models::SoftFingerLaw* law = nullptr;  // the fingertip's
-    int object_child = -1;                    // the object's compound child at the contact (-1: none)
-    models::PatchSize size;                   // shape and size law: the law's flat_patch() on a face
-    // On a curved object: what the size law was computed from (the contact's relative
-    // curvatures, and the load), so that the next step can reuse it (prepare_patch_size).
-    models::RelativeCurvatures size_curvatures;
-    double size_load = 0.0;
-    ObjectSurfaceReading object_surface = ObjectSurfaceReading::flat;
-    btVector3 major_axis{0, 0, 0};            // the ellipse's, world
-    bool cut_by_edge = false;                 // PatchReport's
-    const models::IntegratedLimitSurface* surface = nullptr;  // null: the ellipse
-    PatchBlock block;
     PatchSupport support;  // the fingertip's joint rows, solved with the block
     // The patch's normal rows as one row with the joint rows behind the fingertip (see
     // solve_chained_normal): c = mean over the rows of J_c M^-1 J_i^T, w = A^-1 c, and
@@ -275,10 +162,6 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double normal_inverse_mass = 0.0;
     bool held = false;     // solved with its grasp in this iteration
     int grasp = -1;        // index into grasps_ if its object is held by several patches
-    // lambda a mu at normal impulse cached_impulse and its exponent e = d ln(lambda a)/d ln N,
-    // for the iterations (see torsion_per_impulse).
-    double cached_impulse = -1.0, cached_torsion = 0.0, cached_exponent = 0.0;
-    double cached_log_beta = 0.0;  // ln(beta) at cached_impulse, for the integrated surface
   };
 
   // The patches on one object and the joint rows behind their fingertips (grasp_block.hpp).
@@ -291,56 +174,17 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     GraspBlock block;
   };
 
-  struct Limits {
-    double normal_impulse, half_width, semi_minor, beta, log_beta, pitch, force_limit, moment_limit;
-  };
-  struct WarmStart {
-    const btCollisionObject* fingertip;
-    const btCollisionObject* object;
-    btVector3 linear;  // N s, world
-    btVector3 angular; // N m s, world (spin about the old normal)
-    double cached_impulse, cached_torsion, cached_exponent, cached_log_beta;  // Patch's, carried over
-    double log_half_length;                                   // the l they were computed for
-    double log_c;                                             // and the size law in use,
-    models::PatchSize size;                                   // before a line's scaling to its part,
-    models::RelativeCurvatures size_curvatures;               // on a curved object from this contact
-    double size_load;                                         // at this load (0: a flat face)
-  };
-
-  int fingertip_index(const btCollisionObject* body) const;
-  // Index of body in world_'s object array (hint: where it was last), -1 if not there.
-  int world_index(const btCollisionObject* body, int hint) const;
-  void forget_fingertip(int index);
-  void drop_fingertips_not_in_world();
+  int fingertip_index(const btCollisionObject* body) const { return fingertips_.index(body); }
   Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
                    int solver_body_tip, int solver_body_object);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
-  bool reuse_patch_size(Patch& patch, const models::RelativeCurvatures& curvatures, double load) const;
-  void prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
-                          const btVector3& t2, double time_step);
-  // A hemicylinder's line contact, on a face or along a cylinder (docs/model.md section 6,
-  // "Tilted hemicylinders"): the part of its length in contact from its tilt, the load and the
-  // object's edges.
-  struct LinePatch {
-    double centre = 0.0;       // along t1 from the fingertip body's origin (m)
-    double half_length = 0.0;  // l on the face (m)
-    double log_c = 0.0;        // ln c of a = c N^gamma over the part in contact
-    double indentation = 0.0;  // at the deeper end (m)
-    bool cut_by_edge = false;  // part of the length is not over the object
-  };
-  LinePatch line_patch(const Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& centre,
-                       const btVector3& t1, const btVector3& t2, double time_step) const;
   template <class Change>
   void reset_contact_row(btSolverConstraint& row, Change change);
   void move_contact_row(btSolverConstraint& row, const btVector3& shift);
   void turn_contact_row(btSolverConstraint& row, const btVector3& normal);
   double previous_normal_force(const Patch& patch, double dt) const;
   static Eigen::Matrix<double, 3, 6> fingertip_jacobian(const Patch& patch);
-  Limits limits(const Patch& patch, double time_step) const;
   double normal_impulse(const Patch& patch) const;
-  static double torsion_per_impulse(Patch& patch, double normal_impulse, double time_step);
-  // The patch's limit set at a normal impulse > 0 (its surface scaled by mu N dt and m_z,max dt).
-  static PatchBlock::Limit limit_at(Patch& patch, double normal_impulse, double time_step);
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
   // Bullet's friction, rolling and spinning impulses on the patch's points as (t1, t2, moment
@@ -379,12 +223,11 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   bool joint_coupling_ = true;
   ContactFriction friction_ = ContactFriction::soft;
   PatchGeometry geometry_ = PatchGeometry::from_contact;
-  std::vector<Fingertip> fingertips_;
-  std::unordered_map<const btCollisionObject*, int> index_of_;
+  detail::WarmStarts warm_starts_;
+  detail::FingertipRegistry fingertips_{warm_starts_};
   std::vector<Patch> patches_;             // this solveGroup call; capacity kept across steps
   std::vector<Grasp> grasps_;              // this solveGroup call
   std::vector<PatchReport> reports_;       // this step
-  std::vector<WarmStart> warm_previous_, warm_next_;
   PendingCarry pending_;
   PendingCarry warm_pending_;  // loads only, no residual: see warm_start_load
   std::vector<TakenChain> taken_chains_;  // the chains of this solveGroup call, whose rows Bullet skips
