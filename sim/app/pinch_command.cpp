@@ -37,6 +37,7 @@ struct PinchCommandOptions {
   double object_radius = 0.02;
   double object_axis = 90.0;
   double fingertip_tilt = 0.0;
+  bool multibody = false;
   bool object_radius_given = false, object_axis_given = false;
 };
 
@@ -86,6 +87,9 @@ softfinger::sim::PinchSceneOptions scene_options(const PinchCommandOptions& o) {
     throw std::invalid_argument("--fingertip-tilt: only a hemicylinder has an axis to tilt (got " + o.fingertip + ")");
   if (o.fingertip_tilt > 0.0 && scene.object != sim::PinchObject::box)
     throw std::invalid_argument("--fingertip-tilt: only with --object box (got " + o.object + ")");
+  if (o.multibody && o.fingertip_tilt > 0.0)
+    throw std::invalid_argument("--multibody: not with --fingertip-tilt (the fingers' joints are along the grip)");
+  scene.multibody = o.multibody;
   scene.fingertip_tilt_deg = o.fingertip_tilt;
   scene.object_radius = o.object_radius;
   scene.object_axis_deg = o.object_axis;
@@ -151,6 +155,7 @@ nlohmann::json to_json(const softfinger::sim::PinchResult& r) {
                   {"spin_rad", json_number(r.creep.spin_rad)}};
   out["normality_angle_deg"] = optional_number(r.normality_angle_deg);
   out["friction"] = r.scene.friction == softfinger::sim::PinchFriction::native ? "native" : "soft";
+  out["multibody"] = r.scene.multibody;
   out["steps"] = r.steps;
   out["dt"] = json_number(r.scene.time_step);
   return out;
@@ -164,6 +169,7 @@ std::string to_text(const softfinger::sim::PinchResult& r) {
   };
   line("fingertip", std::string(softfinger::models::to_string(r.scene.fingertip.shape)));
   line("friction", r.scene.friction == softfinger::sim::PinchFriction::native ? "native" : "soft");
+  if (r.scene.multibody) line("fingers", "multibody links (btMultiBodyDynamicsWorld)");
   line("grip force (N)", exact_number(r.scene.grip_force));
   line("object", std::string(object_name(r.scene.object)) +
                      (r.scene.object == softfinger::sim::PinchObject::box ? ""
@@ -234,6 +240,9 @@ void setup_pinch(CLI::App& parent) {
                       "A hemicylinder's axis tilted out of the box's face (deg, [0, 60)): only the part of its "
                       "length near the lower end touches")
       ->capture_default_str();
+  command->add_flag("--multibody", options->multibody,
+                    "The fingertips as links of Featherstone multibodies (btMultiBodyDynamicsWorld, "
+                    "MultiBodySoftFingerSolver), each on a prismatic joint along the grip");
   softfinger::app::add_friction_option(*command, options->friction, "Bullet's");
   softfinger::app::add_limit_surface_option(*command, options->limit_surface);
   softfinger::app::add_format_option(*command, options->format, {"text", "json"});

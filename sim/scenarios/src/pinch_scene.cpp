@@ -48,6 +48,8 @@ void validate(const PinchSceneOptions& o) {
   if (!(o.load_angle_deg >= 0.0 && o.load_angle_deg <= 90.0))
     throw std::invalid_argument("load_angle_deg: must be in [0, 90] (got " +
                                 std::to_string(o.load_angle_deg) + ")");
+  if (o.multibody && o.fingertip_tilt_deg > 0.0)
+    throw std::invalid_argument("fingertip_tilt_deg: not with multibody fingertips (their joint is along the grip)");
   if (o.solver_iterations < 1)
     throw std::invalid_argument("solver_iterations: must be >= 1 (got " +
                                 std::to_string(o.solver_iterations) + ")");
@@ -185,16 +187,32 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   collision_configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_configuration_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
-  if (options_.friction == PinchFriction::soft) {
-    auto solver = std::make_unique<plugin::SoftFingerSolver>();
-    soft_solver_ = solver.get();
+  if (options_.multibody) {
+    std::unique_ptr<btMultiBodyConstraintSolver> solver;
+    if (options_.friction == PinchFriction::soft) {
+      auto soft = std::make_unique<plugin::MultiBodySoftFingerSolver>();
+      multibody_solver_ = soft.get();
+      solver = std::move(soft);
+    } else {
+      solver = std::make_unique<btMultiBodyConstraintSolver>();
+    }
+    auto world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver.get(),
+                                                            collision_configuration_.get());
+    if (multibody_solver_ != nullptr) multibody_solver_->attach(*world);
     solver_ = std::move(solver);
+    world_ = std::move(world);
   } else {
-    solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+    if (options_.friction == PinchFriction::soft) {
+      auto solver = std::make_unique<plugin::SoftFingerSolver>();
+      soft_solver_ = solver.get();
+      solver_ = std::move(solver);
+    } else {
+      solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+    }
+    world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                       collision_configuration_.get());
+    if (soft_solver_ != nullptr) soft_solver_->attach(*world_);
   }
-  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                     solver_.get(), collision_configuration_.get());
-  if (soft_solver_ != nullptr) soft_solver_->attach(*world_);
   world_->setGravity(btVector3(0, 0, 0));
   world_->getSolverInfo().m_numIterations = options_.solver_iterations;
 
@@ -238,8 +256,19 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
   } else {
     tip_shape = std::make_unique<btSphereShape>(R);
   }
+  if (options_.multibody)
+    add_multibody_fingertips(tip, *tip_shape);
+  else
+    add_rigid_fingertips(tip, *tip_shape);
+  box_->setFriction(1);
+  shapes_.push_back(std::move(tip_shape));
+}
+
+void PinchScene::add_rigid_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape) {
+  const btScalar R = btScalar(tip.radius);
+  const btScalar half = btScalar(object_half_extent(options_));
   btVector3 tip_inertia;
-  tip_shape->calculateLocalInertia(btScalar(options_.fingertip_mass), tip_inertia);
+  shape.calculateLocalInertia(btScalar(options_.fingertip_mass), tip_inertia);
   const double tilt = options_.fingertip_tilt_deg * kDegree;
   for (int side = 0; side < 2; ++side) {
     const double sign = side == 0 ? -1.0 : 1.0;
@@ -248,7 +277,7 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
     const btQuaternion turn(btVector3(0, 0, 1), btScalar(sign * tilt));  // +y end towards the object
     motion_states_.push_back(std::make_unique<btDefaultMotionState>(btTransform(turn, btVector3(x, 0, 0))));
     auto body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
-        btScalar(options_.fingertip_mass), motion_states_.back().get(), tip_shape.get(), tip_inertia));
+        btScalar(options_.fingertip_mass), motion_states_.back().get(), &shape, tip_inertia));
     body->setLinearFactor(btVector3(1, 0, 0));
     body->setAngularFactor(btVector3(0, 0, 0));
     body->setActivationState(DISABLE_DEACTIVATION);
@@ -268,12 +297,55 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
     }
     fingertips_[side] = std::move(body);
   }
-  box_->setFriction(1);
-  shapes_.push_back(std::move(tip_shape));
+}
+
+// Each fingertip the link of a fixed-base multibody: a prismatic joint along x from a base at the
+// fingertip's start, the link with the fingertip's mass and its shape's inertia, pushed through
+// the joint. Multibody damping is off (Bullet's default is 0.04), as the rigid fingertips' is.
+void PinchScene::add_multibody_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape) {
+  const btScalar R = btScalar(tip.radius);
+  const btScalar half = btScalar(object_half_extent(options_));
+  btVector3 inertia;
+  shape.calculateLocalInertia(btScalar(options_.fingertip_mass), inertia);
+  const btVector3 none(0, 0, 0);
+  for (int side = 0; side < 2; ++side) {
+    const btScalar x = btScalar(side == 0 ? -1.0 : 1.0) * (half + R);
+    auto finger = std::make_unique<btMultiBody>(1, btScalar(1), btVector3(1, 1, 1), true, false);
+    finger->setBasePos(btVector3(x, 0, 0));
+    finger->setupPrismatic(0, btScalar(options_.fingertip_mass), inertia, -1, btQuaternion::getIdentity(),
+                           btVector3(1, 0, 0), none, none, true);
+    finger->finalizeMultiDof();
+    finger->setLinearDamping(0);
+    finger->setAngularDamping(0);
+    finger->setHasSelfCollision(false);
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(finger.get(), 0);
+    collider->setCollisionShape(&shape);
+    collider->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0)));
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    finger->getLink(0).m_collider = collider.get();
+    auto& world = static_cast<btMultiBodyDynamicsWorld&>(*world_);
+    world.addMultiBody(finger.get());
+    world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    if (multibody_solver_ != nullptr) {
+      multibody_solver_->register_fingertip(*collider, tip);
+    } else {  // Bullet's own friction, as for the rigid fingertips
+      const btScalar torsion = btScalar(capacity_.pitch * capacity_.half_width * tip.mu);
+      collider->setFriction(btScalar(tip.mu));
+      collider->setSpinningFriction(torsion);
+      collider->setRollingFriction(torsion);
+    }
+    fingers_[side] = std::move(finger);
+    finger_colliders_[side] = std::move(collider);
+  }
 }
 
 PinchScene::~PinchScene() {
-  for (auto& tip : fingertips_) world_->removeRigidBody(tip.get());
+  for (auto& tip : fingertips_)
+    if (tip) world_->removeRigidBody(tip.get());
+  for (int side = 0; side < 2; ++side) {
+    if (finger_colliders_[side]) world_->removeCollisionObject(finger_colliders_[side].get());
+    if (fingers_[side]) static_cast<btMultiBodyDynamicsWorld&>(*world_).removeMultiBody(fingers_[side].get());
+  }
   world_->removeRigidBody(box_.get());
   // The world refers to the solver: world_ goes first, then solver_ (then the bodies).
   world_.reset();
@@ -283,8 +355,13 @@ PinchScene::~PinchScene() {
 void PinchScene::step(double s) { step(s, options_.grip_force); }
 
 void PinchScene::step(double s, double N) {
-  fingertips_[0]->applyCentralForce(btVector3(btScalar(N), 0, 0));
-  fingertips_[1]->applyCentralForce(btVector3(btScalar(-N), 0, 0));
+  if (options_.multibody) {
+    fingers_[0]->addJointTorque(0, btScalar(N));  // along the joint axis, +x
+    fingers_[1]->addJointTorque(0, btScalar(-N));
+  } else {
+    fingertips_[0]->applyCentralForce(btVector3(btScalar(N), 0, 0));
+    fingertips_[1]->applyCentralForce(btVector3(btScalar(-N), 0, 0));
+  }
   const double theta = options_.load_angle_deg * kDegree, alpha = options_.load_azimuth_deg * kDegree;
   const double force = s * capacity_.force * std::cos(theta);
   box_->applyCentralForce(btVector3(0, btScalar(force * std::sin(alpha)), btScalar(force * std::cos(alpha))));
@@ -313,12 +390,34 @@ void PinchScene::settle(double seconds) {
 void PinchScene::set_friction_enabled(bool enabled) {
   plugin::FingertipDescription tip = scene_fingertip(options_);
   if (!enabled) tip.mu = 0.0;
-  for (auto& body : fingertips_) {
+  for (int side = 0; side < 2; ++side) {
     if (soft_solver_ != nullptr)
-      soft_solver_->register_fingertip(*body, tip);  // replaces the description
+      soft_solver_->register_fingertip(*fingertips_[side], tip);  // replaces the description
+    else if (multibody_solver_ != nullptr)
+      multibody_solver_->register_fingertip(*finger_colliders_[side], tip);
+    else if (options_.multibody)
+      finger_colliders_[side]->setFriction(btScalar(tip.mu));
     else
-      body->setFriction(btScalar(tip.mu));
+      fingertips_[side]->setFriction(btScalar(tip.mu));
   }
+}
+
+btRigidBody& PinchScene::fingertip(int side) {
+  if (options_.multibody) throw std::logic_error("PinchScene::fingertip: the fingertips are multibody links here");
+  return *fingertips_[side];
+}
+
+const btCollisionObject& PinchScene::fingertip_object(int side) const {
+  if (options_.multibody) return *finger_colliders_[side];
+  return *fingertips_[side];
+}
+
+btVector3 PinchScene::fingertip_position(int side) const { return fingertip_object(side).getWorldTransform().getOrigin(); }
+
+const std::vector<plugin::PatchReport>* PinchScene::patch_reports() const {
+  if (soft_solver_ != nullptr) return &soft_solver_->patch_reports();
+  if (multibody_solver_ != nullptr) return &multibody_solver_->patch_reports();
+  return nullptr;
 }
 
 PinchScene::Pose PinchScene::box_pose() const {
@@ -350,14 +449,13 @@ double normality_angle(PinchScene& scene) {
   // (the patches' centres lie on it, either side). Not its centre of mass: sliding carries the
   // centre off the axis, and the spin then adds omega x (axis - centre) to the centre's velocity
   // (along the cylinder axis for a spin about the grip axis and a slide across it).
-  const btVector3 axis_point =
-      (scene.fingertip(0).getCenterOfMassPosition() + scene.fingertip(1).getCenterOfMassPosition()) * btScalar(0.5);
+  const btVector3 axis_point = (scene.fingertip_position(0) + scene.fingertip_position(1)) * btScalar(0.5);
   const btVector3 v = scene.box().getVelocityInLocalPoint(axis_point - scene.box().getCenterOfMassPosition());
   const double wx = scene.box().getAngularVelocity().x();
   double q[3] = {0.0, 0.0, 0.0}, rho = cap.pitch * cap.half_width;
-  if (plugin::SoftFingerSolver* solver = scene.soft_solver()) {
+  if (const std::vector<plugin::PatchReport>* reports = scene.patch_reports()) {
     double force_limit = 0.0, moment_limit = 0.0, friction_y = 0.0, friction_z = 0.0, friction_x = 0.0;
-    for (const plugin::PatchReport& r : solver->patch_reports()) {
+    for (const plugin::PatchReport& r : *reports) {
       if (r.object != &scene.box()) continue;
       force_limit += r.force_limit;
       moment_limit += r.moment_limit;

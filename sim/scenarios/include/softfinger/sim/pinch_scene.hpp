@@ -24,6 +24,10 @@
 // axis lies in the contact plane, of radius object_radius, centred where the box is, the
 // fingertips touching it at x = +-(object_radius + R); the patches are then the Hertz contacts of
 // both curvatures (docs/model.md section 8) and the capacity below is theirs.
+// Multibody (PinchSceneOptions::multibody): each fingertip is instead the one link of a fixed-base
+// Featherstone multibody (btMultiBodyDynamicsWorld), on a prismatic joint along x through which
+// it is pushed with N, solved by MultiBodySoftFingerSolver (native: Bullet's multibody solver with
+// the same friction values on the link colliders). The box stays a rigid body.
 // While the grip builds up (settle), the box's rotation is locked: the pinch is statically
 // indeterminate and a tilt caught at first contact would be held by friction.
 //
@@ -43,6 +47,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "softfinger/plugin/fingertip.hpp"
+#include "softfinger/plugin/multibody_soft_finger_solver.hpp"
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
 namespace softfinger::sim {
@@ -80,6 +85,8 @@ struct PinchSceneOptions {
   // hemicylinder's axis (world z) towards along it (world y); finite, any sign.
   double load_azimuth_deg = 0.0;
   PinchFriction friction = PinchFriction::soft;
+  // The fingertips as multibody links (the scene's comment above); not with a tilted fingertip.
+  bool multibody = false;
   double time_step = 1.0 / 1000.0;  // s
   int solver_iterations = 10;
 };
@@ -123,9 +130,17 @@ class PinchScene {
   const PinchCapacity& capacity() const { return capacity_; }
   btDiscreteDynamicsWorld& world() { return *world_; }
   btRigidBody& box() { return *box_; }
-  btRigidBody& fingertip(int side) { return *fingertips_[side]; }
-  // nullptr for PinchFriction::native.
+  // The rigid fingertip; throws std::logic_error in a multibody scene (see fingertip_object).
+  btRigidBody& fingertip(int side);
+  // The fingertip's collision object (its link collider in a multibody scene) and its centre.
+  const btCollisionObject& fingertip_object(int side) const;
+  btVector3 fingertip_position(int side) const;
+  // nullptr for PinchFriction::native, or in a multibody scene.
   plugin::SoftFingerSolver* soft_solver() { return soft_solver_; }
+  // nullptr for PinchFriction::native, or in a rigid-body scene.
+  plugin::MultiBodySoftFingerSolver* multibody_solver() { return multibody_solver_; }
+  // The last step's patch reports of whichever soft solver the scene has; nullptr for native.
+  const std::vector<plugin::PatchReport>* patch_reports() const;
   long steps() const { return steps_; }
 
   // Box motion relative to its pose at `reference`: slide in the y-z plane (m) and rotation angle (rad).
@@ -145,12 +160,17 @@ class PinchScene {
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btConstraintSolver> solver_;
   plugin::SoftFingerSolver* soft_solver_ = nullptr;
+  plugin::MultiBodySoftFingerSolver* multibody_solver_ = nullptr;
   std::unique_ptr<btDiscreteDynamicsWorld> world_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btDefaultMotionState>> motion_states_;
   std::unique_ptr<btRigidBody> box_;
   std::unique_ptr<btRigidBody> fingertips_[2];
+  std::unique_ptr<btMultiBody> fingers_[2];                     // multibody scene
+  std::unique_ptr<btMultiBodyLinkCollider> finger_colliders_[2];  // their links' colliders
   long steps_ = 0;
+  void add_rigid_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape);
+  void add_multibody_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape);
   void set_friction_enabled(bool enabled);
 };
 
