@@ -59,7 +59,8 @@ TEST(PinchMultibody, HoldsBelowOnset) {
       }
 }
 
-// After the grip settles each patch reports the grip force and the oracle's a and l.
+// After the grip settles each patch reports the grip force and the oracle's a and l. Measured:
+// N within 3.5e-7 N (float Bullet), a within 3.5e-8 relative, l within 4e-16 m.
 TEST(PinchMultibody, PatchesAreTheModelsAtTheGripForce) {
   for (FingertipShape shape : {FingertipShape::hemicylinder, FingertipShape::hemisphere}) {
     PinchScene scene(multibody_scene(shape, 5.0, 45.0));
@@ -71,10 +72,10 @@ TEST(PinchMultibody, PatchesAreTheModelsAtTheGripForce) {
     ASSERT_EQ(reports->size(), 2u);
     const oracle::Patch expected = test::oracle_patch(scene.options());
     for (const plugin::PatchReport& r : *reports) {
-      EXPECT_NEAR(r.normal_force, 5.0, 1e-3);
-      EXPECT_NEAR(r.half_width / expected.half_width, 1.0, 1e-4);
+      EXPECT_NEAR(r.normal_force, 5.0, 1e-6);
+      EXPECT_NEAR(r.half_width / expected.half_width, 1.0, 1e-7);
       if (shape == FingertipShape::hemicylinder) {
-        EXPECT_NEAR(r.half_length, expected.half_length, 1e-7);
+        EXPECT_NEAR(r.half_length, expected.half_length, 1e-12);
       }
       EXPECT_FALSE(r.outside_model);
     }
