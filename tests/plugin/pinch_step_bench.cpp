@@ -7,6 +7,10 @@
 // coupling's path (support chain and grasp block), as in a gripper.
 // pinch_step/soft_integrated*: the fingertips on the integrated limit surface; *_sliding: the box
 // kept sliding (spinning), so that every friction block is projected every iteration.
+// pinch_step/multibody_*: the fingertips as links of fixed-base Featherstone multibodies on
+// prismatic joints along x (btMultiBodyDynamicsWorld): MultiBodySoftFingerSolver against Bullet's
+// btMultiBodyConstraintSolver with the same friction values, in the same run. Bullet's own arrays
+// allocate through btAlignedAlloc, not operator new: both are counted (btAlignedAllocSetCustom).
 // pinch_step/crossed_*: a capsule of 20 mm radius (its side a cylinder) crossing the fingertips
 // at 90 degrees instead of the box, its patches elliptical Hertz contacts (from_contact) or, in
 // the same run, the fingertip's flat-face patches (flat_face): what reading the object's
@@ -32,6 +36,7 @@
 
 #include "softfinger/models/limit_surface.hpp"
 #include "softfinger/models/soft_finger_law.hpp"
+#include "softfinger/plugin/multibody_soft_finger_solver.hpp"
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
 namespace {
@@ -53,6 +58,17 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
+
+// Bullet's btAlignedAlloc (its arrays, its pools) counted with operator new.
+void* counted_bullet_alloc(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+void bullet_free(void* p) { std::free(p); }
+const bool g_bullet_counted = [] {
+  btAlignedAllocSetCustom(counted_bullet_alloc, bullet_free);
+  return true;
+}();
 
 using namespace softfinger;
 
@@ -226,8 +242,105 @@ void jointed_native(benchmark::State& state) { pinch_step(state, false, true); }
 void soft_sliding(benchmark::State& state) { pinch_sliding(state, false); }
 void soft_integrated_sliding(benchmark::State& state) { pinch_sliding(state, true); }
 
+// The pinch with multibody fingers (see the top).
+struct MultiBodyBenchScene {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  btBoxShape box_shape{btVector3(0.02f, 0.02f, 0.02f)};
+  btCapsuleShape tip_shape{0.01f, 0.02f};
+  btDefaultMotionState box_state;
+  std::unique_ptr<btRigidBody> box;
+  std::unique_ptr<btMultiBody> fingers[2];
+  std::unique_ptr<btMultiBodyLinkCollider> colliders[2];
+
+  MultiBodyBenchScene(bool soft, int iterations) {
+    plugin::FingertipDescription tip;
+    tip.axis = {0, 1, 0};
+    tip.name = "pinch_bench_fingertip";
+    const models::PatchLimits patch = models::SoftFingerLaw(tip).patch(5.0, 0.5 * tip.length);
+    plugin::MultiBodySoftFingerSolver* soft_solver = nullptr;
+    if (soft) {
+      auto s = std::make_unique<plugin::MultiBodySoftFingerSolver>();
+      soft_solver = s.get();
+      solver = std::move(s);
+    } else {
+      solver = std::make_unique<btMultiBodyConstraintSolver>();
+    }
+    world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, solver.get(), &configuration);
+    if (soft_solver) soft_solver->attach(*world);
+    world->setGravity(btVector3(0, 0, 0));
+    world->getSolverInfo().m_numIterations = iterations;
+    box_shape.setMargin(0.0005f);
+    btVector3 inertia;
+    box_shape.calculateLocalInertia(0.1f, inertia);
+    box = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.1f, &box_state, &box_shape, inertia));
+    box->setActivationState(DISABLE_DEACTIVATION);
+    box->setFriction(1);
+    world->addRigidBody(box.get());
+    tip_shape.calculateLocalInertia(0.05f, inertia);
+    for (int side = 0; side < 2; ++side) {
+      const btScalar x = side ? 0.03f : -0.03f;
+      fingers[side] = std::make_unique<btMultiBody>(1, 1.0f, btVector3(1, 1, 1), true, false);
+      fingers[side]->setBasePos(btVector3(x, 0, 0));
+      fingers[side]->setupPrismatic(0, 0.05f, inertia, -1, btQuaternion::getIdentity(), btVector3(1, 0, 0),
+                                    btVector3(0, 0, 0), btVector3(0, 0, 0), true);
+      fingers[side]->finalizeMultiDof();
+      fingers[side]->setLinearDamping(0);
+      fingers[side]->setAngularDamping(0);
+      colliders[side] = std::make_unique<btMultiBodyLinkCollider>(fingers[side].get(), 0);
+      colliders[side]->setCollisionShape(&tip_shape);
+      colliders[side]->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(x, 0, 0)));
+      colliders[side]->setActivationState(DISABLE_DEACTIVATION);
+      fingers[side]->getLink(0).m_collider = colliders[side].get();
+      world->addMultiBody(fingers[side].get());
+      world->addCollisionObject(colliders[side].get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      if (soft_solver) {
+        soft_solver->register_fingertip(*colliders[side], tip);
+      } else {
+        const btScalar spin = btScalar(patch.pitch * patch.half_width * tip.mu);
+        colliders[side]->setFriction(btScalar(tip.mu));
+        colliders[side]->setSpinningFriction(spin);
+        colliders[side]->setRollingFriction(spin);
+      }
+    }
+    for (int i = 0; i < 200; ++i) step(0.0);
+  }
+  ~MultiBodyBenchScene() {
+    for (int side = 0; side < 2; ++side) {
+      world->removeCollisionObject(colliders[side].get());
+      world->removeMultiBody(fingers[side].get());
+    }
+    world->removeRigidBody(box.get());
+  }
+  void step(double) {
+    fingers[0]->addJointTorque(0, 5);
+    fingers[1]->addJointTorque(0, -5);
+    world->stepSimulation(1e-3f, 0, 1e-3f);
+  }
+};
+
+void multibody(benchmark::State& state, bool soft) {
+  MultiBodyBenchScene scene(soft, int(state.range(0)));
+  for (int i = 0; i < 100; ++i) scene.step(0.0);
+  const long before = g_allocations.load();
+  long steps = 0;
+  for (auto _ : state) {
+    scene.step(0.0);
+    ++steps;
+  }
+  state.counters["allocs_per_step"] = double(g_allocations.load() - before) / double(steps);
+  state.counters["box_offset_mm"] = 1e3 * double(scene.box->getCenterOfMassPosition().length());
+}
+void multibody_soft(benchmark::State& state) { multibody(state, true); }
+void multibody_native(benchmark::State& state) { multibody(state, false); }
+
 BENCHMARK(soft)->Name("pinch_step/soft")->Arg(10)->Arg(50);
 BENCHMARK(native)->Name("pinch_step/native")->Arg(10)->Arg(50);
+BENCHMARK(multibody_soft)->Name("pinch_step/multibody_soft")->Arg(10);
+BENCHMARK(multibody_native)->Name("pinch_step/multibody_native")->Arg(10);
 BENCHMARK(jointed_soft)->Name("pinch_step/jointed_soft")->Arg(10);
 BENCHMARK(soft_integrated)->Name("pinch_step/soft_integrated")->Arg(10);
 BENCHMARK(jointed_native)->Name("pinch_step/jointed_native")->Arg(10);
