@@ -40,19 +40,13 @@ void MultiBodySoftFingerSolver::attach(btMultiBodyDynamicsWorld& world) {
 }
 
 int MultiBodySoftFingerSolver::register_fingertip(btMultiBodyLinkCollider& link, const FingertipDescription& description) {
-  if (world_ == nullptr) {
-    const detail::Fingertip validated(description);  // a bad description is named first
-    const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
-    throw std::logic_error(name + ": attach the solver to its world (solver.attach(world)) before registering");
-  }
-  return fingertips_.add(link, description, *world_);
+  return fingertips_.add(link, description, world_);
 }
 
 bool MultiBodySoftFingerSolver::unregister_fingertip(const btCollisionObject& body) { return fingertips_.remove(body); }
 
 const FingertipDescription* MultiBodySoftFingerSolver::fingertip_description(const btCollisionObject& body) const {
-  const int index = fingertips_.index(&body);
-  return index < 0 ? nullptr : &fingertips_[index].description;
+  return fingertips_.description(body);
 }
 
 void MultiBodySoftFingerSolver::refuse_if_not_the_worlds_solver() const {

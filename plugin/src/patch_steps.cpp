@@ -94,10 +94,12 @@ void WarmStarts::forget(const btCollisionObject* fingertip) {
 }
 
 int FingertipRegistry::add(btCollisionObject& body, const FingertipDescription& description,
-                           const btCollisionWorld& world) {
+                           const btCollisionWorld* world) {
   Fingertip tip(description);  // validates: throws naming the fingertip and the field
   const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
-  const int in_world = world_index(world, &body, body.getWorldArrayIndex());
+  if (world == nullptr)
+    throw std::logic_error(name + ": attach the solver to its world (solver.attach(world)) before registering");
+  const int in_world = world_index(*world, &body, body.getWorldArrayIndex());
   if (in_world < 0) throw std::invalid_argument(name + ": the body is not in the solver's world (add it first)");
   tip.body = &body;
   tip.world_index = in_world;
@@ -137,6 +139,11 @@ void FingertipRegistry::drop_not_in(const btCollisionWorld& world) {
     tip.world_index = world_index(world, tip.body, tip.world_index);
     if (tip.world_index < 0 || proxy_id(*tip.body) != tip.proxy_id) forget(i);
   }
+}
+
+const FingertipDescription* FingertipRegistry::description(const btCollisionObject& body) const {
+  const int found = index(&body);
+  return found < 0 ? nullptr : &fingertips_[std::size_t(found)].description;
 }
 
 int FingertipRegistry::index(const btCollisionObject* body) const {

@@ -87,19 +87,13 @@ void SoftFingerSolver::attach(btDiscreteDynamicsWorld& world) {
 }
 
 int SoftFingerSolver::register_fingertip(btRigidBody& body, const FingertipDescription& description) {
-  if (world_ == nullptr) {
-    const detail::Fingertip validated(description);  // a bad description is named first
-    const std::string name = description.name.empty() ? std::string("fingertip") : "fingertip " + description.name;
-    throw std::logic_error(name + ": attach the solver to its world (solver.attach(world)) before registering");
-  }
-  return fingertips_.add(body, description, *world_);
+  return fingertips_.add(body, description, world_);
 }
 
 bool SoftFingerSolver::unregister_fingertip(const btCollisionObject& body) { return fingertips_.remove(body); }
 
 const FingertipDescription* SoftFingerSolver::fingertip_description(const btCollisionObject& body) const {
-  const int index = fingertip_index(&body);
-  return index < 0 ? nullptr : &fingertips_[index].description;
+  return fingertips_.description(body);
 }
 
 void SoftFingerSolver::prepareSolve(int numBodies, int numManifolds) {

@@ -148,9 +148,12 @@ class FingertipRegistry {
  public:
   explicit FingertipRegistry(WarmStarts& warm_starts) : warm_starts_(warm_starts) {}
   // Registers body of world (replacing its description if it is registered); returns its index.
-  // Throws std::invalid_argument naming the field, or if the body is not in the world.
-  int add(btCollisionObject& body, const FingertipDescription& description, const btCollisionWorld& world);
+  // Throws std::invalid_argument naming the field, or if the body is not in the world;
+  // std::logic_error if there is no world (the solver is not attached), after the description's
+  // check.
+  int add(btCollisionObject& body, const FingertipDescription& description, const btCollisionWorld* world);
   bool remove(const btCollisionObject& body);  // false if not registered; the body is not read
+  const FingertipDescription* description(const btCollisionObject& body) const;  // nullptr if not registered
   void drop_not_in(const btCollisionWorld& world);
   int index(const btCollisionObject* body) const;  // -1 if not registered
   const Fingertip& operator[](int index) const { return fingertips_[std::size_t(index)]; }
