@@ -533,15 +533,16 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
   n.normalize();
   // The object's surface there. A curved one's own normal, where Bullet's is within 10 degrees of
-  // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a box
-  // face's where Bullet's is more than 1 mrad and less than 45 degrees off it (GJK's normal
+  // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a flat
+  // face's (a box's, a polyhedron's, a mesh triangle's, a cap's: object_surface.hpp) where
+  // Bullet's is more than 1 mrad and less than 45 degrees off it (GJK's normal
   // between a box and a tilted capsule is perpendicular to the capsule's axis, off by the tilt),
   // and Bullet's normal rows are turned to it: left along GJK's, the pair's normal forces would
   // push the object along the face. Closer than 1 mrad the two are the same contact (to 5e-7 in the cosine) and Bullet's
   // rows are left alone; so are they on a jointed finger with joint coupling (below).
   const bool coupled_finger = joint_coupling_ && tip.body->getNumConstraintRefs() > 0;
   const detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
-                                              ? detail::read_object_surface(*patch.object, patch.object_child, centroid)
+                                              ? detail::read_object_surface(*patch.object, patch.object_child, centroid, n)
                                               : detail::ObjectSurfaceAt{};
   const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
   if (surface.reading == detail::SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {

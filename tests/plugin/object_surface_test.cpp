@@ -3,11 +3,15 @@
 // places whose surface is known from the scene's own geometry, and the patch's shape that follows.
 #include "softfinger/plugin/soft_finger_solver.hpp"
 
+#include <BulletCollision/CollisionShapes/btConvexPointCloudShape.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -91,6 +95,69 @@ std::unique_ptr<btCollisionShape> box_and_sphere() {
   return compound;
 }
 
+// A convex hull of the 8 corners of a 60 mm cube (btBoxShape::getVertex), with no margin: the
+// same surface as the btBoxShape of those extents.
+std::unique_ptr<btCollisionShape> cube_hull() {
+  btBoxShape box(btVector3(0.03, 0.03, 0.03));
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (int i = 0; i < 8; ++i) {
+    btVector3 corner;
+    box.getVertex(i, corner);
+    hull->addPoint(corner, false);
+  }
+  hull->recalcLocalAabb();
+  hull->setMargin(0);
+  return hull;
+}
+
+// The same cube as the URDF loader builds its hulls: the corners moved in by the margin, which
+// Bullet adds back all round (rounding the edges and corners with it).
+std::unique_ptr<btCollisionShape> shrunk_cube_hull() {
+  constexpr btScalar margin = 0.0005f, h = 0.03f - margin;
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (int i = 0; i < 8; ++i) hull->addPoint(btVector3(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h), false);
+  hull->setMargin(0);
+  hull->recalcLocalAabb();
+  hull->setMargin(margin);
+  return hull;
+}
+
+std::unique_ptr<btCollisionShape> cube_point_cloud() {
+  static btVector3 corners[8];
+  for (int i = 0; i < 8; ++i) corners[i] = btVector3(i & 1 ? 0.03f : -0.03f, i & 2 ? 0.03f : -0.03f, i & 4 ? 0.03f : -0.03f);
+  auto cloud = std::make_unique<btConvexPointCloudShape>(corners, 8, btVector3(1, 1, 1));
+  cloud->setMargin(0);
+  return cloud;
+}
+
+// A hexagonal prism along z, circumradius 30 mm, 60 mm long, a corner at +x: its side faces'
+// normals at 30 + 60 k degrees from x.
+std::unique_ptr<btCollisionShape> hexagonal_prism() {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (int k = 0; k < 6; ++k) {
+    const double angle = k * std::numbers::pi / 3.0;
+    for (const double z : {-0.03, 0.03})
+      hull->addPoint(btVector3(btScalar(0.03 * std::cos(angle)), btScalar(0.03 * std::sin(angle)), btScalar(z)), false);
+  }
+  hull->recalcLocalAabb();
+  hull->setMargin(0);
+  return hull;
+}
+
+// Two triangles making the square |x|, |y| <= 30 mm at z = 0 (seam along x = y), a static mesh.
+struct SquareMesh {
+  btTriangleMesh mesh;
+  SquareMesh() {
+    const btVector3 a(-0.03f, -0.03f, 0), b(0.03f, -0.03f, 0), c(0.03f, 0.03f, 0), d(-0.03f, 0.03f, 0);
+    mesh.addTriangle(a, b, c);
+    mesh.addTriangle(a, c, d);
+  }
+};
+std::unique_ptr<btCollisionShape> square_mesh() {
+  static SquareMesh square;
+  return std::make_unique<btBvhTriangleMeshShape>(&square.mesh, true);
+}
+
 class ObjectSurface : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ObjectSurface, IsReadFromTheShapeWhereTheFingertipTouchesIt) {
@@ -100,9 +167,13 @@ TEST_P(ObjectSurface, IsReadFromTheShapeWhereTheFingertipTouchesIt) {
   EXPECT_EQ(r.object_surface, c.expected.reading);
   EXPECT_EQ(r.shape, c.expected.shape);
   EXPECT_EQ(r.outside_model, c.expected.outside_model);
-  // A curved surface's own normal is the patch's (Bullet's may be tilted on a cylinder).
+  // A curved surface's own normal is the patch's (Bullet's may be tilted on a cylinder), and a
+  // face's is the patch's or within 1 mrad of it (the solver leaves Bullet's normal then).
   if (c.expected.reading == ObjectSurfaceReading::curved) {
     EXPECT_GT(double(r.normal.dot(c.normal)), 1.0 - 1e-6);
+  }
+  if (c.expected.reading == ObjectSurfaceReading::flat) {
+    EXPECT_GT(double(r.normal.dot(c.normal)), 1.0 - 5e-7);
   }
 }
 
@@ -110,6 +181,12 @@ const Expected kCurvedDisc{ObjectSurfaceReading::curved, PatchShape::disc, false
 const Expected kCurvedEllipse{ObjectSurfaceReading::curved, PatchShape::ellipse, false};
 const Expected kFlatDisc{ObjectSurfaceReading::flat, PatchShape::disc, false};
 const Expected kEdge{ObjectSurfaceReading::edge, PatchShape::disc, true};
+const Expected kUnread{ObjectSurfaceReading::unread, PatchShape::disc, true};
+const btVector3 kEdgeXZ = btVector3(1, 0, 1).normalized(), kCorner = btVector3(1, 1, 1).normalized();
+// Turned 20 degrees about x then 30 about z: a face's normal is not Bullet's frame's axis.
+const btQuaternion kTurned = btQuaternion(btVector3(0, 0, 1), btScalar(std::numbers::pi / 6)) *
+                             btQuaternion(btVector3(1, 0, 0), btScalar(std::numbers::pi / 9));
+const btVector3 kTurnedZ = quatRotate(kTurned, kZ);
 
 INSTANTIATE_TEST_SUITE_P(
     BulletShapes, ObjectSurface,
@@ -141,7 +218,30 @@ INSTANTIATE_TEST_SUITE_P(
              {0, -0.03, 0}, -kY, kFlatDisc},
         // A compound: each child read as itself.
         Case{"compound_box_child", box_and_sphere, kUpright, {0, 0, 0.03}, kZ, kFlatDisc},
-        Case{"compound_sphere_child", box_and_sphere, kUpright, {0.12, 0, 0}, kX, kCurvedDisc}),
+        Case{"compound_sphere_child", box_and_sphere, kUpright, {0.12, 0, 0}, kX, kCurvedDisc},
+        // Polyhedra: a face flat with its own normal, an edge or a corner flagged.
+        Case{"hull_face", cube_hull, kUpright, {0.005f, -0.01f, 0.03f}, kZ, kFlatDisc},
+        Case{"hull_face_turned", cube_hull, kTurned, quatRotate(kTurned, btVector3(0.01f, 0.005f, 0.03f)), kTurnedZ,
+             kFlatDisc},
+        Case{"hull_edge", cube_hull, kUpright, {0.03f, 0.01f, 0.03f}, kEdgeXZ, kEdge},
+        Case{"hull_corner", cube_hull, kUpright, {0.03f, 0.03f, 0.03f}, kCorner, kEdge},
+        Case{"shrunk_hull_face", shrunk_cube_hull, kUpright, {-0.01f, 0.01f, 0.03f}, kZ, kFlatDisc},
+        Case{"shrunk_hull_edge", shrunk_cube_hull, kUpright,
+             btVector3(0.0295f, 0.0f, 0.0295f) + kEdgeXZ * btScalar(0.0005), kEdgeXZ, kEdge},
+        Case{"shrunk_hull_corner", shrunk_cube_hull, kUpright,
+             btVector3(0.0295f, 0.0295f, 0.0295f) + kCorner * btScalar(0.0005), kCorner, kEdge},
+        Case{"point_cloud_face", cube_point_cloud, kUpright, {0, 0, -0.03f}, -kZ, kFlatDisc},
+        Case{"point_cloud_edge", cube_point_cloud, kUpright, {0.03f, 0, 0.03f}, kEdgeXZ, kEdge},
+        Case{"hexagonal_prism_side", hexagonal_prism, kUpright,
+             btVector3(btScalar(0.03 * 0.75), btScalar(0.03 * std::sqrt(3.0) / 4.0), 0.01f),
+             btVector3(btScalar(std::sqrt(3.0) / 2.0), 0.5f, 0), kFlatDisc},
+        Case{"hexagonal_prism_side_edge", hexagonal_prism, kUpright, {0.03f, 0, 0}, kX, kEdge},
+        Case{"hexagonal_prism_end", hexagonal_prism, kUpright, {0.01f, 0.005f, 0.03f}, kZ, kFlatDisc},
+        // A triangle mesh: inside a triangle flat with its normal; on the seam not read.
+        Case{"mesh_triangle", square_mesh, kUpright, {0.01f, -0.01f, 0}, kZ, kFlatDisc},
+        Case{"mesh_triangle_turned", square_mesh, kTurned, quatRotate(kTurned, btVector3(-0.012f, 0.008f, 0)), kTurnedZ,
+             kFlatDisc},
+        Case{"mesh_seam", square_mesh, kUpright, {0.005f, 0.005f, 0}, kZ, kUnread}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
 }  // namespace
