@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -243,6 +245,183 @@ INSTANTIATE_TEST_SUITE_P(
              kFlatDisc},
         Case{"mesh_seam", square_mesh, kUpright, {0.005f, 0.005f, 0}, kZ, kUnread}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace softfinger::plugin
+
+namespace softfinger::plugin {
+namespace {
+
+// A hemicylinder (a capsule of R 10 mm, 20 mm long, along y, tilted by `tilt` about x so that its
+// +y end dips) lying on the top face (at z = top) of a static object, at x = x and its middle at
+// y = y, pressed with 5 N for 150 steps of 1 ms; its last report.
+struct Line {
+  double x, y, tilt;
+};
+PatchReport pressed_line_report(btCollisionShape& object_shape, const btQuaternion& orientation, double top,
+                                const Line& line) {
+  constexpr double R = 0.01, L = 0.02;
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  SoftFingerSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  solver.attach(world);
+  world.setGravity(btVector3(0, 0, 0));
+  btDefaultMotionState object_state(btTransform(orientation, btVector3(0, 0, 0)));
+  btRigidBody object(btRigidBody::btRigidBodyConstructionInfo(0, &object_state, &object_shape));
+  world.addRigidBody(&object);
+  btCapsuleShape tip_shape{btScalar(R), btScalar(L)};
+  btVector3 inertia;
+  tip_shape.calculateLocalInertia(btScalar(0.05), inertia);
+  const btVector3 middle(btScalar(line.x), btScalar(line.y), btScalar(top + R + 0.5 * L * std::sin(line.tilt)));
+  btDefaultMotionState tip_state(btTransform(btQuaternion(btVector3(1, 0, 0), btScalar(-line.tilt)), middle));
+  btRigidBody tip(btRigidBody::btRigidBodyConstructionInfo(btScalar(0.05), &tip_state, &tip_shape, inertia));
+  tip.setLinearFactor(btVector3(0, 0, 1));
+  tip.setAngularFactor(btVector3(0, 0, 0));
+  tip.setActivationState(DISABLE_DEACTIVATION);
+  tip.setFriction(1);
+  object.setFriction(1);
+  world.addRigidBody(&tip);
+  FingertipDescription hemicylinder;
+  hemicylinder.shape = models::FingertipShape::hemicylinder;
+  hemicylinder.axis = {0, 1, 0};
+  solver.register_fingertip(tip, hemicylinder);
+  PatchReport last;
+  for (int i = 0; i < 150; ++i) {
+    tip.applyCentralForce(btVector3(0, 0, -5));
+    world.stepSimulation(btScalar(1e-3), 0, btScalar(1e-3));
+    if (!solver.patch_reports().empty()) last = solver.patch_reports().front();
+  }
+  world.removeRigidBody(&tip);
+  world.removeRigidBody(&object);
+  return last;
+}
+
+// The part of the fingertip's line (x = x, y from y - L/2 to y + L/2) over a convex polygon given
+// in order: the crossings of its sides with the line x = x, clipped to the fingertip.
+struct Span {
+  double from, to;
+};
+Span span_over_polygon(const std::vector<std::array<double, 2>>& corners, const Line& line) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const auto& p = corners[k];
+    const auto& q = corners[(k + 1) % corners.size()];
+    if ((p[0] - line.x) * (q[0] - line.x) > 0.0 || p[0] == q[0]) continue;
+    const double y = p[1] + (q[1] - p[1]) * (line.x - p[0]) / (q[0] - p[0]);
+    lo = std::min(lo, y), hi = std::max(hi, y);
+  }
+  return {std::max(lo, line.y - 0.01), std::min(hi, line.y + 0.01)};
+}
+Span span_over_disc(double radius, const Line& line) {
+  const double half = std::sqrt(radius * radius - line.x * line.x);
+  return {std::max(-half, line.y - 0.01), std::min(half, line.y + 0.01)};
+}
+
+void expect_line_over(const PatchReport& r, const Span& expected, const char* name) {
+  ASSERT_GT(r.normal_force, 1.0) << name << ": no contact";
+  EXPECT_EQ(r.object_surface, ObjectSurfaceReading::flat) << name;
+  EXPECT_FALSE(r.outside_model) << name;
+  EXPECT_TRUE(r.cut_by_edge) << name;
+  EXPECT_NEAR(r.half_length, 0.5 * (expected.to - expected.from), 1e-6) << name;
+  EXPECT_NEAR(double(r.centre.y()), 0.5 * (expected.from + expected.to), 2e-5) << name;
+  std::printf("%s: l %.6f mm (geometry %.6f), centre %.6f mm (%.6f)\n", name, 1e3 * r.half_length,
+              0.5e3 * (expected.to - expected.from), 1e3 * double(r.centre.y()), 0.5e3 * (expected.from + expected.to));
+}
+
+// A 40 mm cube as a btBoxShape (margin 0.5 mm, inside its extents), as a hull of its 8 corners
+// with no margin, and as a hull of the corners moved in by a 0.5 mm margin: one surface.
+struct Cubes {
+  btBoxShape box{btVector3(0.02f, 0.02f, 0.02f)};
+  btConvexHullShape hull, shrunk;
+  Cubes() {
+    box.setMargin(0.0005f);
+    for (int i = 0; i < 8; ++i) {
+      btVector3 corner;
+      box.getVertex(i, corner);
+      hull.addPoint(corner, false);
+      shrunk.addPoint(corner * btScalar(0.0195 / 0.02), false);
+    }
+    hull.recalcLocalAabb();
+    hull.setMargin(0);
+    shrunk.setMargin(0);
+    shrunk.recalcLocalAabb();
+    shrunk.setMargin(0.0005f);
+  }
+};
+
+// Overhanging the cube's edge by 5 mm: 15 mm of the 20 on the face, and the same patch on the
+// box and on either hull.
+TEST(LineOverAFace, OverhangingAHullsEdgeIsTheBoxs) {
+  Cubes cubes;
+  const Line line{0.003, 0.015, 0.0};
+  const Span expected{0.005, 0.02};
+  const PatchReport box = pressed_line_report(cubes.box, btQuaternion::getIdentity(), 0.02, line);
+  expect_line_over(box, expected, "box");
+  for (btCollisionShape* hull : {static_cast<btCollisionShape*>(&cubes.hull), static_cast<btCollisionShape*>(&cubes.shrunk)}) {
+    const PatchReport r = pressed_line_report(*hull, btQuaternion::getIdentity(), 0.02, line);
+    expect_line_over(r, expected, hull == &cubes.hull ? "hull" : "shrunk hull");
+    // Measured: the same to float rounding.
+    EXPECT_NEAR(r.half_length, box.half_length, 1e-9);
+    EXPECT_NEAR(r.half_width / box.half_width, 1.0, 1e-5);
+    EXPECT_GT(double(r.normal.dot(box.normal)), 1.0 - 1e-9);
+  }
+}
+
+// Tilted by 3 degrees: Bullet's normal is then perpendicular to the capsule's axis, 3 degrees off
+// the face; on the box and on the hull the patch's normal is the face's and the line the same.
+TEST(LineOverAFace, TiltedOnAHullIsAsOnTheBox) {
+  Cubes cubes;
+  const Line line{0.0, 0.0, 3.0 * std::numbers::pi / 180.0};
+  const PatchReport box = pressed_line_report(cubes.box, btQuaternion::getIdentity(), 0.02, line);
+  ASSERT_GT(box.normal_force, 1.0);
+  EXPECT_GT(double(box.normal.z()), 1.0 - 1e-9);
+  for (btCollisionShape* hull : {static_cast<btCollisionShape*>(&cubes.hull), static_cast<btCollisionShape*>(&cubes.shrunk)}) {
+    const PatchReport r = pressed_line_report(*hull, btQuaternion::getIdentity(), 0.02, line);
+    ASSERT_GT(r.normal_force, 1.0);
+    EXPECT_EQ(r.object_surface, ObjectSurfaceReading::flat);
+    EXPECT_GT(double(r.normal.z()), 1.0 - 1e-9);
+    std::printf("tilted 3 deg: l %.6f mm on the hull, %.6f on the box; centre %.6f, %.6f mm\n", 1e3 * r.half_length,
+                1e3 * box.half_length, 1e3 * double(r.centre.y()), 1e3 * double(box.centre.y()));
+    EXPECT_NEAR(r.half_length, box.half_length, 1e-7);
+    EXPECT_NEAR(double(r.centre.y()), double(box.centre.y()), 1e-7);
+    EXPECT_NEAR(r.half_width / box.half_width, 1.0, 1e-4);
+  }
+}
+
+// A hexagonal prism along z (circumradius 10 mm, a corner at 100 degrees from x), the line at
+// x = 2 mm across its top: cut by two slanted sides.
+TEST(LineOverAFace, AcrossAHullsPolygonIsItsChord) {
+  constexpr double rho = 0.01, h = 0.01, start = 100.0 * std::numbers::pi / 180.0;
+  btConvexHullShape prism;
+  std::vector<std::array<double, 2>> corners;
+  for (int k = 0; k < 6; ++k) {
+    const double angle = start + k * std::numbers::pi / 3.0;
+    corners.push_back({rho * std::cos(angle), rho * std::sin(angle)});
+    for (const double z : {-h, h}) prism.addPoint(btVector3(btScalar(corners.back()[0]), btScalar(corners.back()[1]), btScalar(z)), false);
+  }
+  prism.recalcLocalAabb();
+  prism.setMargin(0);
+  const Line line{0.002, 0.0, 0.0};
+  expect_line_over(pressed_line_report(prism, btQuaternion::getIdentity(), h, line), span_over_polygon(corners, line),
+                   "hexagon");
+}
+
+// A cylinder's cap (btCylinderShapeZ, radius 8 mm, its margin inside it) and a cone's base
+// (radius 8 mm, 20 mm high, turned base up; Bullet grows it by its 0.5 mm margin): the chord at
+// x = 3 mm, the fingertip's middle 2 mm along it.
+TEST(LineOverAFace, AcrossACapOrABaseIsTheDiscsChord) {
+  const Line line{0.003, 0.002, 0.0};
+  btCylinderShapeZ cylinder(btVector3(0.008f, 0.008f, 0.01f));
+  cylinder.setMargin(0.0005f);
+  expect_line_over(pressed_line_report(cylinder, btQuaternion::getIdentity(), 0.01, line), span_over_disc(0.008, line),
+                   "cylinder cap");
+  btConeShapeZ cone(0.008f, 0.02f);
+  cone.setMargin(0.0005f);
+  expect_line_over(pressed_line_report(cone, btQuaternion(btVector3(1, 0, 0), btScalar(std::numbers::pi)), 0.0105, line),
+                   span_over_disc(0.0085, line), "cone base");
+}
 
 }  // namespace
 }  // namespace softfinger::plugin
