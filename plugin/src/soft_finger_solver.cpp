@@ -584,7 +584,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   const btVector3& origin = tip.body->getWorldTransform().getOrigin();
   if (line_contact && !coupled_finger) {
     const LinePatch line = line_patch(patch, surface, centre, t1, t2, info.m_timeStep);
-    centre += t1 * btScalar(line.centre - double((centre - origin).dot(t1)));
+    centre += t1 * btScalar(line.centre - double((centre - origin).dot(t1))) + t2 * (origin - centre).dot(t2);
     patch.half_length = line.half_length;
     patch.indentation = line.indentation;
     patch.cut_by_edge = line.cut_by_edge;
@@ -927,7 +927,10 @@ SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, con
   const double cos_tilt = std::sqrt(1.0 - slope * slope);
   const double shift = -R * slope;  // the lowest line's foot from the axis's, along t1
   const double origin_along = double((pose.getOrigin() - centre).dot(t1));
-  const btVector3 middle = centre + t1 * btScalar(origin_along + shift);  // foot of s = 0, on the face
+  // Foot of s = 0 on the face, and the line's place across it (t2) the axis's too: Bullet's one
+  // point of a capsule on a hull without margin lies up to 0.5 mm beside the line (measured).
+  const btVector3 middle =
+      centre + t1 * btScalar(origin_along + shift) + t2 * (pose.getOrigin() - centre).dot(t2);
   const detail::LineSpan over = detail::line_over_object(*patch.object, patch.object_child, middle, t1,
                                                          0.5 * L * cos_tilt, n);
   double from = over.from / cos_tilt, to = over.to / cos_tilt;  // axial
