@@ -26,7 +26,7 @@ target_link_libraries(softfinger_test_oracle PRIVATE PkgConfig::SOFTFINGER_TINYX
 # The simulation accuracy tests: simulations checked against that oracle. Their ctest label
 # (matched by `ctest -L accuracy`) is what the mutation run (tests/mutation/run_mutations.py) counts as catching a bug.
 set(SOFTFINGER_ACCURACY_TESTS
-    plugin_soft_finger_solver_test sim_pinch_slip_test sim_pinch_integrated_test
+    plugin_soft_finger_solver_test sim_pinch_slip_test sim_pinch_integrated_test sim_pinch_hull_test
     sim_scenario_release_test sim_scenario_pivot_test sim_scenario_hold_test
     sim_scenario_wrist_rotate_test sim_scenario_integrated_test sim_scenario_joint_coupling_test
     sim_scenario_perturbation_test

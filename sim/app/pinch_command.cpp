@@ -52,6 +52,9 @@ std::string_view object_name(softfinger::sim::PinchObject object) {
     case softfinger::sim::PinchObject::box: return "box";
     case softfinger::sim::PinchObject::sphere: return "sphere";
     case softfinger::sim::PinchObject::cylinder: return "cylinder";
+    case softfinger::sim::PinchObject::hull: return "hull";
+    case softfinger::sim::PinchObject::disc: return "disc";
+    case softfinger::sim::PinchObject::prism: return "prism";
   }
   return "?";
 }

@@ -1,6 +1,7 @@
 #include "softfinger/sim/pinch_scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -39,8 +40,16 @@ void validate(const PinchSceneOptions& o) {
                                 std::to_string(o.fingertip_tilt_deg) + ")");
   if (o.fingertip_tilt_deg > 0.0 && o.fingertip.shape != models::FingertipShape::hemicylinder)
     throw std::invalid_argument("fingertip_tilt_deg: only a hemicylinder has an axis to tilt");
-  if (o.fingertip_tilt_deg > 0.0 && o.object != PinchObject::box)
+  if (o.fingertip_tilt_deg > 0.0 && o.object != PinchObject::box && o.object != PinchObject::hull)
     throw std::invalid_argument("fingertip_tilt_deg: only on the box's flat face");
+  if (!std::isfinite(o.object_shift_across))
+    throw std::invalid_argument("object_shift_across: must be finite (got " + std::to_string(o.object_shift_across) +
+                                ")");
+  if (o.object_sides < 3)
+    throw std::invalid_argument("object_sides: must be >= 3 (got " + std::to_string(o.object_sides) + ")");
+  if (!std::isfinite(o.object_turn_deg))
+    throw std::invalid_argument("object_turn_deg: must be a finite number of degrees (got " +
+                                std::to_string(o.object_turn_deg) + ")");
   models::require_positive(o.time_step, "dt");
   if (!std::isfinite(o.load_azimuth_deg))
     throw std::invalid_argument("load_azimuth_deg: must be a finite number of degrees (got " +
@@ -59,9 +68,16 @@ plugin::FingertipDescription scene_fingertip(const PinchSceneOptions& o) {
   return f;
 }
 
+// The box, the hull, the disc and the prism: flat where the fingertips touch them, box_edge thick.
+bool flat_object(const PinchSceneOptions& o) { return o.object != PinchObject::sphere && o.object != PinchObject::cylinder; }
+
 // The object's half extent along the grip axis x: where the fingertips touch it.
-double object_half_extent(const PinchSceneOptions& o) {
-  return o.object == PinchObject::box ? 0.5 * o.box_edge : o.object_radius;
+double object_half_extent(const PinchSceneOptions& o) { return flat_object(o) ? 0.5 * o.box_edge : o.object_radius; }
+
+// The prism's corner k in the y-z plane, about its axis.
+std::array<double, 2> prism_corner(const PinchSceneOptions& o, int k) {
+  const double angle = o.object_turn_deg * kDegree + 2.0 * std::numbers::pi * k / o.object_sides;
+  return {o.object_radius * std::cos(angle), o.object_radius * std::sin(angle)};
 }
 
 double box_length_along_axis(const PinchSceneOptions& o) {
@@ -72,9 +88,39 @@ double box_length_along_axis(const PinchSceneOptions& o) {
 struct Span {
   double from, to;
 };
+// On the box and the hull, their extent along y; on the disc, its chord at z = 0; on the prism,
+// the line z = 0 clipped to each side of its polygon (counter-clockwise in y-z).
 Span span_over_box(const PinchSceneOptions& o) {
-  const double half = 0.5 * box_length_along_axis(o), tip = 0.5 * o.fingertip.length;
-  return {std::max(-tip, o.box_shift_along_axis - half), std::min(tip, o.box_shift_along_axis + half)};
+  const double tip = 0.5 * o.fingertip.length, y = o.box_shift_along_axis, z = o.object_shift_across;
+  switch (o.object) {
+    case PinchObject::disc: {
+      if (!(std::abs(z) < o.object_radius)) return {0.0, 0.0};
+      const double half = std::sqrt(o.object_radius * o.object_radius - z * z);
+      return {std::max(-tip, y - half), std::min(tip, y + half)};
+    }
+    case PinchObject::prism: {
+      Span span{-tip, tip};
+      for (int k = 0; k < o.object_sides; ++k) {
+        const std::array<double, 2> p = prism_corner(o, k), q = prism_corner(o, k + 1);
+        // Outward normal (dz, -dy) of the side p -> q; the line's points (s, 0) inside it.
+        const double ny = q[1] - p[1], nz = -(q[0] - p[0]);
+        const double limit = ny * (p[0] + y) + nz * (p[1] + z);  // ny s + nz 0 <= limit
+        if (std::abs(ny) < 1e-15) {
+          if (limit < 0.0) return {0.0, 0.0};
+        } else if (ny > 0.0) {
+          span.to = std::min(span.to, limit / ny);
+        } else {
+          span.from = std::max(span.from, limit / ny);
+        }
+      }
+      return span;
+    }
+    default: {
+      if (!(std::abs(z) <= 0.5 * o.box_edge)) return {0.0, 0.0};
+      const double half = 0.5 * box_length_along_axis(o);
+      return {std::max(-tip, y - half), std::min(tip, y + half)};
+    }
+  }
 }
 double length_over_box(const PinchSceneOptions& o) {
   const Span span = span_over_box(o);
@@ -111,7 +157,14 @@ models::PatchSize object_patch(const models::SoftFingerLaw& law, const PinchScen
   models::ObjectSurface surface;
   switch (o.object) {
     case PinchObject::box:
+    case PinchObject::hull:
+    case PinchObject::disc:
+    case PinchObject::prism:
       if (!law.rectangular()) return law.flat_patch();
+      if (!(length_over_box(o) > 0.0) && o.object != PinchObject::box)
+        throw std::invalid_argument("object_shift_across: the fingertips miss the object's face (shifts " +
+                                    std::to_string(o.box_shift_along_axis) + " m along the axis, " +
+                                    std::to_string(o.object_shift_across) + " m across)");
       if (!(length_over_box(o) > 0.0))
         throw std::invalid_argument("box_shift_along_axis: the fingertips miss the box (shift " +
                                     std::to_string(o.box_shift_along_axis) + " m)");
@@ -133,10 +186,10 @@ PinchCapacity pinch_capacity(const PinchSceneOptions& o) {
   const models::SoftFingerLaw law(f, models::PitchSource::integration);
   models::PatchSize size = object_patch(law, o);
   const bool cylinder = size.shape == models::PatchShape::rectangle;
-  const double length = o.object == PinchObject::box ? std::min(f.length, length_over_box(o)) : f.length;
+  const double length = flat_object(o) ? std::min(f.length, length_over_box(o)) : f.length;
   PinchCapacity cap;
   double half_length = 0.5 * length;
-  if (cylinder && o.object == PinchObject::box) {
+  if (cylinder && flat_object(o)) {
     const Span span = span_over_box(o);
     cap.centre_along_axis = 0.5 * (span.from + span.to);
   }
@@ -214,13 +267,55 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
       box_shape = std::make_unique<btCapsuleShape>(half, btScalar(options_.object_length));
       object_orientation = btQuaternion(btVector3(1, 0, 0), btScalar(options_.object_axis_deg * kDegree));
       break;
+    case PinchObject::hull: {
+      // The box's 8 corners as btBoxShape::getVertex gives them (its extents with the margin),
+      // with no margin: the box's own surface.
+      const btBoxShape box(btVector3(half, btScalar(0.5 * box_length_along_axis(options_)), half));
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (int i = 0; i < 8; ++i) {
+        btVector3 corner;
+        box.getVertex(i, corner);
+        hull->addPoint(corner, false);
+      }
+      box_shape = std::move(hull);
+      break;
+    }
+    case PinchObject::disc:
+      box_shape = std::make_unique<btCylinderShapeX>(btVector3(half, btScalar(options_.object_radius),
+                                                               btScalar(options_.object_radius)));
+      break;
+    case PinchObject::prism: {
+      // As the URDF loader builds its hulls: every face moved in by the margin, which Bullet adds
+      // back all round (with no margin, Bullet's one point of a capsule on a polygon lies up to
+      // 0.5 mm beside the line, measured, and the two fingertips' normal forces make a couple
+      // that friction has to hold).
+      auto hull = std::make_unique<btConvexHullShape>();
+      const double inward = double(kMargin) / std::cos(std::numbers::pi / options_.object_sides);
+      const double scale = 1.0 - inward / options_.object_radius;
+      for (int k = 0; k < options_.object_sides; ++k) {
+        const std::array<double, 2> corner = prism_corner(options_, k);
+        for (const btScalar x : {-half + kMargin, half - kMargin})
+          hull->addPoint(btVector3(x, btScalar(scale * corner[0]), btScalar(scale * corner[1])), false);
+      }
+      box_shape = std::move(hull);
+      break;
+    }
   }
-  if (options_.object == PinchObject::box) box_shape->setMargin(kMargin);  // a sphere's and a capsule's is their radius
+  if (box_shape->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE) {
+    // The cached AABB is taken at the margin of the moment, and getAabb adds the margin to it.
+    auto& hull = static_cast<btConvexHullShape&>(*box_shape);
+    hull.setMargin(0);
+    hull.recalcLocalAabb();
+    if (options_.object == PinchObject::prism) hull.setMargin(kMargin);
+  } else if (flat_object(options_)) {
+    box_shape->setMargin(kMargin);  // a sphere's and a capsule's is their radius
+  }
   btVector3 box_inertia;
   box_shape->calculateLocalInertia(btScalar(options_.box_mass), box_inertia);
-  const btScalar shift = options_.object == PinchObject::box ? btScalar(options_.box_shift_along_axis) : btScalar(0);
+  const btScalar shift = flat_object(options_) ? btScalar(options_.box_shift_along_axis) : btScalar(0);
+  const btScalar across = flat_object(options_) ? btScalar(options_.object_shift_across) : btScalar(0);
   motion_states_.push_back(
-      std::make_unique<btDefaultMotionState>(btTransform(object_orientation, btVector3(0, shift, 0))));
+      std::make_unique<btDefaultMotionState>(btTransform(object_orientation, btVector3(0, shift, across))));
   box_ = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(
       btScalar(options_.box_mass), motion_states_.back().get(), box_shape.get(), box_inertia));
   box_->setActivationState(DISABLE_DEACTIVATION);

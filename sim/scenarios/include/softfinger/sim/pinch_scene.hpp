@@ -50,8 +50,18 @@ namespace softfinger::sim {
 enum class PinchFriction { soft, native };
 
 // What the fingertips pinch. The box's faces are flat; the sphere and the cylinder (its side)
-// give the patch its size from both curvatures (docs/model.md section 8).
-enum class PinchObject { box, sphere, cylinder };
+// give the patch its size from both curvatures (docs/model.md section 8). The polyhedra and the
+// disc are flat where the fingertips touch them, and a hemicylinder longer than their face gets
+// the part of its length over it (section 8, "Edges"):
+//   hull    the box as a btConvexHullShape of its 8 corners (no margin): the same surface, read
+//           as a polyhedron
+//   disc    a cylinder of object_radius along the grip axis x, box_edge long (btCylinderShapeX):
+//           the fingertips press on its caps
+//   prism   a btConvexHullShape along x, box_edge long, whose section is the regular polygon of
+//           object_sides corners at object_radius from its axis, the first at object_turn_deg
+//           from world y towards z: the fingertips press on its polygons. Built as the URDF
+//           loader builds hulls: the faces moved in by the 0.5 mm margin that Bullet adds back.
+enum class PinchObject { box, sphere, cylinder, hull, disc, prism };
 
 struct PinchSceneOptions {
   plugin::FingertipDescription fingertip;  // both fingertips; axis is set by the scene
@@ -63,8 +73,14 @@ struct PinchSceneOptions {
   // only part of their length (docs/model.md section 8, "Edges").
   double box_length_along_axis = 0.0;  // m, >= 0
   double box_shift_along_axis = 0.0;   // m, finite
+  // The box's, the hull's, the disc's or the prism's shift along world z (across the
+  // hemicylinder's axis, in the contact plane): the line crosses a disc or a polygon off its
+  // centre. m, finite.
+  double object_shift_across = 0.0;
+  int object_sides = 6;          // the prism's corners, >= 3
+  double object_turn_deg = 90.0; // the prism's first corner, degrees from world y towards z; finite
   PinchObject object = PinchObject::box;
-  double object_radius = 0.02;  // m: the sphere's or the cylinder's (> 0)
+  double object_radius = 0.02;  // m: the sphere's, the cylinder's, the disc's or the prism's (> 0)
   double object_length = 0.06;  // m: the cylinder's (> 0; a capsule's side, see pinch_scene.cpp)
   // The cylinder's axis in the contact plane (y-z), degrees from the hemicylinder's axis (world
   // y) towards world z: 0 parallel (a line contact), 90 crossed. Finite.
