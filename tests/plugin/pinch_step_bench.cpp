@@ -12,6 +12,8 @@
 // the same run, the fingertip's flat-face patches (flat_face): what reading the object's
 // curvature and solving Hertz costs a step. *_sliding spins the capsule about the grip axis, so
 // that the crossing angle changes and the contact is solved again every step.
+// pinch_step/soft_hull: the box as a btConvexHullShape of its 8 corners: the faces found from
+// the vertices every step, against pinch_step/soft in the same run.
 //
 // The scene is the one of sim/pinch_scene.hpp rebuilt here with Bullet and the plugin only (the
 // benchmark links softfinger::plugin, not softfinger::sim): a 40 mm, 0.1 kg box squeezed with 5 N
@@ -64,6 +66,7 @@ struct BenchScene {
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   btBoxShape box_shape{btVector3(0.02f, 0.02f, 0.02f)};
   btCapsuleShapeZ capsule_shape{0.02f, 0.06f};  // along z, across the fingertips' axis y
+  btConvexHullShape hull_shape;                  // the box's 8 corners, no margin (hull scenes)
   btCapsuleShape tip_shape{0.01f, 0.02f};
   btDefaultMotionState states[5];
   std::unique_ptr<btRigidBody> box, tips[2], fingers[2];
@@ -74,7 +77,7 @@ struct BenchScene {
   double sliding_spin = 0;  // rad/s about the grip axis, set on the box before every step (sliding)
 
   BenchScene(bool soft, int iterations, bool jointed = false, bool integrated = false,
-             const plugin::PatchGeometry* crossed = nullptr) {
+             const plugin::PatchGeometry* crossed = nullptr, bool hull = false) {
     plugin::FingertipDescription tip;
     tip.axis = {0, 1, 0};
     // Named, as a URDF's fingertips are (after their link), longer than a short string's inline
@@ -98,7 +101,16 @@ struct BenchScene {
     world->setGravity(btVector3(0, 0, 0));
     world->getSolverInfo().m_numIterations = iterations;
     box_shape.setMargin(0.0005f);
-    btCollisionShape& object_shape = crossed != nullptr ? static_cast<btCollisionShape&>(capsule_shape) : box_shape;
+    for (int i = 0; i < 8 && hull; ++i) {
+      btVector3 corner;
+      box_shape.getVertex(i, corner);
+      hull_shape.addPoint(corner, false);
+    }
+    hull_shape.setMargin(0);
+    hull_shape.recalcLocalAabb();
+    btCollisionShape& object_shape = crossed != nullptr ? static_cast<btCollisionShape&>(capsule_shape)
+                                     : hull                ? static_cast<btCollisionShape&>(hull_shape)
+                                                           : box_shape;
     btVector3 inertia;
     object_shape.calculateLocalInertia(0.1f, inertia);
     box = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.1f, &states[0], &object_shape, inertia));
@@ -215,6 +227,13 @@ void crossed(benchmark::State& state, plugin::PatchGeometry geometry, double spi
   run_steps(state, scene);
 }
 
+// The box as a convex hull of its corners: the patches' faces found from the vertices every step
+// (docs/model.md section 8, "In the solver"), against the box's in the same run.
+void soft_hull(benchmark::State& state) {
+  BenchScene scene(true, int(state.range(0)), false, false, nullptr, true);
+  run_steps(state, scene);
+}
+
 void soft(benchmark::State& state) { pinch_step(state, true); }
 void native(benchmark::State& state) { pinch_step(state, false); }
 
@@ -228,6 +247,7 @@ void soft_integrated_sliding(benchmark::State& state) { pinch_sliding(state, tru
 
 BENCHMARK(soft)->Name("pinch_step/soft")->Arg(10)->Arg(50);
 BENCHMARK(native)->Name("pinch_step/native")->Arg(10)->Arg(50);
+BENCHMARK(soft_hull)->Name("pinch_step/soft_hull")->Arg(10);
 BENCHMARK(jointed_soft)->Name("pinch_step/jointed_soft")->Arg(10);
 BENCHMARK(soft_integrated)->Name("pinch_step/soft_integrated")->Arg(10);
 BENCHMARK(jointed_native)->Name("pinch_step/jointed_native")->Arg(10);
