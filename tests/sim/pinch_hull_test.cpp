@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -193,6 +194,38 @@ INSTANTIATE_TEST_SUITE_P(Boxes, HullAsBox,
                                            Pair{"plate_4_mm_off_centre", 0.004, 0.003, 0.0},
                                            Pair{"tilted_3_deg", 0.0, 0.0, 3.0}, Pair{"tilted_10_deg", 0.0, 0.0, 10.0}),
                          [](const ::testing::TestParamInfo<Pair>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace softfinger::sim
+
+namespace softfinger::sim {
+namespace {
+
+// A scene that cannot be built says which option is wrong.
+TEST(PinchOverAFaceOptions, BadOnesAreRefusedByName) {
+  const auto message = [](const PinchSceneOptions& o) {
+    try {
+      PinchScene scene(o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  PinchSceneOptions o = scene(PinchObject::prism);
+  o.object_sides = 2;
+  EXPECT_EQ(message(o).rfind("object_sides:", 0), 0u) << message(o);
+  o = scene(PinchObject::disc);
+  o.object_shift_across = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(message(o).rfind("object_shift_across:", 0), 0u) << message(o);
+  o.object_shift_across = 0.03;  // beyond the 20 mm disc: the line misses its cap
+  EXPECT_EQ(message(o).rfind("object_shift_across:", 0), 0u) << message(o);
+  o = scene(PinchObject::prism);
+  o.object_turn_deg = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(message(o).rfind("object_turn_deg:", 0), 0u) << message(o);
+  o = scene(PinchObject::disc);
+  o.fingertip_tilt_deg = 5.0;
+  EXPECT_EQ(message(o).rfind("fingertip_tilt_deg:", 0), 0u) << message(o);
+}
 
 }  // namespace
 }  // namespace softfinger::sim
