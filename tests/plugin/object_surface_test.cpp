@@ -160,6 +160,37 @@ std::unique_ptr<btCollisionShape> square_mesh() {
   return std::make_unique<btBvhTriangleMeshShape>(&square.mesh, true);
 }
 
+// The 60 mm cube as a btConvexTriangleMeshShape of its 12 triangles (its vertices read from the
+// mesh's buffers, each corner 4 to 6 times).
+std::unique_ptr<btCollisionShape> cube_triangle_mesh() {
+  static btTriangleMesh mesh = [] {
+    btTriangleMesh m;
+    const auto corner = [](int i) {
+      return btVector3(i & 1 ? 0.03f : -0.03f, i & 2 ? 0.03f : -0.03f, i & 4 ? 0.03f : -0.03f);
+    };
+    // Each face's 4 corners (bit `axis` fixed to `side`), as two triangles.
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side) {
+        int c[4], n = 0;
+        for (int i = 0; i < 8; ++i)
+          if (((i >> axis) & 1) == side) c[n++] = i;
+        m.addTriangle(corner(c[0]), corner(c[1]), corner(c[3]));
+        m.addTriangle(corner(c[0]), corner(c[3]), corner(c[2]));
+      }
+    return m;
+  }();
+  auto shape = std::make_unique<btConvexTriangleMeshShape>(&mesh);
+  shape->setMargin(0);
+  return shape;
+}
+
+// The square mesh scaled by 1.5 in x and y (btScaledBvhTriangleMeshShape).
+std::unique_ptr<btCollisionShape> scaled_square_mesh() {
+  static SquareMesh square;
+  static btBvhTriangleMeshShape unscaled(&square.mesh, true);
+  return std::make_unique<btScaledBvhTriangleMeshShape>(&unscaled, btVector3(1.5f, 1.5f, 1));
+}
+
 class ObjectSurface : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ObjectSurface, IsReadFromTheShapeWhereTheFingertipTouchesIt) {
@@ -234,6 +265,8 @@ INSTANTIATE_TEST_SUITE_P(
              btVector3(0.0295f, 0.0295f, 0.0295f) + kCorner * btScalar(0.0005), kCorner, kEdge},
         Case{"point_cloud_face", cube_point_cloud, kUpright, {0, 0, -0.03f}, -kZ, kFlatDisc},
         Case{"point_cloud_edge", cube_point_cloud, kUpright, {0.03f, 0, 0.03f}, kEdgeXZ, kEdge},
+        Case{"convex_triangle_mesh_face", cube_triangle_mesh, kUpright, {0.01f, 0.012f, 0.03f}, kZ, kFlatDisc},
+        Case{"convex_triangle_mesh_edge", cube_triangle_mesh, kUpright, {0.03f, -0.005f, 0.03f}, kEdgeXZ, kEdge},
         Case{"hexagonal_prism_side", hexagonal_prism, kUpright,
              btVector3(btScalar(0.03 * 0.75), btScalar(0.03 * std::sqrt(3.0) / 4.0), 0.01f),
              btVector3(btScalar(std::sqrt(3.0) / 2.0), 0.5f, 0), kFlatDisc},
@@ -243,7 +276,9 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"mesh_triangle", square_mesh, kUpright, {0.01f, -0.01f, 0}, kZ, kFlatDisc},
         Case{"mesh_triangle_turned", square_mesh, kTurned, quatRotate(kTurned, btVector3(-0.012f, 0.008f, 0)), kTurnedZ,
              kFlatDisc},
-        Case{"mesh_seam", square_mesh, kUpright, {0.005f, 0.005f, 0}, kZ, kUnread}),
+        Case{"mesh_seam", square_mesh, kUpright, {0.005f, 0.005f, 0}, kZ, kUnread},
+        Case{"scaled_mesh_triangle", scaled_square_mesh, kUpright, {0.035f, -0.02f, 0}, kZ, kFlatDisc},
+        Case{"scaled_mesh_seam", scaled_square_mesh, kUpright, {-0.02f, -0.02f, 0}, kZ, kUnread}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
 }  // namespace
