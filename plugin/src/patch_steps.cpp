@@ -174,13 +174,14 @@ PatchFrameReading read_patch_frame(const PatchState& patch, const Fingertip& tip
   if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
   n.normalize();
   // The object's surface there. A curved one's own normal, where Bullet's is within 10 degrees of
-  // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a box
-  // face's where Bullet's is more than 1 mrad and less than 45 degrees off it (GJK's normal
+  // it, is the patch's (Bullet's GJK tilts it by degrees on a cylinder's side). So is a flat
+  // face's (a box's, a polyhedron's, a mesh triangle's, a cap's: object_surface.hpp) where
+  // Bullet's is more than 1 mrad and less than 45 degrees off it (GJK's normal
   // between a box and a tilted capsule is perpendicular to the capsule's axis, off by the tilt),
   // where the caller can turn its rows to it. Closer than 1 mrad the two are the same contact (to
   // 5e-7 in the cosine) and Bullet's rows are left alone.
   out.surface = geometry == PatchGeometry::from_contact
-                    ? read_object_surface(*patch.object, patch.object_child, centroid)
+                    ? read_object_surface(*patch.object, patch.object_child, centroid, n)
                     : ObjectSurfaceAt{};
   const ObjectSurfaceAt& surface = out.surface;
   const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
@@ -308,7 +309,10 @@ LinePatch line_patch(const PatchState& patch, const Fingertip& tip, const Object
   const double cos_tilt = std::sqrt(1.0 - slope * slope);
   const double shift = -R * slope;  // the lowest line's foot from the axis's, along t1
   const double origin_along = double((pose.getOrigin() - centre).dot(t1));
-  const btVector3 middle = centre + t1 * btScalar(origin_along + shift);  // foot of s = 0, on the face
+  // Foot of s = 0 on the face, and the line's place across it (t2) the axis's too: Bullet's one
+  // point of a capsule on a hull without margin lies up to 0.5 mm beside the line (measured).
+  const btVector3 middle =
+      centre + t1 * btScalar(origin_along + shift) + t2 * (pose.getOrigin() - centre).dot(t2);
   const LineSpan over = line_over_object(*patch.object, patch.object_child, middle, t1, 0.5 * L * cos_tilt, n);
   double from = over.from / cos_tilt, to = over.to / cos_tilt;  // axial
   LinePatch out;
@@ -336,7 +340,8 @@ btVector3 place_patch(PatchState& patch, const Fingertip& tip, const PatchFrameR
   if (reading.have_axis) {  // docs/model.md section 6, "Tilted hemicylinders"
     const btVector3& origin = tip.body->getWorldTransform().getOrigin();
     const LinePatch line = line_patch(patch, tip, reading.surface, centre, reading.t1, reading.t2, previous_load);
-    centre += reading.t1 * btScalar(line.centre - double((centre - origin).dot(reading.t1)));
+    centre += reading.t1 * btScalar(line.centre - double((centre - origin).dot(reading.t1))) +
+              reading.t2 * (origin - centre).dot(reading.t2);
     patch.half_length = line.half_length;
     patch.indentation = line.indentation;
     patch.cut_by_edge = line.cut_by_edge;
