@@ -246,27 +246,390 @@ btScalar SoftFingerSolver::solveGroup(btCollisionObject** bodies, int numBodies,
                                                          dispatcher);
 }
 
-SoftFingerSolver::Patch& SoftFingerSolver::patch_for(int fingertip, const btCollisionObject* tip,
-                                                     const btCollisionObject* object,
-                                                     int solver_body_tip, int solver_body_object) {
+// The patch of a staged row's region, with room for the row (a region of more than
+// kMaxPatchPoints points continues in a second patch).
+SoftFingerSolver::Patch& SoftFingerSolver::patch_for(const StagedRow& row, int region) {
   for (Patch& p : patches_)
-    if (p.fingertip_object == tip && p.object == object && p.row_count < kMaxPatchPoints) return p;
+    if (p.fingertip_object == row.tip && p.object == row.object && p.region == region && p.row_count < kMaxPatchPoints)
+      return p;
   Patch& p = patches_.emplace_back();
-  const Fingertip& f = fingertips_[fingertip];
-  p.fingertip = fingertip;
-  p.fingertip_object = tip;
-  p.object = object;
-  p.solver_body_fingertip = solver_body_tip;
-  p.solver_body_object = solver_body_object;
+  const Fingertip& f = fingertips_[row.fingertip];
+  p.fingertip = row.fingertip;
+  p.fingertip_object = row.tip;
+  p.object = row.object;
+  p.region = region;
+  p.child_count = 0;
+  p.region_from = std::numeric_limits<double>::infinity();
+  p.region_to = -std::numeric_limits<double>::infinity();
+  p.region_normal = btVector3(0, 0, 0);
+  p.solver_body_fingertip = row.solver_body_tip;
+  p.solver_body_object = row.solver_body_object;
   p.mu = f.description.mu;
   p.law = &f.law;
   p.surface = f.law.integrated_surface();
   return p;
 }
 
+namespace {
+const btManifoldPoint& point_of(const btSolverConstraint& row) {
+  return *static_cast<const btManifoldPoint*>(row.m_originalContactPoint);
+}
+}  // namespace
+
+// Whether two units' footprints touch (docs/model.md section 8, "Several regions"): a
+// hemicylinder's along its axis (each the part of the line over its child's face, or its points'
+// extent), within 1 % of R; a hemisphere's as discs of the pair's flat-face a (reach) about each
+// point in contact.
+bool SoftFingerSolver::footprints_touch(const RegionUnit& a, const RegionUnit& b, const StagedRow& pair,
+                                        double reach) const {
+  const Fingertip& tip = fingertips_[pair.fingertip];
+  const double tolerance = 0.01 * tip.description.radius;
+  if (tip.cylinder) return std::max(a.from, b.from) - std::min(a.to, b.to) <= tolerance;
+  const double touch = 2.0 * reach + tolerance;
+  const btAlignedObjectArray<btSolverConstraint>& pool = m_tmpSolverContactConstraintPool;
+  for (int i = a.first_row; i < int(staged_.size()); ++i) {
+    if (staged_[i].unit != int(&a - units_.data())) continue;
+    const btManifoldPoint& p = point_of(pool[staged_[i].row]);
+    for (int j = b.first_row; j < int(staged_.size()); ++j) {
+      if (staged_[j].unit != int(&b - units_.data())) continue;
+      const btManifoldPoint& q = point_of(pool[staged_[j].row]);
+      if (double((p.getPositionWorldOnA() - q.getPositionWorldOnA()).length()) <= touch) return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+// The object's shape at a compound child (the child's own shape and world frame), else its own.
+std::pair<const btCollisionShape*, btTransform> shape_of(const btCollisionObject& object, int child) {
+  const btCollisionShape* shape = object.getCollisionShape();
+  if (child >= 0 && shape->isCompound()) {
+    const auto* compound = static_cast<const btCompoundShape*>(shape);
+    if (child < compound->getNumChildShapes())
+      return {compound->getChildShape(child), object.getWorldTransform() * compound->getChildTransform(child)};
+  }
+  return {shape, object.getWorldTransform()};
+}
+
+// Where a concave shape's triangles lie under a line (split_at_gaps): the line L(s) = origin +
+// direction s, pressed along the unit `normal` (object -> fingertip), all in the shape's frame.
+// A triangle covers the s where the line, taken along the normal onto the triangle's plane, falls
+// inside it and lies within `depth` of it, if its own normal is within 45 degrees of the line's
+// (a face the line can lie on, not a side wall). The covered parts are kept as disjoint sorted
+// intervals, joined where they touch within `join` (neighbouring triangles of one face); past
+// kMaxCover intervals the two nearest are joined (which can only fill a gap).
+class LineCover : public btTriangleCallback {
+ public:
+  static constexpr int kMaxCover = 16;
+  struct Interval {
+    double from, to;
+    double best;        // the longest single triangle's part of it
+    btVector3 normal;   // that triangle's normal, turned to the line's side (shape frame)
+  };
+  LineCover(const btVector3& origin, const btVector3& direction, const btVector3& normal, double s_lo, double s_hi,
+            double depth, double join)
+      : origin_(origin), direction_(direction), normal_(normal), lo_(s_lo), hi_(s_hi), depth_(depth), join_(join) {}
+
+  void processTriangle(btVector3* v, int, int) override {
+    btVector3 m = (v[1] - v[0]).cross(v[2] - v[0]);
+    if (!(m.length2() > btScalar(0))) return;
+    m.normalize();
+    const double facing = double(m.dot(normal_));
+    if (std::abs(facing) < 0.70710678118654752) return;
+    if (facing < 0.0) m = -m;
+    // h(s): the line's height above the plane along the normal; X(s) = L(s) - h(s) n on it.
+    const double h0 = double((origin_ - v[0]).dot(m)) / std::abs(facing), h1 = double(direction_.dot(m)) / std::abs(facing);
+    double from = lo_, to = hi_;
+    const auto keep = [&](double c0, double c1) {  // where c0 + c1 s >= 0
+      if (std::abs(c1) < 1e-300) {
+        if (c0 < 0.0) from = 1.0, to = 0.0;
+        return;
+      }
+      const double root = -c0 / c1;
+      if (c1 > 0.0) from = std::max(from, root); else to = std::min(to, root);
+    };
+    keep(depth_ - h0, -h1);  // h <= depth
+    keep(depth_ + h0, h1);   // h >= -depth
+    const btVector3 x0 = origin_ - normal_ * btScalar(h0), x1 = direction_ - normal_ * btScalar(h1);
+    for (int e = 0; e < 3 && from < to; ++e) {
+      const btVector3& a = v[e];
+      const btVector3 edge = v[(e + 1) % 3] - a;
+      const double side = double(edge.cross(v[(e + 2) % 3] - a).dot(m)) > 0.0 ? 1.0 : -1.0;
+      keep(side * double(edge.cross(x0 - a).dot(m)), side * double(edge.cross(x1).dot(m)));
+    }
+    if (from < to) add(from, to, m);
+  }
+  int count() const { return count_; }
+  const Interval& operator[](int i) const { return cover_[i]; }
+
+ private:
+  void add(double from, double to, const btVector3& normal) {
+    Interval in{from, to, to - from, normal};
+    int i = 0;
+    while (i < count_ && cover_[i].to < in.from - join_) ++i;
+    int j = i;  // cover_[i, j) overlap or touch it
+    while (j < count_ && cover_[j].from <= in.to + join_) {
+      in.from = std::min(in.from, cover_[j].from), in.to = std::max(in.to, cover_[j].to);
+      if (cover_[j].best > in.best) in.best = cover_[j].best, in.normal = cover_[j].normal;
+      ++j;
+    }
+    if (j == i && count_ == kMaxCover) {  // full: join the two nearest first
+      int nearest = 0;
+      for (int k = 1; k + 1 < count_; ++k)
+        if (cover_[k + 1].from - cover_[k].to < cover_[nearest + 1].from - cover_[nearest].to) nearest = k;
+      cover_[nearest].to = cover_[nearest + 1].to;
+      for (int k = nearest + 1; k + 1 < count_; ++k) cover_[k] = cover_[k + 1];
+      --count_;
+      add(from, to, normal);
+      return;
+    }
+    const int removed = j - i;
+    if (removed == 0) {
+      for (int k = count_; k > i; --k) cover_[k] = cover_[k - 1];
+      ++count_;
+    } else {
+      for (int k = j; k < count_; ++k) cover_[k - removed + 1] = cover_[k];
+      count_ -= removed - 1;
+    }
+    cover_[i] = in;
+  }
+  btVector3 origin_, direction_, normal_;
+  double lo_, hi_, depth_, join_;
+  Interval cover_[kMaxCover + 1];
+  int count_ = 0;
+};
+
+}  // namespace
+
+// A concave shape (a triangle mesh, btBvhTriangleMeshShape or GImpact) reports all its points
+// under a fingertip in one manifold, whichever part of it they lie on (docs/model.md section 8,
+// "Several regions"). Along a hemicylinder's line, the parts of the line that lie over the
+// shape's faces (LineCover: within 2 % of R beyond the shape's margin of the line through its
+// points in contact) are its regions: points in different parts are different regions, each
+// with its part as its extent (to which its line is clipped) and the face's normal there.
+void SoftFingerSolver::split_at_gaps(int u) {
+  const StagedRow& head = staged_[units_[u].first_row];
+  const Fingertip& tip = fingertips_[head.fingertip];
+  const std::pair<const btCollisionShape*, btTransform> child_shape = shape_of(*head.object, units_[u].child);
+  const btCollisionShape* shape = child_shape.first;
+  const btTransform& frame = child_shape.second;
+  if (!tip.cylinder || !shape->isConcave()) return;
+  const btAlignedObjectArray<btSolverConstraint>& pool = m_tmpSolverContactConstraintPool;
+  // The unit's points in contact (as prepare_patch: within 1 % of R of its deepest), by their
+  // coordinate along the axis from the fingertip's origin.
+  int rows[kMaxPatchPoints];
+  double along[kMaxPatchPoints];
+  btVector3 at[kMaxPatchPoints];
+  int n = 0;
+  double deepest = std::numeric_limits<double>::infinity();
+  btVector3 normal(0, 0, 0);
+  for (int i = units_[u].first_row; i < int(staged_.size()); ++i) {
+    if (staged_[i].unit != u) continue;
+    const btManifoldPoint& p = point_of(pool[staged_[i].row]);
+    deepest = std::min(deepest, double(p.getDistance()));
+    normal += p.m_normalWorldOnB * (staged_[i].tip_is_body0 ? btScalar(1) : btScalar(-1));
+  }
+  if (!(normal.length2() > btScalar(1e-12))) return;
+  normal.normalize();
+  const btTransform& pose = tip.body->getWorldTransform();
+  const btVector3 axis = pose.getBasis() * tip.axis_local;
+  btVector3 t1 = axis - normal * axis.dot(normal);
+  if (t1.length2() < btScalar(1e-8)) return;
+  t1.normalize();
+  const double R = tip.description.radius, L = tip.description.length;
+  for (int i = units_[u].first_row; i < int(staged_.size()) && n < kMaxPatchPoints; ++i) {
+    if (staged_[i].unit != u) continue;
+    const btManifoldPoint& p = point_of(pool[staged_[i].row]);
+    if (double(p.getDistance()) > deepest + 0.01 * R) continue;
+    const btVector3 q = (p.getPositionWorldOnA() + p.getPositionWorldOnB()) * btScalar(0.5);
+    const double s = double((q - pose.getOrigin()).dot(t1));
+    int k = n++;
+    for (; k > 0 && along[k - 1] > s; --k) rows[k] = rows[k - 1], along[k] = along[k - 1], at[k] = at[k - 1];
+    rows[k] = i, along[k] = s, at[k] = q;
+  }
+  if (n < 2 || !(along[n - 1] - along[0] > 0.01 * R)) return;
+  // The line through the first and the last point (level or tilted), in the shape's frame, over
+  // the fingertip's length.
+  const btVector3 direction = (at[n - 1] - at[0]) / btScalar(along[n - 1] - along[0]);
+  const btVector3 origin = at[0] - direction * btScalar(along[0]);
+  const double depth = 0.02 * R + double(shape->getMargin());
+  const double s_lo = std::min(-0.5 * L, along[0]), s_hi = std::max(0.5 * L, along[n - 1]);
+  const btMatrix3x3 to_local = frame.getBasis().transpose();
+  LineCover cover(frame.invXform(origin), to_local * direction, to_local * normal, s_lo, s_hi, depth, 0.01 * R);
+  const btVector3 a = frame.invXform(origin + direction * btScalar(s_lo));
+  const btVector3 b = frame.invXform(origin + direction * btScalar(s_hi));
+  const btVector3 pad(btScalar(2.0 * depth), btScalar(2.0 * depth), btScalar(2.0 * depth));
+  btVector3 box_lo = a, box_hi = a;
+  box_lo.setMin(b), box_hi.setMax(b);
+  static_cast<const btConcaveShape*>(shape)->processAllTriangles(&cover, box_lo - pad, box_hi + pad);
+  // Which covered part each point lies in (the nearest, for a point just beyond one).
+  int part[kMaxPatchPoints];
+  for (int k = 0; k < n; ++k) {
+    part[k] = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < cover.count(); ++c) {
+      const double off = std::max({cover[c].from - along[k], along[k] - cover[c].to, 0.0});
+      if (off < best) best = off, part[k] = c;
+    }
+    if (part[k] < 0) return;  // nothing read under the line: one region, as the points say
+  }
+  if (part[0] == part[n - 1]) return;  // one part (the points are in order along it)
+  const btMatrix3x3& to_world = frame.getBasis();
+  for (int k = 0; k < n;) {
+    int last = k;
+    while (last + 1 < n && part[last + 1] == part[k]) ++last;
+    int target = u;
+    if (k > 0) {
+      int first_row = rows[k];
+      for (int j = k; j <= last; ++j) first_row = std::min(first_row, rows[j]);
+      target = int(units_.size());
+      units_.push_back({first_row, units_[u].child, target, false, 0.0, 0.0, btVector3(0, 0, 0), false,
+                        btVector3(0, 0, 0)});
+    }
+    const LineCover::Interval& in = cover[part[k]];
+    RegionUnit& region = units_[target];
+    region.from = in.from, region.to = in.to, region.bounded = true;
+    // A mesh has no face normal of its own to read (object_surface.hpp), and Bullet's at a
+    // region's outer end is the fingertip's rounded end's, which a region cut out of a line no
+    // longer cancels with the other end's: the face's own is the region's.
+    region.face_normal = to_world * in.normal;
+    for (int j = k; j <= last; ++j) staged_[rows[j]].unit = target;
+    k = last + 1;
+  }
+  // Rows not in contact stay with the unit's first region (the unit itself).
+}
+
+// The staged rows of one solveGroup call, split into regions (docs/model.md section
+// 8, "Several regions"): a unit is the points of one fingertip on one compound child (or on the
+// whole of an object that is not a compound); the units of a pair whose footprints touch are one
+// region, and a unit with no point in contact joins the pair's first region. Each row's `unit`
+// region is then its region's first unit.
+void SoftFingerSolver::split_regions(double dt) {
+  units_.clear();
+  const int first = 0, end = int(staged_.size());
+  for (int i = first; i < end; ++i) {
+    StagedRow& r = staged_[i];
+    r.unit = -1;
+    r.region = -1;
+    for (int u = 0; u < int(units_.size()); ++u) {
+      const StagedRow& head = staged_[units_[u].first_row];
+      if (head.tip == r.tip && head.object == r.object && units_[u].child == r.child) r.unit = u;
+    }
+    if (r.unit < 0) {
+      r.unit = int(units_.size());
+      units_.push_back({i, r.child, r.unit, false, 0.0, 0.0, btVector3(0, 0, 0), false, btVector3(0, 0, 0)});
+    }
+  }
+  // A concave shape's points (one manifold for all its triangles) split where the line does not
+  // touch it between them.
+  for (int u = 0, count = int(units_.size()); u < count; ++u) split_at_gaps(u);
+  // One unit per pair (every object that is not a compound, a compound touched on one child):
+  // nothing to split.
+  bool several = false;
+  for (int u = 1; u < int(units_.size()) && !several; ++u)
+    for (int v = 0; v < u && !several; ++v)
+      several = staged_[units_[u].first_row].tip == staged_[units_[v].first_row].tip &&
+                staged_[units_[u].first_row].object == staged_[units_[v].first_row].object;
+  if (!several) {  // each unit holds its pair's deepest point
+    for (RegionUnit& unit : units_) unit.touching = true;
+    for (StagedRow& r : staged_) r.region = r.unit;
+    return;
+  }
+
+  const btAlignedObjectArray<btSolverConstraint>& pool = m_tmpSolverContactConstraintPool;
+  const auto same_pair = [&](const RegionUnit& a, const RegionUnit& b) {
+    return staged_[a.first_row].tip == staged_[b.first_row].tip && staged_[a.first_row].object == staged_[b.first_row].object;
+  };
+  for (RegionUnit& unit : units_) {
+    const StagedRow& head = staged_[unit.first_row];
+    const Fingertip& tip = fingertips_[head.fingertip];
+    // In contact: within 1 % of R of the pair's deepest point, as prepare_patch shapes a patch.
+    double deepest = std::numeric_limits<double>::infinity();
+    for (int i = first; i < end; ++i)
+      if (staged_[i].tip == head.tip && staged_[i].object == head.object)
+        deepest = std::min(deepest, double(point_of(pool[staged_[i].row]).getDistance()));
+    const double in_contact = deepest + 0.01 * tip.description.radius;
+    btVector3 normal(0, 0, 0);
+    const btManifoldPoint* lowest = nullptr;
+    for (int i = unit.first_row; i < end; ++i) {
+      if (&units_[staged_[i].unit] != &unit) continue;
+      const btManifoldPoint& p = point_of(pool[staged_[i].row]);
+      normal += p.m_normalWorldOnB * (staged_[i].tip_is_body0 ? btScalar(1) : btScalar(-1));
+      if (double(p.getDistance()) <= in_contact) {
+        unit.touching = true;
+        if (lowest == nullptr || p.getDistance() < lowest->getDistance()) lowest = &p;
+      }
+    }
+    unit.normal = normal.length2() > btScalar(1e-12) ? normal.normalized() : btVector3(0, 0, 1);
+    if (!tip.cylinder || lowest == nullptr || unit.bounded) continue;
+    // Along the fingertip's axis, from its origin: the line over the child's face, or, where the
+    // line does not lie over a face whose extent is read, the points' own extent.
+    const btTransform& pose = tip.body->getWorldTransform();
+    const btVector3 axis = pose.getBasis() * tip.axis_local;
+    btVector3 t1 = axis - unit.normal * axis.dot(unit.normal);
+    if (t1.length2() < btScalar(1e-8)) {  // standing on its end: one footprint for all
+      unit.from = -std::numeric_limits<double>::infinity(), unit.to = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    t1.normalize();
+    const btVector3 at = (lowest->getPositionWorldOnA() + lowest->getPositionWorldOnB()) * btScalar(0.5);
+    const btVector3 middle = at + t1 * (pose.getOrigin() - at).dot(t1);
+    const detail::LineSpan span =
+        detail::line_over_object(*head.object, unit.child, middle, t1, 0.5 * tip.description.length, unit.normal);
+    if (span.to > span.from) {
+      unit.from = span.from, unit.to = span.to;
+      continue;
+    }
+    unit.from = std::numeric_limits<double>::infinity(), unit.to = -unit.from;
+    for (int i = unit.first_row; i < end; ++i) {
+      if (&units_[staged_[i].unit] != &unit) continue;
+      const btManifoldPoint& p = point_of(pool[staged_[i].row]);
+      if (double(p.getDistance()) > in_contact) continue;
+      const double s = double(((p.getPositionWorldOnA() + p.getPositionWorldOnB()) * btScalar(0.5) - pose.getOrigin()).dot(t1));
+      unit.from = std::min(unit.from, s), unit.to = std::max(unit.to, s);
+    }
+  }
+  const auto root = [&](int u) {
+    while (units_[u].region != u) u = units_[u].region;
+    return u;
+  };
+  for (int u = 0; u < int(units_.size()); ++u) {
+    if (!units_[u].touching) continue;
+    const StagedRow& head = staged_[units_[u].first_row];
+    const Fingertip& tip = fingertips_[head.fingertip];
+    double reach = 0.0;  // a hemisphere's flat-face a at the pair's load of the previous step
+    if (!tip.cylinder) {
+      double impulse = 0.0;
+      for (int i = first; i < end; ++i)
+        if (staged_[i].tip == head.tip && staged_[i].object == head.object)
+          impulse += double(point_of(pool[staged_[i].row]).m_appliedImpulse);
+      const double load = impulse / dt;
+      const models::PatchSize& flat = tip.law.flat_patch();
+      if (load > 0.0 && std::isfinite(load)) reach = std::exp(flat.log_c + flat.gamma * std::log(load));
+    }
+    for (int v = 0; v < u; ++v)
+      if (units_[v].touching && same_pair(units_[u], units_[v]) && root(v) != root(u) &&
+          footprints_touch(units_[v], units_[u], head, reach))
+        units_[root(u)].region = root(v);
+  }
+  // A unit with no point in contact is not a region: its rows join the pair's first region (the
+  // pair's deepest point is in contact, so there is one).
+  for (int u = 0; u < int(units_.size()); ++u) {
+    if (units_[u].touching) continue;
+    for (int v = 0; v < int(units_.size()); ++v)
+      if (units_[v].touching && same_pair(units_[u], units_[v])) {
+        units_[u].region = root(v);
+        break;
+      }
+  }
+  for (int i = first; i < end; ++i) staged_[i].region = root(staged_[i].unit);
+}
+
 void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int numManifolds,
                                        const btContactSolverInfo& info) {
   patches_.clear();
+  staged_.clear();
   for (int m = 0; m < numManifolds; ++m) {
     btPersistentManifold* manifold = manifolds[m];
     const btCollisionObject* body0 = manifold->getBody0();
@@ -310,18 +673,40 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     const int sb_object = tip_is_body0 ? first.m_solverBodyIdB : first.m_solverBodyIdA;
     const btCollisionObject* tip = tip_is_body0 ? body0 : body1;
     const btCollisionObject* object = tip_is_body0 ? body1 : body0;
-    const btScalar sign = tip_is_body0 ? btScalar(1) : btScalar(-1);  // normal: object -> tip
+    const bool compound = object->getCollisionShape()->isCompound();
     for (int row = first_row; row < end_row; ++row) {
-      Patch& patch = patch_for(tip_is_body0 ? tip0 : tip1, tip, object, sb_tip, sb_object);
-      const auto* cp =
-          static_cast<const btManifoldPoint*>(m_tmpSolverContactConstraintPool[row].m_originalContactPoint);
-      if (patch.row_count == 0) patch.object_child = tip_is_body0 ? cp->m_index1 : cp->m_index0;
-      patch.rows[patch.row_count] = row;
-      patch.points[patch.row_count] = (cp->getPositionWorldOnA() + cp->getPositionWorldOnB()) * btScalar(0.5);
-      patch.distances[patch.row_count] = double(cp->getDistance());
-      patch.normal_sum += sign * cp->m_normalWorldOnB;
-      ++patch.row_count;
+      const btManifoldPoint& cp = point_of(m_tmpSolverContactConstraintPool[row]);
+      const int child = compound ? (tip_is_body0 ? cp.m_index1 : cp.m_index0) : -1;
+      staged_.push_back({tip_is_body0 ? tip0 : tip1, tip, object, sb_tip, sb_object, row, child, tip_is_body0, -1, -1});
     }
+  }
+  // The pair's points, split into regions: one patch each (docs/model.md section 8, "Several regions").
+  split_regions(info.m_timeStep);
+  for (const StagedRow& staged : staged_) {
+    Patch& patch = patch_for(staged, staged.region);
+    const btManifoldPoint& cp = point_of(m_tmpSolverContactConstraintPool[staged.row]);
+    const bool tip_is_body0 = staged.tip_is_body0;
+    if (patch.row_count == 0) patch.object_child = tip_is_body0 ? cp.m_index1 : cp.m_index0;
+    // The children whose faces the region's line may lie over (span_over_region): those with a
+    // point in contact; the surface is read on the first of them.
+    const RegionUnit& unit = units_[staged.unit];
+    if (unit.touching && unit.bounded && patch.region_normal.length2() == btScalar(0))
+      patch.region_normal = unit.face_normal;
+    if (unit.touching) {
+      patch.region_from = std::min(patch.region_from, unit.bounded ? unit.from : -std::numeric_limits<double>::infinity());
+      patch.region_to = std::max(patch.region_to, unit.bounded ? unit.to : std::numeric_limits<double>::infinity());
+    }
+    if (staged.child >= 0 && unit.touching) {
+      if (patch.child_count == 0) patch.object_child = tip_is_body0 ? cp.m_index1 : cp.m_index0;
+      bool listed = false;
+      for (int c = 0; c < patch.child_count; ++c) listed = listed || patch.children[c] == staged.child;
+      if (!listed) patch.children[patch.child_count++] = staged.child;
+    }
+    patch.rows[patch.row_count] = staged.row;
+    patch.points[patch.row_count] = (cp.getPositionWorldOnA() + cp.getPositionWorldOnB()) * btScalar(0.5);
+    patch.distances[patch.row_count] = double(cp.getDistance());
+    patch.normal_sum += (tip_is_body0 ? btScalar(1) : btScalar(-1)) * cp.m_normalWorldOnB;
+    ++patch.row_count;
   }
   drop_patch_friction_rows(info);
   gather_grasps();
@@ -464,6 +849,13 @@ void SoftFingerSolver::prepare_grasps(const btContactSolverInfo& info) {
         for (int j = 0; j < k; ++j)
           subtract_outer_product(patches_[grasp.patches[i]].support.response, patches_[grasp.patches[j]].support.coupling,
                                  &H(3 * i, 3 * j), int(H.rows()));
+    // Regions of one fingertip on the object (docs/model.md section 8, "Several regions"): where
+    // the even share fails, that of their common slip is tried (solve_grasp).
+    grasp.regions = false;
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < i; ++j)
+        grasp.regions = grasp.regions ||
+                        patches_[grasp.patches[i]].solver_body_fingertip == patches_[grasp.patches[j]].solver_body_fingertip;
     // The even share is weighted by the limits at the step's start (warm-started normal impulse);
     // without a normal impulse yet, any positive weights do: no patch can stick then.
     for (int i = 0; i < k; ++i) {
@@ -492,12 +884,52 @@ bool SoftFingerSolver::solve_grasp(Grasp& grasp, double dt) {
   if (error != nullptr)  // the patches' rows of G A^-1 r_c
     for (int i = 0; i < k; ++i)
       subtract_product(patches_[grasp.patches[i]].support.response, *error, twists.data() + 3 * i);
-  const GraspBlock::Vector next = grasp.block.stick(impulses, twists);
-  for (int i = 0; i < k; ++i) {
-    Patch& p = patches_[grasp.patches[i]];
+  GraspBlock::Vector next = grasp.block.stick(impulses, twists);
+  PatchBlock::Limit limits[kMaxGraspPatches];
+  int checked = 0;  // the patches whose limits are known, all inside the even share's up to here
+  for (; checked < k; ++checked) {
+    Patch& p = patches_[grasp.patches[checked]];
     const double impulse = normal_impulse(p);
     if (!(impulse > 0.0)) return false;
-    if (!limit_at(p, impulse, dt).inside(next.segment<3>(3 * i))) return false;
+    limits[checked] = limit_at(p, impulse, dt);
+    if (!limits[checked].inside(next.segment<3>(3 * checked))) break;
+  }
+  if (checked < k) {
+    if (!grasp.regions) return false;
+    for (int i = checked + 1; i < k; ++i) {
+      Patch& p = patches_[grasp.patches[i]];
+      const double impulse = normal_impulse(p);
+      if (!(impulse > 0.0)) return false;
+      limits[i] = limit_at(p, impulse, dt);
+    }
+    const auto inside = [&](const GraspBlock::Vector& share) {
+      for (int i = 0; i < k; ++i)
+        if (!limits[i].inside(share.segment<3>(3 * i))) return false;
+      return true;
+    };
+    // Regions of one fingertip (docs/model.md section 8, "Several regions"). The even share would
+    // load each region's spin, but the free direction of such a grasp is mostly the couple of
+    // the regions' tangential forces across the fingertip's axis. The stick solution that holds
+    // as long as any does is the one proportional to the wrenches the regions give when they
+    // slip together: on the ellipse p_i = D_i^2 xi_i / |D_i xi_i|, D_i = diag(F, F, M) and xi_i
+    // the region's rows of the common twist. That is the share with weights D_i^2 / c_i,
+    // c_i = |D_i xi_i|: c_i = 1 first (exact for regions alike), then c_i times the level each
+    // region reached (its |D_i xi_i| for the twist that share implies), twice, at this
+    // iteration's limits. Only near the limit: below it the even share holds.
+    double c[kMaxGraspPatches];
+    for (int i = 0; i < k; ++i) c[i] = 1.0;
+    for (int round = 0;; ++round) {
+      GraspBlock::Vector scale(3 * k);
+      for (int i = 0; i < k; ++i) {
+        const double f = limits[i].force, m = limits[i].moment;
+        scale.segment<3>(3 * i) << f * f / c[i], f * f / c[i], m * m / c[i];
+      }
+      grasp.reshared.prepare(grasp.block.effective_mass, scale);
+      next = grasp.reshared.stick(impulses, twists);
+      if (inside(next)) break;
+      if (round == 2) return false;
+      for (int i = 0; i < k; ++i) c[i] *= std::max(limits[i].level(next.segment<3>(3 * i)), 1e-6);
+    }
   }
   const GraspBlock::Vector change = next - impulses;
   for (int i = 0; i < k; ++i) {
@@ -529,6 +961,9 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   for (int i = 0; i < patch.row_count; ++i)
     if (patch.distances[i] <= in_contact) centroid += patch.points[i], ++touching;
   centroid /= btScalar(touching);
+  patch.anchor = centroid;
+  // The previous step's patch of this region: the pair's nearest one (previous_of).
+  const WarmStart* previous = previous_of(patch, centroid);
   btVector3 n = patch.normal_sum;
   if (n.length2() < btScalar(1e-12)) n = btVector3(0, 0, 1);  // opposite normals cancelled
   n.normalize();
@@ -540,9 +975,12 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   // push the object along the face. Closer than 1 mrad the two are the same contact (to 5e-7 in the cosine) and Bullet's
   // rows are left alone; so are they on a jointed finger with joint coupling (below).
   const bool coupled_finger = joint_coupling_ && tip.body->getNumConstraintRefs() > 0;
-  const detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
-                                              ? detail::read_object_surface(*patch.object, patch.object_child, centroid)
-                                              : detail::ObjectSurfaceAt{};
+  detail::ObjectSurfaceAt surface = geometry_ == PatchGeometry::from_contact
+                                        ? detail::read_object_surface(*patch.object, patch.object_child, centroid)
+                                        : detail::ObjectSurfaceAt{};
+  // A region cut out of a concave shape (split_at_gaps) has its face's normal from the probe.
+  if (surface.reading == detail::SurfaceReading::flat && surface.normal.length2() == btScalar(0))
+    surface.normal = patch.region_normal;
   const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
   if (surface.reading == detail::SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {
     n = surface.normal;
@@ -571,7 +1009,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     hi2 = std::max(hi2, double(d.dot(t2)));
   }
   btVector3 centre = centroid + t1 * btScalar(0.5 * (lo1 + hi1)) + t2 * btScalar(0.5 * (lo2 + hi2));
-  prepare_patch_size(patch, surface, t1, t2, info.m_timeStep);
+  prepare_patch_size(patch, surface, t1, t2, previous, info.m_timeStep);
   patch.line_log_c = patch.size.log_c;
   // A hemicylinder on a face or along a cylinder touches along a line (docs/model.md section 6,
   // "Tilted hemicylinders"); crossing a curved object, it touches at the crossing (an ellipse or
@@ -594,8 +1032,7 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
     // touches along the whole length over the object, centred on the fingertip (section 8,
     // "Edges", for the clipping).
     centre += t1 * (origin - centre).dot(t1);
-    const detail::LineSpan span = detail::line_over_object(*patch.object, patch.object_child, centre, t1,
-                                                           0.5 * tip.description.length, n);
+    const detail::LineSpan span = span_over_region(patch, centre, t1, 0.5 * tip.description.length, n);
     double contact_length = tip.description.length;
     if (span.to - span.from < tip.description.length * (1.0 - 1e-6)) {
       contact_length = std::max(span.to - span.from, 1e-3 * tip.description.length);
@@ -665,11 +1102,11 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
   patch.block.prepare(0.5 * (effective_mass + effective_mass.transpose()));
   prepare_chained_normal(patch);
 
-  // Warm start from the same pair's impulse of the previous step, in the new frame.
+  // Warm start from the same region's impulse of the previous step, in the new frame.
   patch.block.impulse.setZero();
   if (!(info.m_solverMode & SOLVER_USE_WARMSTARTING)) return;
-  for (const WarmStart& w : warm_previous_) {
-    if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
+  if (previous != nullptr) {
+    const WarmStart& w = *previous;
     // The torsion limit's linearisation stays valid across steps for the same l while N moves
     // by less than 1e-3 (the rule in torsion_per_impulse).
     models::PatchSize full = patch.size;
@@ -696,7 +1133,6 @@ void SoftFingerSolver::prepare_patch(Patch& patch, const btContactSolverInfo& in
       if (patch.support.chain().count > 0)
         add_transpose_product(patch.support.coupling, start.data(), warm_start_load(patch.support.chain()));
     }
-    break;
   }
 }
 
@@ -851,16 +1287,60 @@ void SoftFingerSolver::turn_contact_row(btSolverConstraint& row, const btVector3
 // switch between ellipse and line contact moves with it): sizing a patch costs about 3000
 // instructions even from the tables (8000 solving Hertz's equation), comparing 500, and a held
 // object's contact does not move.
-bool SoftFingerSolver::reuse_patch_size(Patch& patch, const models::RelativeCurvatures& curvatures, double load) const {
+bool SoftFingerSolver::reuse_patch_size(Patch& patch, const WarmStart* previous,
+                                        const models::RelativeCurvatures& curvatures, double load) const {
+  if (previous == nullptr || !(previous->size_load > 0.0)) return false;
+  const WarmStart& w = *previous;
+  if (!same_contact(w.size_curvatures, curvatures) || !(std::abs(load / w.size_load - 1.0) <= 0.01)) return false;
+  patch.size = w.size;
+  patch.size_curvatures = w.size_curvatures;
+  patch.size_load = w.size_load;
+  return true;
+}
+
+// The previous step's patch of the same region: of the pair's patches, the one whose points'
+// centroid, in the object's frame, was nearest to `at` (world). A pair with one patch finds its
+// own; with several (docs/model.md section 8, "Several regions") each region keeps its own warm
+// start, since regions lie apart by more than they move in a step. Null if the pair had none.
+const SoftFingerSolver::WarmStart* SoftFingerSolver::previous_of(const Patch& patch, const btVector3& at) const {
+  const WarmStart* nearest = nullptr;
+  btScalar best = 0;
+  bool local_known = false;
+  btVector3 local(0, 0, 0);
   for (const WarmStart& w : warm_previous_) {
-    if (w.fingertip != patch.fingertip_object || w.object != patch.object || !(w.size_load > 0.0)) continue;
-    if (!same_contact(w.size_curvatures, curvatures) || !(std::abs(load / w.size_load - 1.0) <= 0.01)) return false;
-    patch.size = w.size;
-    patch.size_curvatures = w.size_curvatures;
-    patch.size_load = w.size_load;
-    return true;
+    if (w.fingertip != patch.fingertip_object || w.object != patch.object) continue;
+    if (!local_known) local = patch.object->getWorldTransform().invXform(at), local_known = true;
+    const btScalar d = (w.centre_local - local).length2();
+    if (nearest == nullptr || d < best) nearest = &w, best = d;
   }
-  return false;
+  return nearest;
+}
+
+// The part of a line over the region's faces: the union of its compound children's spans
+// (split_regions merges only children whose spans touch), or the object's own span.
+detail::LineSpan SoftFingerSolver::span_over_region(const Patch& patch, const btVector3& centre,
+                                                    const btVector3& direction, double half_length,
+                                                    const btVector3& normal) const {
+  detail::LineSpan out{0.0, 0.0};
+  if (patch.child_count <= 1) {
+    out = detail::line_over_object(*patch.object, patch.object_child, centre, direction, half_length, normal);
+  } else {
+    bool any = false;
+    for (int c = 0; c < patch.child_count; ++c) {
+      const detail::LineSpan span =
+          detail::line_over_object(*patch.object, patch.children[c], centre, direction, half_length, normal);
+      if (!(span.to > span.from)) continue;
+      out = any ? detail::LineSpan{std::min(out.from, span.from), std::max(out.to, span.to)} : span;
+      any = true;
+    }
+  }
+  // A concave shape's region (split_at_gaps), from the fingertip's origin along the axis.
+  if (patch.region_from < patch.region_to) {
+    const double at = double((centre - fingertips_[patch.fingertip].body->getWorldTransform().getOrigin()).dot(direction));
+    out.from = std::max(out.from, patch.region_from - at);
+    out.to = std::min(out.to, patch.region_to - at);
+  }
+  return out;
 }
 
 // The object's surface under the patch and, from it, the patch's shape and size law
@@ -869,7 +1349,7 @@ bool SoftFingerSolver::reuse_patch_size(Patch& patch, const models::RelativeCurv
 // ellipse and a line contact; it is read at the normal impulse the rows were warm started with
 // (1 N without one), and its size law a = c N^gamma holds for any N of the step.
 void SoftFingerSolver::prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
-                                          const btVector3& t2, double dt) {
+                                          const btVector3& t2, const WarmStart* previous, double dt) {
   patch.object_surface = static_cast<ObjectSurfaceReading>(surface.reading);
   patch.size = patch.law->flat_patch();
   patch.size_load = 0.0;
@@ -886,7 +1366,7 @@ void SoftFingerSolver::prepare_patch_size(Patch& patch, const detail::ObjectSurf
   try {
     const models::RelativeCurvatures curvatures =
         models::relative_curvatures(models::hertz_geometry(patch.law->fingertip(), object));
-    if (!reuse_patch_size(patch, curvatures, load)) {
+    if (!reuse_patch_size(patch, previous, curvatures, load)) {
       patch.size = patch.law->patch_on(object, load);
       patch.size_curvatures = curvatures;
       patch.size_load = load;
@@ -927,8 +1407,7 @@ SoftFingerSolver::LinePatch SoftFingerSolver::line_patch(const Patch& patch, con
   const double shift = -R * slope;  // the lowest line's foot from the axis's, along t1
   const double origin_along = double((pose.getOrigin() - centre).dot(t1));
   const btVector3 middle = centre + t1 * btScalar(origin_along + shift);  // foot of s = 0, on the face
-  const detail::LineSpan over = detail::line_over_object(*patch.object, patch.object_child, middle, t1,
-                                                         0.5 * L * cos_tilt, n);
+  const detail::LineSpan over = span_over_region(patch, middle, t1, 0.5 * L * cos_tilt, n);
   double from = over.from / cos_tilt, to = over.to / cos_tilt;  // axial
   LinePatch out;
   out.cut_by_edge = to - from < L * (1.0 - 1e-6);
@@ -1167,6 +1646,16 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     // (its major one runs along the weaker relative curvature, a hemicylinder's axis).
     const double width = patch.size.shape == models::PatchShape::ellipse ? l.semi_minor : l.half_width;
     r.indentation = patch.indentation;
+    r.regions = 0;
+    for (int i = 0; i < int(patches_.size()); ++i) {
+      const Patch& other = patches_[i];
+      if (other.fingertip_object != patch.fingertip_object || other.object != patch.object) continue;
+      bool first_of_region = true;  // a region of more than kMaxPatchPoints points is two patches
+      for (int j = 0; j < i && first_of_region; ++j)
+        first_of_region = !(patches_[j].fingertip_object == other.fingertip_object &&
+                            patches_[j].object == other.object && patches_[j].region == other.region);
+      if (first_of_region) ++r.regions;
+    }
     r.outside_model = width > radius / 3.0 || std::max(-deepest, patch.indentation) > radius / 5.0 ||
                       patch.object_surface == ObjectSurfaceReading::edge ||
                       patch.object_surface == ObjectSurfaceReading::unread;
@@ -1177,7 +1666,8 @@ btScalar SoftFingerSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bod
     warm_next_.push_back({patch.fingertip_object, patch.object,
                           to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2), to_bullet(p.z() * f.normal),
                           patch.cached_impulse, patch.cached_torsion, patch.cached_exponent, patch.cached_log_beta,
-                          patch.log_half_length, patch.size.log_c, full, patch.size_curvatures, patch.size_load});
+                          patch.log_half_length, patch.size.log_c, full, patch.size_curvatures, patch.size_load,
+                          patch.object->getWorldTransform().invXform(patch.anchor)});
   }
   patches_.clear();
   grasps_.clear();

@@ -22,11 +22,14 @@
 //   convertContacts    Bullet converts every manifold as usual, with lateral, rolling and
 //                      spinning friction set to 0 on fingertip points for the conversion only
 //                      (they carry only their normal rows; the manifold keeps its values). The
-//                      points between one fingertip and one other body are gathered into one patch: mean normal, tangent t1 along the cylinder
-//                      axis, centre in the middle of the extent of the points in contact (within
-//                      1 % of R of the deepest), half length l (from the cylinder's tilt, the
-//                      load and the object's edges: docs/model.md sections 6 and 8), effective mass; warm start
-//                      from the same pair's impulse of the previous step.
+//                      points between one fingertip and one other body are gathered into one
+//                      patch per separate region (compound children whose footprints do not
+//                      touch: docs/model.md section 8, "Several regions"): mean normal, tangent
+//                      t1 along the cylinder axis, centre in the middle of the extent of the
+//                      points in contact (within 1 % of R of the deepest), half length l (from
+//                      the cylinder's tilt, the load and the object's edges: docs/model.md
+//                      sections 6 and 8), effective mass; warm start from the same region's
+//                      impulse of the previous step.
 //   solveSingleIteration  after Bullet's rows, each patch solves its 3x3 block (patch_block.hpp):
 //                      N from the patch's normal impulses of this iteration, a = c N^gamma,
 //                      beta = l / a, lambda(k, beta) and m_z,max = lambda a mu N from the
@@ -64,6 +67,7 @@ namespace softfinger::plugin {
 
 namespace detail {
 struct ObjectSurfaceAt;
+struct LineSpan;
 }
 
 enum class PatchRegime { stick, slip };
@@ -135,6 +139,10 @@ struct PatchReport {
   // that the result is not the model's. Also set where the object's surface is an edge or was
   // not read (object_surface), so that the flat-face size the patch got is not the model's either.
   bool outside_model = false;
+  // How many separate regions this fingertip touches the object in (docs/model.md section 8,
+  // "Several regions"), each a patch and a report of its own: 1 but where the object's
+  // compound children or a concave shape's parts lie apart under the fingertip.
+  int regions = 1;
 };
 
 // Sliding speed (m/s) above which a patch is reported as slipping even if its last block solve
@@ -143,7 +151,7 @@ struct PatchReport {
 inline constexpr double kStickSpeed = 1e-4;
 
 // Number of manifold points one patch holds (four manifolds of Bullet's four points). More
-// points between the same two bodies start a second patch.
+// points in one region of the same two bodies start a second patch.
 inline constexpr int kMaxPatchPoints = 16;
 
 class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
@@ -256,6 +264,17 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     double indentation = 0.0;                 // PatchReport's (a line contact's, else 0)
     const models::SoftFingerLaw* law = nullptr;  // the fingertip's
     int object_child = -1;                    // the object's compound child at the contact (-1: none)
+    int region = -1;                          // its region of the pair (split_regions' unit)
+    btVector3 anchor{0, 0, 0};                // the centroid of its points in contact (world)
+    // The compound children whose points in contact make up this region (docs/model.md section
+    // 8, "Several regions"): a line is clipped to the union of their faces.
+    int children[kMaxPatchPoints];
+    int child_count = 0;
+    // A region of a concave shape cut out by a gap under the line (split_at_gaps): its extent
+    // along the fingertip's axis from the fingertip's origin (m), to which its line is clipped
+    // (-inf, inf: not cut out).
+    double region_from = 0.0, region_to = 0.0;
+    btVector3 region_normal{0, 0, 0};  // its face's outward normal there, probed (zero: not probed)
     models::PatchSize size;                   // shape and size law: the law's flat_patch() on a face
     // On a curved object: what the size law was computed from (the contact's relative
     // curvatures, and the load), so that the next step can reuse it (prepare_patch_size).
@@ -289,6 +308,11 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     int patches[kMaxGraspPatches];  // indices into patches_
     SupportChain chain;  // each patch's G and G A^-1 with it are in its PatchSupport
     GraspBlock block;
+    // Two of its patches are regions of one fingertip on the object (docs/model.md section 8,
+    // "Several regions"): where the even share fails, the share of the regions' common slip is
+    // tried (solve_grasp), in `reshared`.
+    bool regions = false;
+    GraspBlock reshared;
   };
 
   struct Limits {
@@ -305,19 +329,49 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     models::PatchSize size;                                   // before a line's scaling to its part,
     models::RelativeCurvatures size_curvatures;               // on a curved object from this contact
     double size_load;                                         // at this load (0: a flat face)
+    btVector3 centre_local;  // the patch centre in the object's frame: which region of the pair
   };
+  // A fingertip contact row before the pair's points are split into regions (split_regions).
+  struct StagedRow {
+    int fingertip;  // index into fingertips_
+    const btCollisionObject* tip;
+    const btCollisionObject* object;
+    int solver_body_tip, solver_body_object;
+    int row;    // in Bullet's contact pool
+    int child;  // the object's compound child (-1: the object is not a compound)
+    bool tip_is_body0;  // the fingertip is its manifold's body 0
+    int unit;    // its unit in units_
+    int region;  // its region: the first unit of those merged with its own (split_regions)
+  };
+  // The points of one pair on one compound child (or on the whole object), and the region they join.
+  struct RegionUnit {
+    int first_row;  // index into staged_ of its first row
+    int child;
+    int region;        // the unit it was merged into (union-find parent)
+    bool touching;     // some point within 1 % of R of the pair's deepest
+    double from, to;   // its footprint along the fingertip's axis (m; hemicylinder) from the fingertip's origin
+    btVector3 normal;  // unit, object -> fingertip
+    bool bounded;      // from, to are a concave shape's region, found by probing (split_at_gaps)
+    btVector3 face_normal;  // a bounded region's face normal in its middle (outward; zero if missed)
+  };
+  void split_at_gaps(int unit);
 
   int fingertip_index(const btCollisionObject* body) const;
   // Index of body in world_'s object array (hint: where it was last), -1 if not there.
   int world_index(const btCollisionObject* body, int hint) const;
   void forget_fingertip(int index);
   void drop_fingertips_not_in_world();
-  Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
-                   int solver_body_tip, int solver_body_object);
+  Patch& patch_for(const StagedRow& row, int region);
+  void split_regions(double time_step);
+  bool footprints_touch(const RegionUnit& a, const RegionUnit& b, const StagedRow& pair, double reach) const;
+  const WarmStart* previous_of(const Patch& patch, const btVector3& at) const;
+  detail::LineSpan span_over_region(const Patch& patch, const btVector3& centre, const btVector3& direction,
+                                    double half_length, const btVector3& normal) const;
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
-  bool reuse_patch_size(Patch& patch, const models::RelativeCurvatures& curvatures, double load) const;
+  bool reuse_patch_size(Patch& patch, const WarmStart* previous, const models::RelativeCurvatures& curvatures,
+                        double load) const;
   void prepare_patch_size(Patch& patch, const detail::ObjectSurfaceAt& surface, const btVector3& t1,
-                          const btVector3& t2, double time_step);
+                          const btVector3& t2, const WarmStart* previous, double time_step);
   // A hemicylinder's line contact, on a face or along a cylinder (docs/model.md section 6,
   // "Tilted hemicylinders"): the part of its length in contact from its tilt, the load and the
   // object's edges.
@@ -390,6 +444,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   std::vector<TakenChain> taken_chains_;  // the chains of this solveGroup call, whose rows Bullet skips
   int iteration_ = -1;                     // the iteration being solved
   std::vector<int> friction_row_index_;    // drop_patch_friction_rows' scratch, capacity kept
+  std::vector<StagedRow> staged_;          // convertContacts' scratch, capacity kept
+  std::vector<RegionUnit> units_;          // split_regions' scratch, capacity kept
 };
 
 }  // namespace softfinger::plugin
