@@ -175,6 +175,7 @@ TEST(SimulateCli, JsonSaysWhatEachPatchAssumed) {
       EXPECT_EQ(p.at("object_surface"), "flat");
       EXPECT_FALSE(p.at("cut_by_edge").get<bool>());
       EXPECT_FALSE(p.at("outside_model").get<bool>());
+      EXPECT_EQ(p.at("regions").get<int>(), 1);  // a box face: one region per fingertip
       ASSERT_EQ(p.at("centre").size(), 3u);
       EXPECT_EQ(p.at("major_axis"), nlohmann::json::array({0.0, 0.0, 0.0}));
       if (tip.shape == oracle::Shape::hemicylinder) {

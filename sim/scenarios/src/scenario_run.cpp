@@ -47,6 +47,7 @@ ScenarioPatch scenario_patch(const plugin::PatchReport& r) {
   p.cut_by_edge = r.cut_by_edge;
   p.outside_model = r.outside_model;
   p.indentation = r.indentation;
+  p.regions = r.regions;
   return p;
 }
 
@@ -207,6 +208,7 @@ nlohmann::json patch_json(const char* side, const std::optional<ScenarioPatch>& 
   out["cut_by_edge"] = patch->cut_by_edge;
   out["outside_model"] = patch->outside_model;
   out["indentation"] = json_number(patch->indentation);
+  out["regions"] = patch->regions;
   return out;
 }
 
@@ -220,6 +222,7 @@ std::string patch_text(const ScenarioPatch& p) {
           ") m, N " + exact_number(p.normal_force) + " N, " + std::string(to_string(p.object_surface)) + " surface";
   if (p.cut_by_edge) text += ", cut by an edge";
   if (p.outside_model) text += ", outside the model";
+  if (p.regions > 1) text += ", the most loaded of " + std::to_string(p.regions) + " regions";
   return text;
 }
 

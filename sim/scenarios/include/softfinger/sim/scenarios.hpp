@@ -265,6 +265,9 @@ struct ScenarioPatch {
   bool cut_by_edge = false;    // l and the centre are the part of the length over the face
   bool outside_model = false;  // PatchReport::outside_model
   double indentation = 0.0;    // a line contact's at its deeper end (m; PatchReport::indentation)
+  // The separate regions the fingertip touches the object in (PatchReport::regions); the patch
+  // reported is the one with the largest normal force.
+  int regions = 1;
 };
 ScenarioPatch scenario_patch(const plugin::PatchReport& report);
 // "flat", "curved", "edge", "unread" (the trace's and the JSON's names).
