@@ -278,9 +278,10 @@ void spin_two_regions(CompoundScene& scene, double across, double up) {
   std::printf("onset %.7g N m, predicted %.7g N m (%+.4f %%; the regions' moment limits alone %.5g N m)\n", onset,
               p.onset, 100.0 * (onset / p.onset - 1.0), 2.0 * p.moment_limit);
   // Measured: -0.18 % (-0.24 % to -0.06 % as the regions' common share is refined in 1 to 6
-  // rounds instead of 3: solve_grasp); bounded at about three times that. The even share alone,
-  // which loads the regions' spin and leaves out their couple, slipped at 0.654 of the prediction.
-  EXPECT_NEAR(onset / p.onset, 1.0, 6e-3);
+  // rounds instead of 3: solve_grasp). Bounded at 0.3 %, under twice that, so that an error of
+  // 0.5 % either way fails. The even share alone, which loads the regions' spin and leaves out
+  // their couple, slipped at 0.654 of the prediction.
+  EXPECT_NEAR(onset / p.onset, 1.0, 3e-3);
 }
 
 TEST(SeveralRegions, CompoundSpinsAtItsTwoRegionsTorque) {

@@ -24,7 +24,8 @@
 //                      (they carry only their normal rows; the manifold keeps its values). The
 //                      points between one fingertip and one other body are gathered into one
 //                      patch per separate region (compound children whose footprints do not
-//                      touch: docs/model.md section 8, "Several regions"): mean normal, tangent
+//                      touch, a concave mesh's parts under the line: docs/model.md section 8,
+//                      "Several regions"): mean normal, tangent
 //                      t1 along the cylinder axis, centre in the middle of the extent of the
 //                      points in contact (within 1 % of R of the deepest), half length l (from
 //                      the cylinder's tilt, the load and the object's edges: docs/model.md
@@ -270,11 +271,11 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     // 8, "Several regions"): a line is clipped to the union of their faces.
     int children[kMaxPatchPoints];
     int child_count = 0;
-    // A region of a concave shape cut out by a gap under the line (split_at_gaps): its extent
+    // A region cut out of a concave shape by a gap under the line (split_at_gaps): its extent
     // along the fingertip's axis from the fingertip's origin (m), to which its line is clipped
     // (-inf, inf: not cut out).
     double region_from = 0.0, region_to = 0.0;
-    btVector3 region_normal{0, 0, 0};  // its face's outward normal there, probed (zero: not probed)
+    btVector3 region_normal{0, 0, 0};  // its face's outward normal, from its triangles (zero: not cut out)
     models::PatchSize size;                   // shape and size law: the law's flat_patch() on a face
     // On a curved object: what the size law was computed from (the contact's relative
     // curvatures, and the load), so that the next step can reuse it (prepare_patch_size).
@@ -329,7 +330,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     models::PatchSize size;                                   // before a line's scaling to its part,
     models::RelativeCurvatures size_curvatures;               // on a curved object from this contact
     double size_load;                                         // at this load (0: a flat face)
-    btVector3 centre_local;  // the patch centre in the object's frame: which region of the pair
+    btVector3 centre_local;  // its points' centroid in the object's frame: which region (previous_of)
   };
   // A fingertip contact row before the pair's points are split into regions (split_regions).
   struct StagedRow {
@@ -351,8 +352,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     bool touching;     // some point within 1 % of R of the pair's deepest
     double from, to;   // its footprint along the fingertip's axis (m; hemicylinder) from the fingertip's origin
     btVector3 normal;  // unit, object -> fingertip
-    bool bounded;      // from, to are a concave shape's region, found by probing (split_at_gaps)
-    btVector3 face_normal;  // a bounded region's face normal in its middle (outward; zero if missed)
+    bool bounded;      // from, to are a concave shape's part, read from its triangles (split_at_gaps)
+    btVector3 face_normal;  // a bounded part's face normal: the triangle covering most of it (outward)
   };
   void split_at_gaps(int unit);
 
