@@ -299,13 +299,14 @@ void MultiBodySoftFingerSolver::prepare_patch(Patch& patch, const btContactSolve
   // Bullet's normal rows stay along its own normal (their Jacobians are the multibody's): a box
   // face's normal is not taken over as SoftFingerSolver does by turning its rows.
   const detail::PatchFrameReading reading = detail::read_patch_frame(patch, tip, geometry_, false);
+  patch.anchor = reading.centroid;
+  const detail::WarmStart* w = warm_starts_.previous(patch.fingertip_object, patch.object, reading.centroid);
   // The size law's shape is read at the step's normal impulse so far (Bullet's warm start of the
   // rows, with SOLVER_USE_ARTICULATED_WARMSTARTING), else at the previous step's, else at 1 N.
   const double previous = previous_normal_impulse(patch);
   double impulse = normal_impulse(patch);
   if (!(impulse > 0.0)) impulse = previous;
-  detail::prepare_patch_size(patch, reading.surface, reading.t1, reading.t2, impulse > 0.0 ? impulse / dt : 1.0,
-                             warm_starts_);
+  detail::prepare_patch_size(patch, reading.surface, reading.t1, reading.t2, impulse > 0.0 ? impulse / dt : 1.0, w);
   patch.line_log_c = patch.size.log_c;
   const btVector3 centre = detail::place_patch(patch, tip, reading, previous / dt);
   detail::set_patch_frame(patch, centre, reading.normal, reading.t1, reading.t2);
@@ -316,7 +317,6 @@ void MultiBodySoftFingerSolver::prepare_patch(Patch& patch, const btContactSolve
   patch.block.prepare(0.5 * (K + K.transpose()));
   patch.block.impulse.setZero();
   if (!(info.m_solverMode & SOLVER_USE_WARMSTARTING)) return;
-  const detail::WarmStart* w = warm_starts_.previous(patch.fingertip_object, patch.object);
   if (w == nullptr) return;
   const Eigen::Vector3d last = detail::take_warm_start(patch, *w);
   // Clamped into the limits at this step's normal impulse so far, or where Bullet did not

@@ -82,10 +82,19 @@ Fingertip::Fingertip(const FingertipDescription& d) : description(d), law(d) {
   axis_local = btVector3(btScalar(axis[0]), btScalar(axis[1]), btScalar(axis[2]));
 }
 
-const WarmStart* WarmStarts::previous(const btCollisionObject* fingertip, const btCollisionObject* object) const {
-  for (const WarmStart& w : previous_)
-    if (w.fingertip == fingertip && w.object == object) return &w;
-  return nullptr;
+const WarmStart* WarmStarts::previous(const btCollisionObject* fingertip, const btCollisionObject* object,
+                                      const btVector3& at) const {
+  const WarmStart* nearest = nullptr;
+  btScalar best = 0;
+  bool local_known = false;
+  btVector3 local(0, 0, 0);
+  for (const WarmStart& w : previous_) {
+    if (w.fingertip != fingertip || w.object != object) continue;
+    if (!local_known) local = object->getWorldTransform().invXform(at), local_known = true;
+    const btScalar d = (w.centre_local - local).length2();
+    if (nearest == nullptr || d < best) nearest = &w, best = d;
+  }
+  return nearest;
 }
 
 void WarmStarts::forget(const btCollisionObject* fingertip) {
@@ -183,6 +192,9 @@ PatchFrameReading read_patch_frame(const PatchState& patch, const Fingertip& tip
   out.surface = geometry == PatchGeometry::from_contact
                     ? read_object_surface(*patch.object, patch.object_child, centroid, n)
                     : ObjectSurfaceAt{};
+  // A region cut out of a concave shape has its face's normal from its triangles.
+  if (out.surface.reading == SurfaceReading::flat && out.surface.normal.length2() == btScalar(0))
+    out.surface.normal = patch.region_normal;
   const ObjectSurfaceAt& surface = out.surface;
   const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
   if (surface.reading == SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {
@@ -217,6 +229,7 @@ PatchFrameReading read_patch_frame(const PatchState& patch, const Fingertip& tip
   out.lo1 = lo1;
   out.hi1 = hi1;
   out.in_contact = in_contact;
+  out.centroid = centroid;
   return out;
 }
 
@@ -228,8 +241,7 @@ namespace {
 // instructions even from the tables (8000 solving Hertz's equation), comparing 500, and a held
 // object's contact does not move.
 bool reuse_patch_size(PatchState& patch, const models::RelativeCurvatures& curvatures, double load,
-                      const WarmStarts& warm_starts) {
-  const WarmStart* w = warm_starts.previous(patch.fingertip_object, patch.object);
+                      const WarmStart* w) {
   if (w == nullptr || !(w->size_load > 0.0)) return false;
   if (!same_contact(w->size_curvatures, curvatures) || !(std::abs(load / w->size_load - 1.0) <= 0.01)) return false;
   patch.size = w->size;
@@ -246,7 +258,7 @@ bool reuse_patch_size(PatchState& patch, const models::RelativeCurvatures& curva
 // ellipse and a line contact; it is read at the normal impulse the rows were warm started with
 // (1 N without one), and its size law a = c N^gamma holds for any N of the step.
 void prepare_patch_size(PatchState& patch, const ObjectSurfaceAt& surface, const btVector3& t1, const btVector3& t2,
-                        double load, const WarmStarts& warm_starts) {
+                        double load, const WarmStart* previous) {
   patch.object_surface = static_cast<ObjectSurfaceReading>(surface.reading);
   patch.size = patch.law->flat_patch();
   patch.size_load = 0.0;
@@ -261,7 +273,7 @@ void prepare_patch_size(PatchState& patch, const ObjectSurfaceAt& surface, const
   try {
     const models::RelativeCurvatures curvatures =
         models::relative_curvatures(models::hertz_geometry(patch.law->fingertip(), object));
-    if (!reuse_patch_size(patch, curvatures, load, warm_starts)) {
+    if (!reuse_patch_size(patch, curvatures, load, previous)) {
       patch.size = patch.law->patch_on(object, load);
       patch.size_curvatures = curvatures;
       patch.size_load = load;
@@ -279,6 +291,30 @@ void prepare_patch_size(PatchState& patch, const ObjectSurfaceAt& surface, const
   // The integrated surfaces are the rectangle's and the disc's; an ellipse, or a hemicylinder's
   // disc, is held by the ellipse of Eq. 19.
   if (patch.size.shape != patch.law->flat_patch().shape) patch.surface = nullptr;
+}
+
+// split_regions merges only children whose spans touch, so the union of theirs is the region's.
+LineSpan span_over_region(const PatchState& patch, const Fingertip& tip, const btVector3& centre,
+                          const btVector3& direction, double half_length, const btVector3& normal) {
+  LineSpan out{0.0, 0.0};
+  if (patch.child_count <= 1) {
+    out = line_over_object(*patch.object, patch.object_child, centre, direction, half_length, normal);
+  } else {
+    bool any = false;
+    for (int c = 0; c < patch.child_count; ++c) {
+      const LineSpan span = line_over_object(*patch.object, patch.children[c], centre, direction, half_length, normal);
+      if (!(span.to > span.from)) continue;
+      out = any ? LineSpan{std::min(out.from, span.from), std::max(out.to, span.to)} : span;
+      any = true;
+    }
+  }
+  // A concave shape's region (the solver's split at gaps), from the fingertip's origin along the axis.
+  if (patch.region_from < patch.region_to) {
+    const double at = double((centre - tip.body->getWorldTransform().getOrigin()).dot(direction));
+    out.from = std::max(out.from, patch.region_from - at);
+    out.to = std::min(out.to, patch.region_to - at);
+  }
+  return out;
 }
 
 // R' across a line contact (docs/model.md section 8): the fingertip's R in series with the
@@ -313,7 +349,7 @@ LinePatch line_patch(const PatchState& patch, const Fingertip& tip, const Object
   // point of a capsule on a hull without margin lies up to 0.5 mm beside the line (measured).
   const btVector3 middle =
       centre + t1 * btScalar(origin_along + shift) + t2 * (pose.getOrigin() - centre).dot(t2);
-  const LineSpan over = line_over_object(*patch.object, patch.object_child, middle, t1, 0.5 * L * cos_tilt, n);
+  const LineSpan over = span_over_region(patch, tip, middle, t1, 0.5 * L * cos_tilt, n);
   double from = over.from / cos_tilt, to = over.to / cos_tilt;  // axial
   LinePatch out;
   out.cut_by_edge = to - from < L * (1.0 - 1e-6);
@@ -475,7 +511,7 @@ WarmStart warm_start_of(const PatchState& patch, const Eigen::Vector3d& p) {
   return {patch.fingertip_object, patch.object, to_bullet(p.x() * f.tangent1 + p.y() * f.tangent2),
           to_bullet(p.z() * f.normal), patch.cached_impulse, patch.cached_torsion, patch.cached_exponent,
           patch.cached_log_beta, patch.log_half_length, patch.size.log_c, full, patch.size_curvatures,
-          patch.size_load};
+          patch.size_load, patch.object->getWorldTransform().invXform(patch.anchor)};
 }
 
 Eigen::Vector3d take_warm_start(PatchState& patch, const WarmStart& w) {

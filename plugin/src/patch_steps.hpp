@@ -24,15 +24,22 @@ struct PatchFrameReading {
   bool turned_to_face = false;
   double lo1 = 0.0, hi1 = 0.0;  // the points' extent along t1 from their centroid (m)
   double in_contact = 0.0;      // a point is in contact at a signed distance up to this (m)
+  btVector3 centroid{0, 0, 0};  // of the points in contact: the patch's anchor (PatchState)
 };
 PatchFrameReading read_patch_frame(const PatchState& patch, const Fingertip& tip, PatchGeometry geometry,
                                    bool take_face_normal);
 
 // The patch's shape and size law from the object's surface (prepare_patch_size in the source),
 // at `load` (N: the warm-started one, or 1 N without): the fingertip's own on a flat face, else
-// the Hertz contact of both curvatures, reused from the previous step for the same contact.
+// the Hertz contact of both curvatures, reused from `previous` (the same region's patch of the
+// previous step, or null) for the same contact.
 void prepare_patch_size(PatchState& patch, const ObjectSurfaceAt& surface, const btVector3& t1, const btVector3& t2,
-                        double load, const WarmStarts& warm_starts);
+                        double load, const WarmStart* previous);
+
+// The part of a line over the patch's region (line_over_object's span): the union of its compound
+// children's spans, or the object's own, and within a concave shape's region its extent.
+LineSpan span_over_region(const PatchState& patch, const Fingertip& tip, const btVector3& centre,
+                          const btVector3& direction, double half_length, const btVector3& normal);
 
 // A hemicylinder's line contact, on a face or along a cylinder (docs/model.md section 6,
 // "Tilted hemicylinders"): the part of its length in contact from its tilt, the load and the

@@ -85,6 +85,11 @@ struct PatchReport {
   // that the result is not the model's. Also set where the object's surface is an edge or was
   // not read (object_surface), so that the flat-face size the patch got is not the model's either.
   bool outside_model = false;
+  // How many separate regions this fingertip touches the object in (docs/model.md section 8,
+  // "Several regions"), each a patch and a report of its own: 1 but where the object's
+  // compound children or a concave shape's parts lie apart under the fingertip (SoftFingerSolver;
+  // MultiBodySoftFingerSolver keeps one patch per pair).
+  int regions = 1;
 };
 
 // Sliding speed (m/s) above which a patch is reported as slipping even if its last block solve
@@ -93,7 +98,7 @@ struct PatchReport {
 inline constexpr double kStickSpeed = 1e-4;
 
 // Number of manifold points one patch holds (four manifolds of Bullet's four points). More
-// points between the same two bodies start a second patch.
+// points in one region of the same two bodies start a second patch.
 inline constexpr int kMaxPatchPoints = 16;
 
 namespace detail {
@@ -122,6 +127,7 @@ struct WarmStart {
   models::PatchSize size;                                   // before a line's scaling to its part,
   models::RelativeCurvatures size_curvatures;               // on a curved object from this contact
   double size_load;                                         // at this load (0: a flat face)
+  btVector3 centre_local;  // its points' centroid in the object's frame: which region (previous)
 };
 
 // The previous step's warm starts, and this step's as they are recorded.
@@ -132,8 +138,12 @@ class WarmStarts {
     next_.clear();
   }
   void record(const WarmStart& w) { next_.push_back(w); }
-  // The pair's of the previous step, nullptr if it had none.
-  const WarmStart* previous(const btCollisionObject* fingertip, const btCollisionObject* object) const;
+  // The previous step's patch of the same region: of the pair's patches, the one whose points'
+  // centroid, in the object's frame, was nearest to `at` (world). A pair with one patch finds its
+  // own; with several (docs/model.md section 8, "Several regions") each region keeps its own warm
+  // start, since regions lie apart by more than they move in a step. Null if the pair had none.
+  const WarmStart* previous(const btCollisionObject* fingertip, const btCollisionObject* object,
+                            const btVector3& at) const;
   void forget(const btCollisionObject* fingertip);  // computed with a description no longer in use
 
  private:
@@ -176,6 +186,17 @@ struct PatchState {
   double distances[kMaxPatchPoints];  // m, Bullet's signed distance (< 0: penetration)
   btVector3 normal_sum{0, 0, 0};      // of the points' normals, object -> fingertip
   int object_child = -1;              // the object's compound child at the contact (-1: none)
+  int region = -1;                    // its region of the pair (the solver's split into regions)
+  btVector3 anchor{0, 0, 0};          // the centroid of its points in contact (world)
+  // The compound children whose points in contact make up this region (docs/model.md section
+  // 8, "Several regions"): a line is clipped to the union of their faces (span_over_region).
+  int children[kMaxPatchPoints];
+  int child_count = 0;
+  // A region cut out of a concave shape by a gap under the line: its extent along the
+  // fingertip's axis from the fingertip's origin (m), to which its line is clipped (from > to:
+  // not cut out), and its face's outward normal from its triangles (zero: not cut out).
+  double region_from = 0.0, region_to = 0.0;
+  btVector3 region_normal{0, 0, 0};
   PatchFrame frame;
   double half_length = 0.0;
   double mu = 0.0;

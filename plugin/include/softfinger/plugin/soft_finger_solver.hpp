@@ -22,11 +22,15 @@
 //   convertContacts    Bullet converts every manifold as usual, with lateral, rolling and
 //                      spinning friction set to 0 on fingertip points for the conversion only
 //                      (they carry only their normal rows; the manifold keeps its values). The
-//                      points between one fingertip and one other body are gathered into one patch: mean normal, tangent t1 along the cylinder
-//                      axis, centre in the middle of the extent of the points in contact (within
-//                      1 % of R of the deepest), half length l (from the cylinder's tilt, the
-//                      load and the object's edges: docs/model.md sections 6 and 8), effective mass; warm start
-//                      from the same pair's impulse of the previous step.
+//                      points between one fingertip and one other body are gathered into one
+//                      patch per separate region (compound children whose footprints do not
+//                      touch, a concave mesh's parts under the line: docs/model.md section 8,
+//                      "Several regions"): mean normal, tangent
+//                      t1 along the cylinder axis, centre in the middle of the extent of the
+//                      points in contact (within 1 % of R of the deepest), half length l (from
+//                      the cylinder's tilt, the load and the object's edges: docs/model.md
+//                      sections 6 and 8), effective mass; warm start from the same region's
+//                      impulse of the previous step.
 //   solveSingleIteration  after Bullet's rows, each patch solves its 3x3 block (patch_block.hpp):
 //                      N from the patch's normal impulses of this iteration, a = c N^gamma,
 //                      beta = l / a, lambda(k, beta) and m_z,max = lambda a mu N from the
@@ -172,11 +176,43 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
     int patches[kMaxGraspPatches];  // indices into patches_
     SupportChain chain;  // each patch's G and G A^-1 with it are in its PatchSupport
     GraspBlock block;
+    // Two of its patches are regions of one fingertip on the object (docs/model.md section 8,
+    // "Several regions"): where the even share fails, the share of the regions' common slip is
+    // tried (solve_grasp), in `reshared`.
+    bool regions = false;
+    GraspBlock reshared;
   };
 
+  // A fingertip contact row before the pair's points are split into regions (split_regions).
+  struct StagedRow {
+    int fingertip;  // index into fingertips_
+    const btCollisionObject* tip;
+    const btCollisionObject* object;
+    int solver_body_tip, solver_body_object;
+    int row;    // in Bullet's contact pool
+    int child;  // the object's compound child (-1: the object is not a compound)
+    bool tip_is_body0;  // the fingertip is its manifold's body 0
+    int unit;    // its unit in units_
+    int region;  // its region: the first unit of those merged with its own (split_regions)
+  };
+  // The points of one pair on one compound child (or on the whole object), and the region they join.
+  struct RegionUnit {
+    int first_row;  // index into staged_ of its first row
+    int child;
+    int region;        // the unit it was merged into (union-find parent)
+    bool touching;     // some point within 1 % of R of the pair's deepest
+    double from, to;   // its footprint along the fingertip's axis (m; hemicylinder) from the fingertip's origin
+    btVector3 normal;  // unit, object -> fingertip
+    bool bounded;      // from, to are a concave shape's part, read from its triangles (split_at_gaps)
+    btVector3 face_normal;  // a bounded part's face normal: the triangle covering most of it (outward)
+  };
+  void split_at_gaps(int unit);
+  void split_regions(double time_step);
+  bool footprints_touch(const RegionUnit& a, const RegionUnit& b, const StagedRow& pair, double reach) const;
+
   int fingertip_index(const btCollisionObject* body) const { return fingertips_.index(body); }
-  Patch& patch_for(int fingertip, const btCollisionObject* tip, const btCollisionObject* object,
-                   int solver_body_tip, int solver_body_object);
+  // The patch of a staged row's region, with room for the row.
+  Patch& patch_for(const StagedRow& row, int region);
   void prepare_patch(Patch& patch, const btContactSolverInfo& info);
   template <class Change>
   void reset_contact_row(btSolverConstraint& row, Change change);
@@ -185,6 +221,7 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   double previous_normal_force(const Patch& patch, double dt) const;
   static Eigen::Matrix<double, 3, 6> fingertip_jacobian(const Patch& patch);
   double normal_impulse(const Patch& patch) const;
+  int region_count(const Patch& patch) const;
   Eigen::Vector3d twist(const Patch& patch) const;
   void apply(const Patch& patch, const Eigen::Vector3d& delta);
   // Bullet's friction, rolling and spinning impulses on the patch's points as (t1, t2, moment
@@ -233,6 +270,8 @@ class SoftFingerSolver : public btSequentialImpulseConstraintSolver {
   std::vector<TakenChain> taken_chains_;  // the chains of this solveGroup call, whose rows Bullet skips
   int iteration_ = -1;                     // the iteration being solved
   std::vector<int> friction_row_index_;    // drop_patch_friction_rows' scratch, capacity kept
+  std::vector<StagedRow> staged_;          // convertContacts' scratch, capacity kept
+  std::vector<RegionUnit> units_;          // split_regions' scratch, capacity kept
 };
 
 }  // namespace softfinger::plugin
