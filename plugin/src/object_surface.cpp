@@ -448,26 +448,6 @@ ObjectSurfaceAt read_shape(const btCollisionShape& shape, const btTransform& fra
   }
 }
 
-// The shape at the contact and its world frame: a compound's child at `child`. `triangle` is
-// `child` for a shape that is not a compound (a mesh's triangle index), else -1: Bullet's index
-// then names the child, and a mesh child's triangle is not known.
-struct ShapeAt {
-  const btCollisionShape* shape;
-  btTransform frame;
-  int triangle;
-};
-ShapeAt shape_at(const btCollisionObject& object, int child) {
-  const btCollisionShape* shape = object.getCollisionShape();
-  btTransform frame = object.getWorldTransform();
-  if (shape->getShapeType() != COMPOUND_SHAPE_PROXYTYPE) return {shape, frame, child};
-  const auto* compound = static_cast<const btCompoundShape*>(shape);
-  if (child >= 0 && child < compound->getNumChildShapes()) {
-    frame = frame * compound->getChildTransform(child);
-    shape = compound->getChildShape(child);
-  }
-  return {shape, frame, -1};
-}
-
 // The part of the line at + t along (local, unit along) over a disc of radius r about the local
 // axis `up` (a cylinder's cap, a cone's base): the chord, clipped to span; empty if it misses.
 LineSpan chord(LineSpan span, btVector3 at, btVector3 along, int up, double radius) {
@@ -548,6 +528,18 @@ LineSpan over_face(LineSpan span, const Vertices& vertices, const btVector3& at,
 }
 
 }  // namespace
+
+ShapeAt shape_at(const btCollisionObject& object, int child) {
+  const btCollisionShape* shape = object.getCollisionShape();
+  btTransform frame = object.getWorldTransform();
+  if (shape->getShapeType() != COMPOUND_SHAPE_PROXYTYPE) return {shape, frame, child};
+  const auto* compound = static_cast<const btCompoundShape*>(shape);
+  if (child >= 0 && child < compound->getNumChildShapes()) {
+    frame = frame * compound->getChildTransform(child);
+    shape = compound->getChildShape(child);
+  }
+  return {shape, frame, -1};
+}
 
 ObjectSurfaceAt read_object_surface(const btCollisionObject& object, int child, const btVector3& point,
                                     const btVector3& normal) {

@@ -46,6 +46,16 @@ struct ObjectSurfaceAt {
   btVector3 normal{0, 0, 0};
 };
 
+// The shape at a contact and its world frame: a compound's child at `child`. `triangle` is
+// `child` for a shape that is not a compound (a mesh's triangle index), else -1: Bullet's index
+// then names the child, and a mesh child's triangle is not known.
+struct ShapeAt {
+  const btCollisionShape* shape;
+  btTransform frame;
+  int triangle;
+};
+ShapeAt shape_at(const btCollisionObject& object, int child);
+
 // `child` is the index Bullet gave the contact point on the object's side (a compound's child, a
 // triangle mesh's triangle; -1 if none); `point` the contact point and `normal` Bullet's contact
 // normal, out of the object (world, unit): a polyhedron's face is found from them.

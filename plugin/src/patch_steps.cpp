@@ -192,9 +192,14 @@ PatchFrameReading read_patch_frame(const PatchState& patch, const Fingertip& tip
   out.surface = geometry == PatchGeometry::from_contact
                     ? read_object_surface(*patch.object, patch.object_child, centroid, n)
                     : ObjectSurfaceAt{};
-  // A region cut out of a concave shape has its face's normal from its triangles.
-  if (out.surface.reading == SurfaceReading::flat && out.surface.normal.length2() == btScalar(0))
+  // A region cut out of a concave shape is flat, with its face's normal from the triangles that
+  // cover it: its points lie at the sides of triangles (where the region ends), which the mesh
+  // reading alone leaves unread, and Bullet's normal there is the fingertip's rounded end's.
+  if (patch.region_normal.length2() > btScalar(0) &&
+      (out.surface.reading == SurfaceReading::flat || out.surface.reading == SurfaceReading::unread)) {
+    out.surface.reading = SurfaceReading::flat;
     out.surface.normal = patch.region_normal;
+  }
   const ObjectSurfaceAt& surface = out.surface;
   const double normal_cos = surface.normal.length2() > btScalar(0) ? double(surface.normal.dot(n)) : -1.0;
   if (surface.reading == SurfaceReading::curved && normal_cos > kSurfaceNormalCos) {
@@ -293,7 +298,8 @@ void prepare_patch_size(PatchState& patch, const ObjectSurfaceAt& surface, const
   if (patch.size.shape != patch.law->flat_patch().shape) patch.surface = nullptr;
 }
 
-// split_regions merges only children whose spans touch, so the union of theirs is the region's.
+// SoftFingerSolver merges into one region only children whose spans touch (docs/model.md section 8,
+// "Several regions"), so the union of theirs is the region's.
 LineSpan span_over_region(const PatchState& patch, const Fingertip& tip, const btVector3& centre,
                           const btVector3& direction, double half_length, const btVector3& normal) {
   LineSpan out{0.0, 0.0};

@@ -172,17 +172,6 @@ bool SoftFingerSolver::footprints_touch(const RegionUnit& a, const RegionUnit& b
 
 namespace {
 
-// The object's shape at a compound child (the child's own shape and world frame), else its own.
-std::pair<const btCollisionShape*, btTransform> shape_of(const btCollisionObject& object, int child) {
-  const btCollisionShape* shape = object.getCollisionShape();
-  if (child >= 0 && shape->isCompound()) {
-    const auto* compound = static_cast<const btCompoundShape*>(shape);
-    if (child < compound->getNumChildShapes())
-      return {compound->getChildShape(child), object.getWorldTransform() * compound->getChildTransform(child)};
-  }
-  return {shape, object.getWorldTransform()};
-}
-
 // Where a concave shape's triangles lie under a line (split_at_gaps): the line L(s) = origin +
 // direction s, pressed along the unit `normal` (object -> fingertip), all in the shape's frame.
 // A triangle covers the s where the line, taken along the normal onto the triangle's plane, falls
@@ -282,9 +271,9 @@ class LineCover : public btTriangleCallback {
 void SoftFingerSolver::split_at_gaps(int u) {
   const StagedRow& head = staged_[units_[u].first_row];
   const detail::Fingertip& tip = fingertips_[head.fingertip];
-  const std::pair<const btCollisionShape*, btTransform> child_shape = shape_of(*head.object, units_[u].child);
-  const btCollisionShape* shape = child_shape.first;
-  const btTransform& frame = child_shape.second;
+  const detail::ShapeAt child_shape = detail::shape_at(*head.object, units_[u].child);
+  const btCollisionShape* shape = child_shape.shape;
+  const btTransform& frame = child_shape.frame;
   if (!tip.cylinder || !shape->isConcave()) return;
   const btAlignedObjectArray<btSolverConstraint>& pool = m_tmpSolverContactConstraintPool;
   // The unit's points in contact (as prepare_patch: within 1 % of R of its deepest), by their

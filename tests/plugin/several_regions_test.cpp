@@ -395,9 +395,10 @@ TEST_P(ConcaveMesh, EachPartUnderTheFingertipGetsItsOwnPatch) {
     EXPECT_EQ(r->shape, models::PatchShape::rectangle);
     EXPECT_TRUE(r->cut_by_edge);
     // Measured: l and the centre along the axis within 5e-10 m of the geometry (the parts of the
-    // line over the mesh's faces, read from its triangles). Across the axis the centre lies
-    // 0.24 mm off it, since Bullet's point at each region's outer end lies 0.48 mm off (on the
-    // capsule's rounded end), and along the normal at the mesh's margin (0.5 mm); not checked.
+    // line over the mesh's faces, read from its triangles). Across the axis the centre is placed
+    // under the fingertip's axis (Bullet's point at each region's outer end lies 0.48 mm off it,
+    // on the capsule's rounded end), and along the normal at the mesh's margin (0.5 mm); not
+    // checked.
     EXPECT_NEAR(r->half_length, 0.5 * kLengthOnEachChild, 2e-9);
     EXPECT_NEAR(double(r->centre.y()), side * kCentreOffset, 2e-9);
     total += r->normal_force;
