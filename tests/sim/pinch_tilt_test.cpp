@@ -7,6 +7,7 @@
 // lambda(k, l / a) by integration: not the solver's line law, its table or the scene's capacity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -89,6 +90,37 @@ TEST(PinchTilted, OnsetAtEachTiltIsTheModelsForItsLengthInContact) {
     previous_torque = expected.torque;
     previous_reported = reported;
   }
+}
+
+// Force and torque together: the patches lie off the box's centre along the axis when tilted, and
+// the scene applies the tangential force on the line through their centres (pinch_scene.hpp), so
+// that the load about the patches is the force and the torque alone. Slip on the oracle's
+// ellipse, (f / 2 mu N)^2 + (m / the pair's m_z,max)^2 = 1, at load angles 0, 30 and 60 degrees,
+// across the axis and along it. (With the force at the box's centre, a 5 degree tilt slipped at
+// 0.39 of it under pure force, the force's moment about the patches adding torsion.)
+TEST(PinchTilted, ForceAndTorqueTogetherSlipOnTheEllipseAtEachTilt) {
+  PinchProtocol protocol;
+  protocol.measure_creep = false;
+  double worst = 0.0;
+  for (const double tilt : {2.0, 5.0, 10.0, 20.0}) {
+    for (const double angle : {0.0, 30.0, 60.0}) {
+      for (const double azimuth : {0.0, 90.0}) {
+        PinchSceneOptions o = tilted_scene(tilt);
+        o.load_angle_deg = angle;
+        o.load_azimuth_deg = azimuth;
+        const Prediction expected = predict(o, o.grip_force);
+        const PinchResult result = run_pinch(o, protocol);
+        ASSERT_TRUE(result.slip_load_fraction.has_value()) << "no slip at " << tilt << " deg, " << angle;
+        const double s = *result.slip_load_fraction, theta = angle * kDegree;
+        const double force = s * result.capacity.force * std::cos(theta) / (2.0 * o.fingertip.mu * o.grip_force);
+        const double torque = s * result.capacity.torque * std::sin(theta) / expected.torque;
+        const double level = std::hypot(force, torque);
+        EXPECT_NEAR(level, 1.0, 1.5e-3) << "tilt " << tilt << " load angle " << angle << " azimuth " << azimuth;
+        worst = std::max(worst, std::abs(level - 1.0));
+      }
+    }
+  }
+  std::printf("tilted, force and torque: worst |level - 1| = %.5f\n", worst);
 }
 
 }  // namespace

@@ -357,6 +357,10 @@ PinchScene::PinchScene(const PinchSceneOptions& options) : options_(options) {
     add_rigid_fingertips(tip, *tip_shape);
   box_->setFriction(1);
   shapes_.push_back(std::move(tip_shape));
+  // The grip axis's point on the box (step): from its centre of mass to (0, the patches' centre
+  // along y, 0), in the box's frame.
+  const btVector3 to_axis = btVector3(0, btScalar(capacity_.centre_along_axis), 0) - box_->getCenterOfMassPosition();
+  load_arm_local_ = box_->getWorldTransform().getBasis().transpose() * btVector3(0, to_axis.y(), to_axis.z());
 }
 
 void PinchScene::add_rigid_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape) {
@@ -459,7 +463,13 @@ void PinchScene::step(double s, double N) {
   }
   const double theta = options_.load_angle_deg * kDegree, alpha = options_.load_azimuth_deg * kDegree;
   const double force = s * capacity_.force * std::cos(theta);
-  box_->applyCentralForce(btVector3(0, btScalar(force * std::sin(alpha)), btScalar(force * std::cos(alpha))));
+  // The tangential force acts at the box's point that lay on the grip axis (the line through the
+  // patches' centres) when the scene was built, so that the load about the patches is the force
+  // and the torque alone: over an edge or tilted the patches lie off the box's centre, and the
+  // force at the centre would add its moment about the grip axis. A material point, so that the
+  // box sliding along y does not move it; on the centre (the other scenes) it is the centre.
+  box_->applyForce(btVector3(0, btScalar(force * std::sin(alpha)), btScalar(force * std::cos(alpha))),
+                   box_->getWorldTransform().getBasis() * load_arm_local_);
   box_->applyTorque(btVector3(btScalar(s * capacity_.torque * std::sin(theta)), 0, 0));
   const btScalar dt = btScalar(options_.time_step);
   world_->stepSimulation(dt, 0, dt);

@@ -3,7 +3,8 @@
 // loaded tangentially and about x (the patch normal) in the direction (alpha, theta) of the
 // normalised limit-surface space,
 //
-//     force  = s * 2 mu N cos(theta) (sin(alpha) y + cos(alpha) z)   (on the box)
+//     force  = s * 2 mu N cos(theta) (sin(alpha) y + cos(alpha) z)   (on the box, on the grip axis:
+//              the line through the patches' centres, off the box's centre over an edge or tilted)
 //     torque = s * 2 m_z,max sin(theta)       (about x), m_z,max = lambda a mu N,
 //
 // with s the load fraction. On the ellipse (docs/model.md section 6) the model predicts slip at
@@ -185,6 +186,7 @@ class PinchScene {
   std::unique_ptr<btMultiBody> fingers_[2];                     // multibody scene
   std::unique_ptr<btMultiBodyLinkCollider> finger_colliders_[2];  // their links' colliders
   long steps_ = 0;
+  btVector3 load_arm_local_{0, 0, 0};  // where the tangential force acts on the box (step), box frame
   void add_rigid_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape);
   void add_multibody_fingertips(const plugin::FingertipDescription& tip, btCollisionShape& shape);
   void set_friction_enabled(bool enabled);
