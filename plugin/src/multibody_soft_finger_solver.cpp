@@ -135,27 +135,12 @@ void MultiBodySoftFingerSolver::convertContacts(btPersistentManifold** manifolds
     const btCollisionObject* body1 = manifold->getBody1();
     const int tip0 = fingertips_.index(body0), tip1 = fingertips_.index(body1);
     const bool tip_is_body0 = tip0 >= 0 && (tip1 < 0 || tip0 < tip1);  // the one registered first
-    btScalar saved[MANIFOLD_CACHE_SIZE][3];
-    const int points = manifold->getNumContacts();
-    for (int j = 0; j < points; ++j) {
-      btManifoldPoint& cp = manifold->getContactPoint(j);
-      saved[j][0] = cp.m_combinedFriction;
-      saved[j][1] = cp.m_combinedRollingFriction;
-      saved[j][2] = cp.m_combinedSpinningFriction;
-      cp.m_combinedFriction = cp.m_combinedRollingFriction = cp.m_combinedSpinningFriction = 0;
-    }
     const int first_row = m_multiBodyNormalContactConstraints.size();
-    convertMultiBodyContact(manifold, info);  // a fingertip is a link: always the multibody path
+    // A fingertip is a link: always the multibody path.
+    detail::convert_without_point_friction(*manifold, false, [&] { convertMultiBodyContact(manifold, info); });
     const int end_row = m_multiBodyNormalContactConstraints.size();
-    for (int j = 0; j < points; ++j) {
-      btManifoldPoint& cp = manifold->getContactPoint(j);
-      cp.m_combinedFriction = saved[j][0];
-      cp.m_combinedRollingFriction = saved[j][1];
-      cp.m_combinedSpinningFriction = saved[j][2];
-    }
     const btCollisionObject* tip = tip_is_body0 ? body0 : body1;
     const btCollisionObject* object = tip_is_body0 ? body1 : body0;
-    const btScalar sign = tip_is_body0 ? btScalar(1) : btScalar(-1);  // normal: object -> tip
     for (int row = first_row; row < end_row; ++row) {
       Patch& patch = patch_for(tip_is_body0 ? tip0 : tip1, tip, object);
       const btMultiBodySolverConstraint& c = m_multiBodyNormalContactConstraints[row];
@@ -166,10 +151,7 @@ void MultiBodySoftFingerSolver::convertContacts(btPersistentManifold** manifolds
         patch.object_side = side_of(c, !tip_is_body0);
       }
       patch.rows[patch.row_count] = row;
-      patch.points[patch.row_count] = (cp->getPositionWorldOnA() + cp->getPositionWorldOnB()) * btScalar(0.5);
-      patch.distances[patch.row_count] = double(cp->getDistance());
-      patch.normal_sum += sign * cp->m_normalWorldOnB;
-      ++patch.row_count;
+      detail::add_patch_point(patch, *cp, tip_is_body0);
     }
   }
   for (Patch& patch : patches_) prepare_patch(patch, info);
@@ -303,12 +285,12 @@ void MultiBodySoftFingerSolver::prepare_patch(Patch& patch, const btContactSolve
   const detail::WarmStart* w = warm_starts_.previous(patch.fingertip_object, patch.object, reading.centroid);
   // The size law's shape is read at the step's normal impulse so far (Bullet's warm start of the
   // rows, with SOLVER_USE_ARTICULATED_WARMSTARTING), else at the previous step's, else at 1 N.
-  const double previous = previous_normal_impulse(patch);
+  const double previous_impulse = previous_normal_impulse(patch);
   double impulse = normal_impulse(patch);
-  if (!(impulse > 0.0)) impulse = previous;
+  if (!(impulse > 0.0)) impulse = previous_impulse;
   detail::prepare_patch_size(patch, reading.surface, reading.t1, reading.t2, impulse > 0.0 ? impulse / dt : 1.0, w);
   patch.line_log_c = patch.size.log_c;
-  const btVector3 centre = detail::place_patch(patch, tip, reading, previous / dt);
+  const btVector3 centre = detail::place_patch(patch, tip, reading, previous_impulse / dt);
   detail::set_patch_frame(patch, centre, reading.normal, reading.t1, reading.t2);
 
   Eigen::Matrix3d K = Eigen::Matrix3d::Zero();

@@ -414,6 +414,13 @@ BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centr
   return out;
 }
 
+void add_patch_point(PatchState& patch, const btManifoldPoint& point, bool tip_is_body0) {
+  patch.points[patch.row_count] = (point.getPositionWorldOnA() + point.getPositionWorldOnB()) * btScalar(0.5);
+  patch.distances[patch.row_count] = double(point.getDistance());
+  patch.normal_sum += (tip_is_body0 ? btScalar(1) : btScalar(-1)) * point.m_normalWorldOnB;
+  ++patch.row_count;
+}
+
 void set_patch_frame(PatchState& patch, const btVector3& centre, const btVector3& n, const btVector3& t1,
                      const btVector3& t2) {
   patch.frame.centre = to_eigen(centre);

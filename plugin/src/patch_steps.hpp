@@ -67,6 +67,35 @@ BodyAtPatch body_at_patch(const btSolverBody& body, const Eigen::Vector3d& centr
 // R' across a line contact (docs/model.md section 8).
 double line_radius(double radius, const ObjectSurfaceAt& surface, const btVector3& t2);
 
+// Runs convert (a solver's conversion of `manifold`) with its points' lateral, rolling and spinning
+// friction at zero, unless keep_friction: the patch block owns all friction of a fingertip's
+// contact, so Bullet's conversion leaves only the normal rows (and friction rows bounded by
+// zero). The points get their values back at once, so nothing of this outlives the call (the
+// manifold may be solved by another solver next step, or the body unregistered).
+template <class Convert>
+void convert_without_point_friction(btPersistentManifold& manifold, bool keep_friction, Convert convert) {
+  btScalar saved[MANIFOLD_CACHE_SIZE][3];
+  const int points = keep_friction ? 0 : manifold.getNumContacts();
+  for (int j = 0; j < points; ++j) {
+    btManifoldPoint& cp = manifold.getContactPoint(j);
+    saved[j][0] = cp.m_combinedFriction;
+    saved[j][1] = cp.m_combinedRollingFriction;
+    saved[j][2] = cp.m_combinedSpinningFriction;
+    cp.m_combinedFriction = cp.m_combinedRollingFriction = cp.m_combinedSpinningFriction = 0;
+  }
+  convert();
+  for (int j = 0; j < points; ++j) {
+    btManifoldPoint& cp = manifold.getContactPoint(j);
+    cp.m_combinedFriction = saved[j][0];
+    cp.m_combinedRollingFriction = saved[j][1];
+    cp.m_combinedSpinningFriction = saved[j][2];
+  }
+}
+
+// Adds a manifold point (the contact of a normal row) to the patch: its position, Bullet's
+// signed distance and its normal turned to point from the object into the fingertip.
+void add_patch_point(PatchState& patch, const btManifoldPoint& point, bool tip_is_body0);
+
 // Sets the patch's frame and ln(l) once its centre and l are known.
 void set_patch_frame(PatchState& patch, const btVector3& centre, const btVector3& n, const btVector3& t1,
                      const btVector3& t2);

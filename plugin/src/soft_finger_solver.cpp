@@ -502,30 +502,11 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
     }
     // The patch belongs to the fingertip registered first (tip-on-tip contacts).
     const bool tip_is_body0 = tip0 >= 0 && (tip1 < 0 || tip0 < tip1);
-    const bool native = friction_ == ContactFriction::native;
-    // Bullet's point friction off for the conversion only: the patch block owns all friction of
-    // this contact. The points get their values back at once, so nothing of this outlives the
-    // call (the manifold may be solved by another solver next step, or the body unregistered).
-    btScalar saved[MANIFOLD_CACHE_SIZE][3];
-    const int points = manifold->getNumContacts();
-    for (int j = 0; j < points && !native; ++j) {
-      btManifoldPoint& cp = manifold->getContactPoint(j);
-      saved[j][0] = cp.m_combinedFriction;
-      saved[j][1] = cp.m_combinedRollingFriction;
-      saved[j][2] = cp.m_combinedSpinningFriction;
-      cp.m_combinedFriction = 0;
-      cp.m_combinedRollingFriction = 0;
-      cp.m_combinedSpinningFriction = 0;
-    }
     const int first_row = m_tmpSolverContactConstraintPool.size();
-    convertContact(manifold, info);  // normal rows (and friction rows bounded by 0)
+    // Normal rows (and friction rows bounded by 0), but with native friction Bullet's own rows.
+    detail::convert_without_point_friction(*manifold, friction_ == ContactFriction::native,
+                                           [&] { convertContact(manifold, info); });
     const int end_row = m_tmpSolverContactConstraintPool.size();
-    for (int j = 0; j < points && !native; ++j) {
-      btManifoldPoint& cp = manifold->getContactPoint(j);
-      cp.m_combinedFriction = saved[j][0];
-      cp.m_combinedRollingFriction = saved[j][1];
-      cp.m_combinedSpinningFriction = saved[j][2];
-    }
     if (end_row == first_row) continue;  // no point within the processing threshold, or static pair
 
     const btSolverConstraint& first = m_tmpSolverContactConstraintPool[first_row];
@@ -563,10 +544,7 @@ void SoftFingerSolver::convertContacts(btPersistentManifold** manifolds, int num
       if (!listed) patch.children[patch.child_count++] = staged.child;
     }
     patch.rows[patch.row_count] = staged.row;
-    patch.points[patch.row_count] = (cp.getPositionWorldOnA() + cp.getPositionWorldOnB()) * btScalar(0.5);
-    patch.distances[patch.row_count] = double(cp.getDistance());
-    patch.normal_sum += (tip_is_body0 ? btScalar(1) : btScalar(-1)) * cp.m_normalWorldOnB;
-    ++patch.row_count;
+    detail::add_patch_point(patch, cp, tip_is_body0);
   }
   drop_patch_friction_rows(info);
   gather_grasps();
